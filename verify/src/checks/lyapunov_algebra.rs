@@ -142,12 +142,14 @@ pub fn eq_6_25(ctx: &AuditContext) -> Outcome {
 /// (6.25) with the eigenvalue used in the bound supplied.
 pub fn eq_6_25_with(ctx: &AuditContext, lambda: impl Fn(&Matrix3<f64>) -> f64) -> Outcome {
     let (wmax, kw) = (ctx.params.omega_max, ctx.gains.kw);
-    let sampler = "ω uniform in the ball ‖ω‖ ≤ ω^max (and on its boundary); J the platform's (even draws) or random SPD";
+    let sampler = "ω uniform in the ball ‖ω‖ ≤ ω^max (and on its boundary); J the platform's (even draws) or random SPD scaled by 10^U(−3,3)";
     inequality_on_samples(ctx, "(6.25)", sampler, |rng| {
+        // The scale spread matters: with J ≫ k_ω or J ≪ ‖ω‖ the bound is near its triangle-inequality tight
+        // end, and a left side with a wrong product (S(ω) + J for S(ω) J) exceeds it.
         let j = if rng.random::<bool>() {
             ctx.platform.inertia
         } else {
-            spd(rng)
+            spd(rng) * 10f64.powf(6.0 * rng.random::<f64>() - 3.0)
         };
         let w = if rng.random_range(0..4) == 0 {
             super::sample::unit_vector(rng) * wmax

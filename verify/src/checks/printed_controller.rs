@@ -539,39 +539,60 @@ pub fn projection_namely_psi(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// Sec. 6.3.1: the step from the first to the second unnumbered bound on V̇1 (using ‖e_R‖ ≤ e_R^max and
-/// ‖e_p‖ ≤ e_p^max) never decreases the right-hand side.
-pub fn v1_after_emax(ctx: &AuditContext) -> Outcome {
+/// The two sides of the Sec. 6.3.1 step at ‖e_p‖ = `a`, ‖v‖ = `b`, ‖e_R‖ = `e`, ‖ω‖ = `w`: the first
+/// unnumbered bound on V̇1 and the second, hand-expanded after substituting e_R^max, e_p^max and
+/// β = λ_max(J) ω^max.
+fn v1_sides(ctx: &AuditContext, a: f64, b: f64, e: f64, w: f64, c1: f64, gamma: f64) -> (f64, f64) {
     let (m, g) = (ctx.platform.mass, ctx.platform.gravity);
     let (kp, kv, kr, kw) = (ctx.gains.kp, ctx.gains.kv, ctx.gains.kr, ctx.gains.kw);
     let (_, jmax) = ctx.inertia_extremes();
+    let (ermax, epmax, wmax) = (ctx.er_max(), ctx.params.ep_max, ctx.params.omega_max);
+    let beta = jmax * wmax;
+    let before = -(kv - c1) * b * b - c1 * kp / m * a * a
+        + c1 * kv / m * a * b
+        + (c1 / m * a + b) * gamma * ((beta + kw) * w + kr * e)
+        + (c1 / m * a + b) * (kp * a + kv * b + m * g) * e;
+    let after = -(kv * (1.0 - ermax) - c1) * b * b + c1 * kv / m * (1.0 + ermax) * a * b
+        - c1 * kp / m * (1.0 - ermax) * a * a
+        + c1 * (g + gamma * kr / m) * a * e
+        + kp * epmax * b * e
+        + (m * g + gamma * kr) * b * e
+        + c1 * gamma / m * (beta + kw) * a * w
+        + gamma * (beta + kw) * b * w;
+    (before, after)
+}
+
+/// Sec. 6.3.1: the step from the first to the second unnumbered bound on V̇1 (using ‖e_R‖ ≤ e_R^max and
+/// ‖e_p‖ ≤ e_p^max) never decreases the right-hand side.
+pub fn v1_after_emax(ctx: &AuditContext) -> Outcome {
+    let kv = ctx.gains.kv;
     let (ermax, epmax, wmax) = (ctx.er_max(), ctx.params.ep_max, ctx.params.omega_max);
     let gamma_note = "γ ~ 10^U(−2,1) (its value does not matter for this step)";
     inequality_on_samples(
         ctx,
         "Sec 6.3.1 v1-bound-after-emax",
         &format!(
-            "‖e_p‖ ~ U[0, e_p^max], ‖v‖ ~ |N(0, 10²)|, ‖e_R‖ ~ U[0, e_R^max], ‖ω‖ ~ U[0, ω^max], c1 ~ U[0, k_v(1 − e_R^max)); {gamma_note}"
+            "‖e_p‖ ~ U[0, e_p^max], ‖v‖ ~ |N(0, 10²)|, ‖e_R‖ ~ U[0, e_R^max] (one draw in four at (e_p^max, e_R^max)), ‖ω‖ ~ U[0, ω^max], c1 ~ U[0, k_v(1 − e_R^max)); {gamma_note}"
         ),
         |rng| {
-            let a = epmax * rng.random::<f64>();
+            // One draw in four sits at the tight end (‖e_R‖ = e_R^max, ‖e_p‖ = e_p^max), where the step is an
+            // equality: a wrong term on either side shows there, while interior draws have slack to hide it.
+            let tight = rng.random_range(0..4) == 0;
+            let a = if tight {
+                epmax
+            } else {
+                epmax * rng.random::<f64>()
+            };
             let b = (10.0 * normal(rng)).abs();
-            let e = ermax * rng.random::<f64>();
+            let e = if tight {
+                ermax
+            } else {
+                ermax * rng.random::<f64>()
+            };
             let w = wmax * rng.random::<f64>();
             let c1 = kv * (1.0 - ermax) * rng.random::<f64>();
             let gamma = 10f64.powf(3.0 * rng.random::<f64>() - 2.0);
-            let beta = jmax * wmax;
-            let before = -(kv - c1) * b * b - c1 * kp / m * a * a
-                + c1 * kv / m * a * b
-                + (c1 / m * a + b) * gamma * ((beta + kw) * w + kr * e)
-                + (c1 / m * a + b) * (kp * a + kv * b + m * g) * e;
-            let after = -(kv * (1.0 - ermax) - c1) * b * b + c1 * kv / m * (1.0 + ermax) * a * b
-                - c1 * kp / m * (1.0 - ermax) * a * a
-                + c1 * (g + gamma * kr / m) * a * e
-                + kp * epmax * b * e
-                + (m * g + gamma * kr) * b * e
-                + c1 * gamma / m * (beta + kw) * a * w
-                + gamma * (beta + kw) * b * w;
+            let (before, after) = v1_sides(ctx, a, b, e, w, c1, gamma);
             (
                 before,
                 after,
@@ -701,6 +722,30 @@ mod tests {
             ("psi0", psi0_within_design),
         ] {
             assert_eq!(f(&c).verdict, Verdict::Violated, "{n}: {}", f(&c).summary);
+        }
+    }
+
+    /// The step substitutes ‖e_R‖ ≤ e_R^max and ‖e_p‖ ≤ e_p^max and nothing else, so at the tight end the two
+    /// hand-expanded sides agree for every ‖v‖, ‖ω‖, c1, γ: this pins every term of both expansions, including
+    /// the ones whose error would only make the sampled inequality easier.
+    #[test]
+    fn v1_step_is_an_equality_at_the_tight_end() {
+        let mut c = ctx();
+        let mut rng = c.rng("v1-tight-test");
+        for i in 0..200 {
+            // e_p^max = 1 in the thesis parameters would hide a k_p e_p^max ↔ k_p / e_p^max slip.
+            c.params.ep_max = [1.0, 2.5, 0.3][i % 3];
+            let (ermax, epmax) = (c.er_max(), c.params.ep_max);
+            let b = 10.0 * rng.random::<f64>();
+            let w = c.params.omega_max * rng.random::<f64>();
+            let c1 = c.gains.kv * (1.0 - ermax) * rng.random::<f64>();
+            let gamma = 10f64.powf(3.0 * rng.random::<f64>() - 2.0);
+            let (before, after) = v1_sides(&c, epmax, b, ermax, w, c1, gamma);
+            let scale = 1f64.max(before.abs());
+            assert!(
+                (after - before).abs() <= 1e-12 * scale,
+                "{before} vs {after} at v = {b}, c1 = {c1}"
+            );
         }
     }
 
