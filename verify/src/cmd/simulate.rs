@@ -324,9 +324,8 @@ fn run_monte_carlo(args: &SimulateArgs, sc: Scenario, n: usize) -> Result<(), Cl
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs · {elapsed} · eta {eta}")
             .expect("valid template"),
     );
-    let (samples, report) = monte_carlo::run_campaign(&sim, &sampler, &progress);
+    let report = monte_carlo::run_and_write(&dir, &sim, &sampler, &progress)?;
     progress.finish_and_clear();
-    monte_carlo::write_outputs(&dir, &samples, &report)?;
     if args.json {
         println!(
             "{}",
@@ -436,8 +435,16 @@ mod tests {
             radius: 2.0,
         };
         let hidden = ProgressBar::hidden();
-        let (a, ra) = monte_carlo::run_campaign(&sim, &sampler, &hidden);
-        let (b, _) = monte_carlo::run_campaign(&sim, &sampler, &hidden);
+        let campaign = |kept: &mut Vec<monte_carlo::Sample>| {
+            monte_carlo::run_campaign(&sim, &sampler, &hidden, |s| {
+                kept.push(s.clone());
+                Ok::<(), ()>(())
+            })
+            .unwrap()
+        };
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let ra = campaign(&mut a).report;
+        campaign(&mut b);
         assert_eq!(
             serde_json::to_string(&a).unwrap(),
             serde_json::to_string(&b).unwrap()

@@ -3,7 +3,8 @@
 //! Sample i draws, from ChaCha8 seeded with the base seed on stream i (so the result does not depend
 //! on the thread schedule), an attitude error angle uniform in [0, max_angle] about a uniformly
 //! random axis and a position offset uniform in the ball of the given radius around p_r; v(0) = 0,
-//! ω(0) = 0. Results are collected in index order. A run counts as converged when at the end
+//! ω(0) = 0. Samples are flown a chunk at a time and consumed in index order, so the outputs do not
+//! depend on the thread count and memory does not grow with the number of samples. A run counts as converged when at the end
 //! ‖e_p‖ ≤ 0.05 m, Ψ ≤ 10⁻³ and ‖ω‖ ≤ 0.05 rad/s (and it did not diverge).
 
 use std::path::Path;
@@ -57,6 +58,9 @@ pub struct Sample {
 #[derive(Clone, Debug, Serialize)]
 pub struct Bin {
     pub variable: &'static str,
+    /// The last bin is closed on the right.
+    #[serde(skip)]
+    last: bool,
     pub lo: f64,
     pub hi: f64,
     pub count: usize,
@@ -126,31 +130,117 @@ fn outcome(
     }
 }
 
-/// Runs the campaign (in parallel; deterministic), with `progress` ticked once per sample.
-pub fn run_campaign(
+/// Samples flown in parallel per chunk; chunks are consumed in index order, so memory is O(chunk).
+const CHUNK: usize = 1024;
+/// The scatter of the figure draws the first this-many samples; the density grid covers all of them.
+pub const SCATTER_SAMPLES: usize = 2000;
+/// Cells of the density grid over (Ψ(0), ‖e_p(0)‖).
+const GRID: (usize, usize) = (50, 40);
+
+/// Converged/total counts over a grid of (Ψ(0), ‖e_p(0)‖) cells, for the figure.
+#[derive(Clone, Debug)]
+pub struct Density {
+    psi_hi: f64,
+    radius_hi: f64,
+    /// (count, converged) per cell, row-major in (Ψ, ‖e_p‖).
+    cells: Vec<(usize, usize)>,
+}
+
+impl Density {
+    fn new(radius: f64) -> Self {
+        Density {
+            psi_hi: 2.0,
+            radius_hi: radius.max(1e-9) * 1.02,
+            cells: vec![(0, 0); GRID.0 * GRID.1],
+        }
+    }
+
+    fn cell_of(&self, psi: f64, radius: f64) -> Option<usize> {
+        let i = (psi / self.psi_hi * GRID.0 as f64).floor();
+        let j = (radius / self.radius_hi * GRID.1 as f64).floor();
+        (i.is_finite() && j.is_finite() && i >= 0.0 && j >= 0.0).then(|| {
+            let (i, j) = ((i as usize).min(GRID.0 - 1), (j as usize).min(GRID.1 - 1));
+            i * GRID.1 + j
+        })
+    }
+
+    fn add(&mut self, s: &Sample) {
+        if let Some(c) = self.cell_of(s.psi_initial, s.position_error_initial) {
+            self.cells[c].0 += 1;
+            self.cells[c].1 += usize::from(s.converged);
+        }
+    }
+
+    /// (Ψ range, ‖e_p‖ range, converged fraction) of every non-empty cell.
+    fn filled(&self) -> impl Iterator<Item = ((f64, f64), (f64, f64), f64)> + '_ {
+        let (dx, dy) = (self.psi_hi / GRID.0 as f64, self.radius_hi / GRID.1 as f64);
+        self.cells
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.0 > 0)
+            .map(move |(k, c)| {
+                let (i, j) = ((k / GRID.1) as f64, (k % GRID.1) as f64);
+                (
+                    (i * dx, (i + 1.0) * dx),
+                    (j * dy, (j + 1.0) * dy),
+                    c.1 as f64 / c.0 as f64,
+                )
+            })
+    }
+}
+
+/// What a campaign keeps in memory, independent of the number of samples: the report (with its bins),
+/// the density grid and the first [`SCATTER_SAMPLES`] samples for the figure.
+#[derive(Clone, Debug)]
+pub struct Campaign {
+    pub report: MonteCarloReport,
+    pub density: Density,
+    pub scatter: Vec<Sample>,
+}
+
+/// Runs the campaign (in parallel; deterministic), with `progress` ticked once per sample. Every sample
+/// goes to `sink` in index order as its chunk completes (samples.csv is written this way), then is
+/// folded into the bins and the figure's density grid; nothing per sample is kept beyond the scatter.
+pub fn run_campaign<E>(
     sim: &Simulator,
     sampler: &Sampler,
     progress: &indicatif::ProgressBar,
-) -> (Vec<Sample>, MonteCarloReport) {
-    let samples: Vec<Sample> = (0..sampler.samples)
-        .into_par_iter()
-        .map(|i| {
-            let (s0, angle, axis, offset) = initial_state(sim, sampler, i);
-            let summary = sim.run_from(&s0, |_| {});
-            progress.inc(1);
-            outcome(i, angle, axis, offset, &summary)
-        })
-        .collect();
-    let converged = samples.iter().filter(|s| s.converged).count();
-    let mut bins = binned(&samples, "psi_initial", 0.0, 2.0, 10, |s| s.psi_initial);
-    bins.extend(binned(
-        &samples,
-        "position_error_initial",
-        0.0,
-        sampler.radius.max(1e-9),
-        10,
-        |s| s.position_error_initial,
-    ));
+    mut sink: impl FnMut(&Sample) -> Result<(), E>,
+) -> Result<Campaign, E> {
+    let radius = sampler.radius.max(1e-9);
+    let mut bins = empty_bins("psi_initial", 0.0, 2.0, 10);
+    bins.extend(empty_bins("position_error_initial", 0.0, radius, 10));
+    let mut density = Density::new(sampler.radius);
+    let mut scatter = Vec::new();
+    let mut converged = 0usize;
+    for start in (0..sampler.samples).step_by(CHUNK) {
+        let chunk: Vec<Sample> = (start..(start + CHUNK).min(sampler.samples))
+            .into_par_iter()
+            .map(|i| {
+                let (s0, angle, axis, offset) = initial_state(sim, sampler, i);
+                let summary = sim.run_from(&s0, |_| {});
+                progress.inc(1);
+                outcome(i, angle, axis, offset, &summary)
+            })
+            .collect();
+        for s in &chunk {
+            sink(s)?;
+            converged += usize::from(s.converged);
+            for b in bins.iter_mut() {
+                let x = match b.variable {
+                    "psi_initial" => s.psi_initial,
+                    _ => s.position_error_initial,
+                };
+                b.add(x, s.converged);
+            }
+            density.add(s);
+        }
+        let room = SCATTER_SAMPLES.saturating_sub(scatter.len());
+        scatter.extend(chunk.into_iter().take(room));
+    }
+    for b in bins.iter_mut() {
+        b.fraction = (b.count > 0).then(|| b.converged as f64 / b.count as f64);
+    }
     let report = MonteCarloReport {
         tool: crate::report::ToolInfo::current(),
         scenario: sim.scenario.name.clone(),
@@ -161,92 +251,91 @@ pub fn run_campaign(
             CONVERGED_PSI,
             CONVERGED_ANGULAR_SPEED,
         ],
-        converged_fraction: converged as f64 / samples.len().max(1) as f64,
+        converged_fraction: converged as f64 / sampler.samples.max(1) as f64,
         bins,
     };
-    (samples, report)
+    Ok(Campaign {
+        report,
+        density,
+        scatter,
+    })
 }
 
-fn binned(
-    samples: &[Sample],
-    variable: &'static str,
-    lo: f64,
-    hi: f64,
-    count: usize,
-    f: impl Fn(&Sample) -> f64,
-) -> Vec<Bin> {
+/// `count` equal bins of `variable` over [lo, hi]; the last one is closed.
+fn empty_bins(variable: &'static str, lo: f64, hi: f64, count: usize) -> Vec<Bin> {
     let width = (hi - lo) / count as f64;
     (0..count)
-        .map(|b| {
-            let (a, z) = (lo + b as f64 * width, lo + (b + 1) as f64 * width);
-            let last = b + 1 == count;
-            let inside: Vec<&Sample> = samples
-                .iter()
-                .filter(|s| {
-                    let x = f(s);
-                    x >= a && (x < z || (last && x <= z + 1e-12))
-                })
-                .collect();
-            let converged = inside.iter().filter(|s| s.converged).count();
-            Bin {
-                variable,
-                lo: a,
-                hi: z,
-                count: inside.len(),
-                converged,
-                fraction: (!inside.is_empty()).then(|| converged as f64 / inside.len() as f64),
-            }
+        .map(|b| Bin {
+            variable,
+            lo: lo + b as f64 * width,
+            hi: lo + (b + 1) as f64 * width,
+            last: b + 1 == count,
+            count: 0,
+            converged: 0,
+            fraction: None,
         })
         .collect()
 }
 
-/// samples.csv, region_of_attraction.csv, monte_carlo.json and region_of_attraction.svg into `dir`.
-pub fn write_outputs(
+impl Bin {
+    fn add(&mut self, x: f64, converged: bool) {
+        if x >= self.lo && (x < self.hi || (self.last && x <= self.hi + 1e-12)) {
+            self.count += 1;
+            self.converged += usize::from(converged);
+        }
+    }
+}
+
+/// The header of samples.csv.
+pub const SAMPLES_CSV_HEADER: &str = "index,angle_deg,axis_x,axis_y,axis_z,offset_x,offset_y,offset_z,psi_initial,position_error_initial,max_psi,final_position_error,final_psi,final_angular_speed,diverged,converged";
+
+/// One row of samples.csv.
+pub fn write_sample_row(out: &mut impl std::io::Write, s: &Sample) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        s.index,
+        s.angle_deg,
+        s.axis[0],
+        s.axis[1],
+        s.axis[2],
+        s.offset[0],
+        s.offset[1],
+        s.offset[2],
+        s.psi_initial,
+        s.position_error_initial,
+        s.max_psi,
+        s.final_position_error,
+        s.final_psi,
+        s.final_angular_speed,
+        u8::from(s.diverged),
+        u8::from(s.converged)
+    )
+}
+
+fn io_error(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
+    move |e| CliError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// Runs the campaign and writes samples.csv (streamed as the samples complete),
+/// region_of_attraction.csv, monte_carlo.json and region_of_attraction.svg into `dir`.
+pub fn run_and_write(
     dir: &Path,
-    samples: &[Sample],
-    report: &MonteCarloReport,
-) -> Result<(), CliError> {
-    let io = |path: &Path| {
-        let p = path.display().to_string();
-        move |e: std::io::Error| CliError::Io {
-            path: p.clone(),
-            message: e.to_string(),
-        }
-    };
-    // Streamed row by row: the table is the one per-sample structure kept in memory; its text is not.
+    sim: &Simulator,
+    sampler: &Sampler,
+    progress: &indicatif::ProgressBar,
+) -> Result<MonteCarloReport, CliError> {
+    use std::io::Write;
     let path = dir.join("samples.csv");
-    let mut out = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io(&path))?);
-    let write_rows = |out: &mut std::io::BufWriter<std::fs::File>| -> std::io::Result<()> {
-        use std::io::Write;
-        writeln!(
-            out,
-            "index,angle_deg,axis_x,axis_y,axis_z,offset_x,offset_y,offset_z,psi_initial,position_error_initial,max_psi,final_position_error,final_psi,final_angular_speed,diverged,converged"
-        )?;
-        for s in samples {
-            writeln!(
-                out,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                s.index,
-                s.angle_deg,
-                s.axis[0],
-                s.axis[1],
-                s.axis[2],
-                s.offset[0],
-                s.offset[1],
-                s.offset[2],
-                s.psi_initial,
-                s.position_error_initial,
-                s.max_psi,
-                s.final_position_error,
-                s.final_psi,
-                s.final_angular_speed,
-                u8::from(s.diverged),
-                u8::from(s.converged)
-            )?;
-        }
-        out.flush()
-    };
-    write_rows(&mut out).map_err(io(&path))?;
+    let mut out = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io_error(&path))?);
+    writeln!(out, "{SAMPLES_CSV_HEADER}").map_err(io_error(&path))?;
+    let campaign = run_campaign(sim, sampler, progress, |s| write_sample_row(&mut out, s))
+        .map_err(io_error(&path))?;
+    out.flush().map_err(io_error(&path))?;
+    let report = &campaign.report;
     let mut csv = String::from("variable,lo,hi,count,converged,fraction\n");
     for b in &report.bins {
         csv.push_str(&format!(
@@ -260,30 +349,28 @@ pub fn write_outputs(
         ));
     }
     let path = dir.join("region_of_attraction.csv");
-    std::fs::write(&path, csv).map_err(io(&path))?;
+    std::fs::write(&path, csv).map_err(io_error(&path))?;
     let path = dir.join("monte_carlo.json");
     std::fs::write(
         &path,
         serde_json::to_string_pretty(report).expect("serialises"),
     )
-    .map_err(io(&path))?;
+    .map_err(io_error(&path))?;
     let path = dir.join("region_of_attraction.svg");
-    plot(&path, samples, report).map_err(|e| CliError::Io {
+    plot(&path, &campaign).map_err(|e| CliError::Io {
         path: path.display().to_string(),
         message: format!("drawing failed: {e}"),
-    })
+    })?;
+    Ok(campaign.report)
 }
 
-fn plot(
-    path: &Path,
-    samples: &[Sample],
-    report: &MonteCarloReport,
-) -> Result<(), Box<dyn std::error::Error>> {
+fn plot(path: &Path, campaign: &Campaign) -> Result<(), Box<dyn std::error::Error>> {
+    let report = &campaign.report;
     let root = SVGBackend::new(path, (1100, 900)).into_drawing_area();
     root.fill(&WHITE)?;
     let title = format!(
         "Empirical region of attraction — {} samples, converged {:.1} % (scenario {})",
-        samples.len(),
+        report.sampler.samples,
         100.0 * report.converged_fraction,
         report.scenario
     );
@@ -292,7 +379,9 @@ fn plot(
     let radius = report.sampler.radius.max(1e-9);
     let mut chart = ChartBuilder::on(&top)
         .caption(
-            "initial conditions: green converged, red not",
+            format!(
+                "initial conditions: green converged, red not (cells: all samples; points: the first {SCATTER_SAMPLES})"
+            ),
             ("sans-serif", 17),
         )
         .margin(12)
@@ -305,7 +394,14 @@ fn plot(
         .y_desc("‖e_p(0)‖ [m]")
         .draw()?;
     let (good, bad) = (RGBColor(44, 160, 44), RGBColor(214, 39, 40));
-    chart.draw_series(samples.iter().map(|s| {
+    // Every sample through the density grid (cell shade: converged fraction, red 0 → green 1), then the
+    // first samples as points: the figure costs the same memory for 10³ and 10⁶ samples.
+    chart.draw_series(campaign.density.filled().map(|((x0, x1), (y0, y1), f)| {
+        let mix = |a: u8, b: u8| (f64::from(a) * (1.0 - f) + f64::from(b) * f).round() as u8;
+        let c = RGBColor(mix(bad.0, good.0), mix(bad.1, good.1), mix(bad.2, good.2));
+        Rectangle::new([(x0, y0), (x1, y1)], c.mix(0.35).filled())
+    }))?;
+    chart.draw_series(campaign.scatter.iter().map(|s| {
         let c = if s.converged { good } else { bad };
         Circle::new((s.psi_initial, s.position_error_initial), 3, c.filled())
     }))?;
@@ -347,4 +443,61 @@ fn plot(
     }
     root.present()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use model::simulation::Scenario;
+
+    /// Across a chunk boundary and past the scatter cap: samples reach the sink once each, in index
+    /// order; the streamed bins and the density grid count every sample, as a recount from the sink does.
+    #[test]
+    fn streaming_counts_every_sample_once_in_order() {
+        let mut sc = Scenario::builtin("7.3.3").unwrap();
+        sc.duration = 0.02;
+        let sim = Simulator::new(&sc).unwrap();
+        let n = CHUNK + SCATTER_SAMPLES / 2 + 7;
+        let sampler = Sampler {
+            samples: n,
+            seed: 11,
+            max_angle_deg: 180.0,
+            radius: 1.5,
+        };
+        let mut seen = Vec::new();
+        let c = run_campaign(&sim, &sampler, &indicatif::ProgressBar::hidden(), |s| {
+            seen.push(s.clone());
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+        assert!(seen.iter().enumerate().all(|(i, s)| s.index == i));
+        assert_eq!(seen.len(), n);
+        assert_eq!(c.scatter.len(), SCATTER_SAMPLES.min(n));
+        assert!(c.scatter.iter().zip(&seen).all(|(a, b)| a.index == b.index));
+        assert_eq!(c.density.cells.iter().map(|c| c.0).sum::<usize>(), n);
+        for variable in ["psi_initial", "position_error_initial"] {
+            let bins: Vec<&Bin> = c
+                .report
+                .bins
+                .iter()
+                .filter(|b| b.variable == variable)
+                .collect();
+            assert_eq!(bins.iter().map(|b| b.count).sum::<usize>(), n, "{variable}");
+            for b in bins {
+                let mut recount = b.clone();
+                (recount.count, recount.converged) = (0, 0);
+                for s in &seen {
+                    let x = if variable == "psi_initial" {
+                        s.psi_initial
+                    } else {
+                        s.position_error_initial
+                    };
+                    recount.add(x, s.converged);
+                }
+                assert_eq!((b.count, b.converged), (recount.count, recount.converged));
+            }
+        }
+        let converged = seen.iter().filter(|s| s.converged).count();
+        assert_eq!(c.report.converged_fraction, converged as f64 / n as f64);
+    }
 }
