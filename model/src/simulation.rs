@@ -471,8 +471,10 @@ impl Scenario {
     }
 }
 
-/// The most control periods one run may have (10⁸: 55 h at 500 Hz; the log would not fit anyway).
-const MAX_STEPS: usize = 100_000_000;
+/// The most control periods one run may have: 10⁷ (5.5 h at 500 Hz). A logged run keeps one [`LogRow`] per
+/// period, so the cap is what keeps the largest accepted log within a few GB (pinned by a test) —
+/// beyond it a scenario is rejected with an error naming `duration`, instead of exhausting memory.
+pub const MAX_STEPS: usize = 10_000_000;
 /// The most integrator steps per control period.
 const MAX_SUBSTEPS: usize = 10_000;
 
@@ -1522,6 +1524,12 @@ mod tests {
                 .to_string()
                 .contains("/nonexistent")
         );
+    }
+
+    #[test]
+    fn the_largest_accepted_log_fits_in_memory() {
+        let bytes = (MAX_STEPS + 1) * std::mem::size_of::<LogRow>();
+        assert!(bytes <= 8 << 30, "{MAX_STEPS} rows of {} B", std::mem::size_of::<LogRow>());
     }
 
     #[test]
