@@ -1529,7 +1529,11 @@ mod tests {
     #[test]
     fn the_largest_accepted_log_fits_in_memory() {
         let bytes = (MAX_STEPS + 1) * std::mem::size_of::<LogRow>();
-        assert!(bytes <= 8 << 30, "{MAX_STEPS} rows of {} B", std::mem::size_of::<LogRow>());
+        assert!(
+            bytes <= 8 << 30,
+            "{MAX_STEPS} rows of {} B",
+            std::mem::size_of::<LogRow>()
+        );
     }
 
     #[test]

@@ -22,6 +22,47 @@ fn verdicts_match_the_reviewed_snapshot() {
     insta::assert_snapshot!("default_audit_verdicts", text);
 }
 
+/// Every claim's one-line finding, numbers included, with round-off collapsed: residuals below 1e-12
+/// print as "≈0" and other numbers keep 3 significant digits. A change in what a check samples or
+/// computes (a sampler's range, a tolerance, a term) moves a slack, a worst point or a count, so it
+/// shows here as a reviewed diff even when the verdict stays the same.
+#[test]
+fn summaries_match_the_reviewed_snapshot() {
+    let report = default_audit();
+    let text: Vec<String> = report
+        .claims
+        .iter()
+        .map(|c| {
+            format!(
+                "{} [{}] {}",
+                c.id,
+                c.verdict.as_str(),
+                stable_numbers(&c.summary)
+            )
+        })
+        .collect();
+    insta::assert_snapshot!("default_audit_summaries", text.join("\n"));
+}
+
+/// Rewrites the computed numbers of `s` (those printed with an exponent or three or more decimals; labels
+/// such as "(4.3)" or "7.3.1" stay) in a platform-stable form: |x| < 1e-12 as "≈0", others to 3
+/// significant digits.
+fn stable_numbers(s: &str) -> String {
+    let number = regex::Regex::new(r"-?\d+(\.\d+)?(e[-+]?\d+)?").unwrap();
+    number
+        .replace_all(s, |caps: &regex::Captures| {
+            let text = &caps[0];
+            let decimals = caps.get(1).map_or(0, |f| f.as_str().len() - 1);
+            let computed = caps.get(2).is_some() || decimals >= 3;
+            match text.parse::<f64>() {
+                Ok(x) if computed && x.abs() < 1e-12 => "≈0".to_string(),
+                Ok(x) if computed => format!("{x:.2e}"),
+                _ => text.to_string(),
+            }
+        })
+        .into_owned()
+}
+
 #[test]
 fn two_runs_give_byte_identical_json() {
     let a = default_audit().to_json();

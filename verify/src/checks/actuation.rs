@@ -1849,6 +1849,29 @@ mod tests {
         assert_eq!(feasible_near_equilibrium_on(&c, &tight, 0.01).verdict, v);
     }
 
+    /// The equilibrium margin is the smallest distance of the hover input δ b̂ to a limit, as a fraction of
+    /// that rotor's input range (recomputed here from the platform's limits).
+    #[test]
+    fn equilibrium_margin_is_a_fraction_of_each_rotor_range() {
+        let c = ctx();
+        let p = &c.platform;
+        let a = Allocation::new(p);
+        let h = HoverDirection::default_for(&a).unwrap();
+        let hover = h.b_hat.clone() * h.hover_scale(p);
+        let expected = p
+            .rotors
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let (lo, hi) = r.input_limits();
+                (hover[i] - lo).min(hi - hover[i]) / (hi - lo)
+            })
+            .fold(f64::INFINITY, f64::min);
+        let o = feasible_near_equilibrium(&c);
+        let got = o.evidence["equilibrium_margin"].as_f64().unwrap();
+        assert!((got - expected).abs() < 1e-9, "{got} vs {expected}");
+    }
+
     #[test]
     fn hexarotor_failure_finding() {
         let o = hexarotor_failure_robust(&ctx());
