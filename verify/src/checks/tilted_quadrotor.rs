@@ -53,19 +53,53 @@ fn classify(f1: &DMatrix<f64>, f2: &DMatrix<f64>) -> (usize, usize) {
 
 /// The claims of Sec. 3.2 about (3.12)–(3.13) and T, at sampled α and at the special angles.
 pub fn claims(ctx: &AuditContext) -> Outcome {
-    identity_on_samples(
+    // How often each special case was examined (rank F2 = 1, rank F2 = 2, s(α) = 0, c(α) = 0): the claims
+    // differ there, so a sampler that stopped reaching one would leave that branch unchecked.
+    let mut special = [0usize; 4];
+    let mut out = identity_on_samples(
         ctx,
         "Sec 3.2 tilted-quadrotor-claims",
         "α ~ U[0, π/2] plus α ∈ {0, π/2, atan(1/r), atan(−r)}, r ~ 10^U(−1,1), c_f, c_τ ~ 10^U(−3,−1)",
         |rng| {
             let (alpha, r, cf, ct) = draw(rng);
+            let (s, c) = alpha.sin_cos();
+            let rank2 = expected_f2_rank(alpha, r);
+            for (k, hit) in [rank2 == 1, rank2 == 2, is_zero(s), is_zero(c)]
+                .into_iter()
+                .enumerate()
+            {
+                special[k] += usize::from(hit);
+            }
             let failures = check_point(alpha, r, cf, ct);
             (
                 if failures.is_empty() { 0.0 } else { 1.0 },
                 json!({ "alpha": alpha, "r": r, "c_f": cf, "c_tau": ct, "failed": failures }),
             )
         },
-    )
+    );
+    if let serde_json::Value::Object(map) = &mut out.evidence {
+        map.insert(
+            "special_cases".into(),
+            json!({ "rank_f2_1": special[0], "rank_f2_2": special[1], "sin_alpha_0": special[2], "cos_alpha_0": special[3] }),
+        );
+    }
+    out
+}
+
+fn is_zero(x: f64) -> bool {
+    x.abs() < 1e-12
+}
+
+/// rank F2 of (3.13) by the text: 1 at tan α = −r, 2 at tan α = 1/r, 3 otherwise.
+fn expected_f2_rank(alpha: f64, r: f64) -> usize {
+    let near = |x: f64, y: f64| (x - y).abs() < 1e-9 * 1f64.max(y.abs());
+    if near(alpha.tan(), -r) {
+        1
+    } else if near(alpha.tan(), 1.0 / r) {
+        2
+    } else {
+        3
+    }
 }
 
 fn draw(rng: &mut ChaCha8Rng) -> (f64, f64, f64, f64) {
@@ -85,7 +119,7 @@ fn draw(rng: &mut ChaCha8Rng) -> (f64, f64, f64, f64) {
 /// The sub-claims that fail at one point (empty: all hold).
 fn check_point(alpha: f64, r: f64, cf: f64, ct: f64) -> Vec<&'static str> {
     let (s, c) = alpha.sin_cos();
-    let zero = |x: f64| x.abs() < 1e-12;
+    let zero = is_zero;
     let f1 = f1_printed(cf, alpha);
     let f2 = f2_printed(ct, alpha, r);
     let mut failed = Vec::new();
@@ -106,14 +140,7 @@ fn check_point(alpha: f64, r: f64, cf: f64, ct: f64) -> Vec<&'static str> {
         failed.push("c(α) = 0 ⇒ 𝔉 = span{e1, e2}");
     }
     // Rank of F2.
-    let near = |x: f64, y: f64| (x - y).abs() < 1e-9 * 1f64.max(y.abs());
-    let expected_r2 = if near(alpha.tan(), -r) {
-        1
-    } else if near(alpha.tan(), 1.0 / r) {
-        2
-    } else {
-        3
-    };
+    let expected_r2 = expected_f2_rank(alpha, r);
     if rank(&f2, 1e-9) != expected_r2 {
         failed.push("rank F2 vs tan α ∈ {−r, 1/r}");
     }
@@ -268,6 +295,11 @@ mod tests {
         let c = AuditContext::thesis_default().with_budget(400);
         let o = claims(&c);
         assert_eq!(o.verdict, Verdict::Verified, "{}", o.summary);
+        // Every special case of the text was examined, not only the generic α.
+        for case in ["rank_f2_1", "rank_f2_2", "sin_alpha_0", "cos_alpha_0"] {
+            let hits = o.evidence["special_cases"][case].as_u64().unwrap();
+            assert!(hits >= 10, "{case}: {hits} of 400");
+        }
         assert_eq!(collinear_balanced(&c).verdict, Verdict::Verified);
         assert_eq!(f2f1t_decomposition(&c).verdict, Verdict::Verified);
     }
