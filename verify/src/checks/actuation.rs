@@ -1083,6 +1083,18 @@ pub fn def_4_4(ctx: &AuditContext) -> Outcome {
     )
 }
 
+/// The smallest distance of `u` to a rotor limit, as a fraction of that rotor's input range (finite limits).
+fn range_margin(p: &Platform, u: &DVector<f64>) -> f64 {
+    p.rotors
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let (lo, hi) = r.input_limits();
+            (u[i] - lo).min(hi - u[i]) / (hi - lo)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// The hover input δ b̂ computed independently (dim ker F2 = 1 only: then it is unique up to sign):
 /// returns (u, margin) with the margin measured as the model defines it.
 fn unique_hover_input(p: &Platform) -> Option<(DVector<f64>, f64)> {
@@ -1104,15 +1116,7 @@ fn unique_hover_input(p: &Platform) -> Option<(DVector<f64>, f64)> {
     let candidate = |b: &DVector<f64>| {
         let delta = p.mass * p.gravity / (&a.f1 * b).norm();
         let u = b * delta;
-        let margin = p
-            .rotors
-            .iter()
-            .enumerate()
-            .map(|(i, r)| {
-                let (lo, hi) = r.input_limits();
-                (u[i] - lo).min(hi - u[i]) / (hi - lo)
-            })
-            .fold(f64::INFINITY, f64::min);
+        let margin = range_margin(p, &u);
         (u, margin)
     };
     let (plus, minus) = (candidate(&b), candidate(&-&b));
@@ -1857,16 +1861,7 @@ mod tests {
         let p = &c.platform;
         let a = Allocation::new(p);
         let h = HoverDirection::default_for(&a).unwrap();
-        let hover = h.b_hat.clone() * h.hover_scale(p);
-        let expected = p
-            .rotors
-            .iter()
-            .enumerate()
-            .map(|(i, r)| {
-                let (lo, hi) = r.input_limits();
-                (hover[i] - lo).min(hi - hover[i]) / (hi - lo)
-            })
-            .fold(f64::INFINITY, f64::min);
+        let expected = range_margin(p, &(h.b_hat.clone() * h.hover_scale(p)));
         let o = feasible_near_equilibrium(&c);
         let got = o.evidence["equilibrium_margin"].as_f64().unwrap();
         assert!((got - expected).abs() < 1e-9, "{got} vs {expected}");
