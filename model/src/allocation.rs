@@ -14,20 +14,20 @@ pub const RANK_RTOL: f64 = 1e-9;
 /// F1, F2, F and F2† of one platform.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Allocation {
-    /// F1 = [μ_{1,1} … μ_{1,n}] (2.14), μ_{1,i} = c_{f_i} ᴮR_{P_i} e3 (2.15).
+    /// (2.14), (2.15): F1 = [μ_{1,1} … μ_{1,n}], μ_{1,i} = c_{f_i} ᴮR_{P_i} e3.
     pub f1: DMatrix<f64>,
-    /// F2 = [ν_{2,1} … ν_{2,n}] (2.16), ν_{2,i} = (c_{f_i} S(ᴮp_i) − k_i c⁺_{τ_i} I₃) ᴮR_{P_i} e3 (2.17).
+    /// (2.16), (2.17): F2 = [ν_{2,1} … ν_{2,n}], ν_{2,i} = (c_{f_i} S(ᴮp_i) − k_i c⁺_{τ_i} I₃) ᴮR_{P_i} e3.
     pub f2: DMatrix<f64>,
-    /// F2†, the Moore–Penrose pseudo-inverse of F2 (5.14), by SVD with tolerance [`RANK_RTOL`].
+    /// (5.14): F2†, the Moore–Penrose pseudo-inverse of F2, by SVD with tolerance [`RANK_RTOL`].
     pub f2_pinv: DMatrix<f64>,
 }
 
-/// μ_{1,i} of (2.15).
+/// (2.15): μ_{1,i} = c_{f_i} ᴮz_{P_i}, the force column of rotor i.
 pub fn force_column(cf: f64, axis: &Vector3<f64>) -> Vector3<f64> {
     axis * cf
 }
 
-/// ν_{2,i} of (2.17): thrust moment p_i × f_i (2.8) plus drag moment −k_i c⁺_τ z_{P_i} (2.7).
+/// (2.17): ν_{2,i}, thrust moment p_i × f_i (2.8) plus drag moment −k_i c⁺_τ z_{P_i} (2.7).
 pub fn moment_column(
     cf: f64,
     ctau: f64,
@@ -39,7 +39,7 @@ pub fn moment_column(
 }
 
 impl Allocation {
-    /// F1, F2 and F2† of `platform`.
+    /// (2.14)–(2.17), (5.14): F1, F2 and F2† of `platform`.
     pub fn new(platform: &Platform) -> Self {
         let n = platform.n();
         let mut f1 = DMatrix::zeros(3, n);
@@ -62,7 +62,7 @@ impl Allocation {
         Allocation { f1, f2, f2_pinv }
     }
 
-    /// F = [F1; F2] (2.18), 6 × n.
+    /// (2.18): F = [F1; F2], 6 × n.
     pub fn f(&self) -> DMatrix<f64> {
         let n = self.f1.ncols();
         let mut f = DMatrix::zeros(6, n);
@@ -76,7 +76,7 @@ impl Allocation {
         self.f1.ncols()
     }
 
-    /// The control force and moment (2.13) for input `u`.
+    /// (2.13): the control force ᴮf_c = F1 u and moment ᴮτ_c = F2 u for input `u`.
     pub fn wrench(&self, u: &DVector<f64>) -> (Vector3<f64>, Vector3<f64>) {
         let f = &self.f1 * u;
         let t = &self.f2 * u;

@@ -19,7 +19,7 @@ use crate::scalar::{Real, lift};
 use crate::so3::vee;
 use crate::state::{PinvMatrix, RotorVector, State};
 
-/// The hover direction: b̂ ∈ ker F2 with F1 b̂ ≠ 0 (Prop. 4.2) and d* = F1 b̂ / ‖F1 b̂‖ (4.9)/(5.2).
+/// Prop 4.2, (4.9), (5.2): the hover direction, b̂ ∈ ker F2 with F1 b̂ ≠ 0 and d* = F1 b̂ / ‖F1 b̂‖.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HoverDirection {
     /// b̂, unit, in ℝⁿ.
@@ -78,7 +78,7 @@ impl HoverDirection {
         best
     }
 
-    /// δ = m g / ‖F1 b̂‖ of (4.7): the hover input is u = δ b̂.
+    /// (4.7): δ = m g / ‖F1 b̂‖, so that the hover input is u = δ b̂.
     pub fn hover_scale(&self, platform: &Platform) -> f64 {
         platform.mass * platform.gravity / self.f1_b_norm
     }
@@ -161,7 +161,7 @@ pub enum AttitudeLaw {
     Lee,
 }
 
-/// f_r = −K_p e_p − K_v v + m g e3 (5.4).
+/// (5.4): f_r = −K_p e_p − K_v v + m g e3.
 #[inline(always)]
 pub fn reference_force<T: Real>(
     gains: &ScalarGains<T>,
@@ -178,7 +178,7 @@ const FORCE_EPS: f64 = 1e-9;
 /// Below this ‖f̂_r × r̂1‖ the heading counts as parallel to the force.
 const HEADING_EPS: f64 = 1e-9;
 
-/// R_w = [w1 w2 w3] (5.5) with w3 = f̂_r, in the form of App. D: w2 = (w3 × r̂1)/‖w3 × r̂1‖,
+/// (5.5), (D.1): R_w = [w1 w2 w3] with w3 = f̂_r, in the form of App. D: w2 = (w3 × r̂1)/‖w3 × r̂1‖,
 /// w1 = w2 × w3. (The printed (5.5) omits the normalisation and is not a rotation unless r̂1 ⊥ f̂_r;
 /// see [`as_printed::rw`].) `fallback_w3` is used when f_r vanishes; `fallback_heading` (evaluated only
 /// then) when f̂_r ∥ r̂1 — the controller passes the heading that keeps the current yaw, so R_d stays
@@ -226,7 +226,7 @@ pub fn heading_frame<T: Real>(
     Matrix3::from_columns(&[w1, w2, w3])
 }
 
-/// Ψ(R, R_d) = ½ Tr[I₃ − R_dᵀ R] (5.8).
+/// (5.8): Ψ(R, R_d) = ½ Tr[I₃ − R_dᵀ R].
 #[inline(always)]
 pub fn attitude_error_function<T: Real>(r: &Matrix3<T>, r_d: &Matrix3<T>) -> T {
     // Tr(R_dᵀ R) = Σ_ij (R_d)_ij R_ij: no matrix product needed.
@@ -234,14 +234,14 @@ pub fn attitude_error_function<T: Real>(r: &Matrix3<T>, r_d: &Matrix3<T>) -> T {
     (lift::<T>(3.0) - tr) * lift::<T>(0.5)
 }
 
-/// e_R = ½ S⁻¹(R_dᵀ R − Rᵀ R_d) (5.9).
+/// (5.9): e_R = ½ S⁻¹(R_dᵀ R − Rᵀ R_d).
 #[inline(always)]
 pub fn attitude_error<T: Real>(r: &Matrix3<T>, r_d: &Matrix3<T>) -> Vector3<T> {
     // vee already takes the skew part ½(M − Mᵀ), which is exactly ½(R_dᵀR − RᵀR_d).
     vee(&(r_d.transpose() * r))
 }
 
-/// e_ω = ω − Rᵀ R_d ω_d (C.7).
+/// (C.7): e_ω = ω − Rᵀ R_d ω_d.
 #[inline(always)]
 pub fn angular_velocity_error<T: Real>(
     r: &Matrix3<T>,
@@ -252,13 +252,13 @@ pub fn angular_velocity_error<T: Real>(
     omega - r.transpose() * (r_d * omega_d)
 }
 
-/// C(R_dᵀ R) = ½ (Tr[Rᵀ R_d] I − Rᵀ R_d) (C.2), so that ė_R = C e_ω (C.3).
+/// (C.2), (C.3): C(R_dᵀ R) = ½ (Tr[Rᵀ R_d] I − Rᵀ R_d), so that ė_R = C e_ω.
 pub fn attitude_error_rate_matrix<T: Real>(r: &Matrix3<T>, r_d: &Matrix3<T>) -> Matrix3<T> {
     let rt_rd = r.transpose() * r_d;
     (Matrix3::identity() * rt_rd.trace() - rt_rd) * lift::<T>(0.5)
 }
 
-/// τ_r = ω × J ω − K_R e_R − K_ω ω (5.10).
+/// (5.10): τ_r = ω × J ω − K_R e_R − K_ω ω.
 #[inline(always)]
 pub fn reference_moment<T: Real>(
     gains: &ScalarGains<T>,
@@ -269,7 +269,7 @@ pub fn reference_moment<T: Real>(
     omega.cross(&(inertia * omega)) - e_r * gains.kr - omega * gains.kw
 }
 
-/// Lee's τ̃_r = ω × Jω − K_R e_R − K_ω e_ω − J(ω × Rᵀ R_d ω_d − Rᵀ R_d ω̇_d) (5.24).
+/// (5.24): Lee's τ̃_r = ω × Jω − K_R e_R − K_ω e_ω − J(ω × Rᵀ R_d ω_d − Rᵀ R_d ω̇_d).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn lee_reference_moment<T: Real>(
@@ -290,7 +290,7 @@ pub fn lee_reference_moment<T: Real>(
         - inertia * (omega.cross(&(rt_rd * omega_d)) - rt_rd * omega_d_dot)
 }
 
-/// ω_d = R_dᵀ [I₃ + (r̂1ᵀ w3)/‖w3 × r̂1‖² w3 r̂1ᵀ] (w3 × ẇ3) (D.6), with w3 = f̂_r and
+/// (6.3), (D.6): ω_d = R_dᵀ [I₃ + (r̂1ᵀ w3)/‖w3 × r̂1‖² w3 r̂1ᵀ] (w3 × ẇ3), with w3 = f̂_r and
 /// ẇ3 = (I − f̂_r f̂_rᵀ) ḟ_r / ‖f_r‖ (D.10, read as the derivative of the unit vector), for a constant R_b and
 /// a constant heading r̂1.
 pub fn desired_angular_velocity<T: Real>(
@@ -452,7 +452,7 @@ impl HoverController<f64> {
 }
 
 impl<T: Real> HoverController<T> {
-    /// R_d = R_w R_b (5.6) and f_r (5.4) for a state: the position controller.
+    /// (5.4)–(5.6): R_d = R_w R_b and f_r for a state: the position controller.
     #[inline]
     pub fn desired_attitude(
         &self,
@@ -476,7 +476,7 @@ impl<T: Real> HoverController<T> {
         (f_r, r_w * self.r_b)
     }
 
-    /// The wrench mapper (5.12)–(5.17): u_r = F2† τ_r + b̂ c with
+    /// (5.11), (5.12)–(5.17): the wrench mapper, w_r = [Rᵀf_r; τ_r] ↦ u_r = F2† τ_r + b̂ c with
     /// c = (f_r − R F1 F2† τ_r)ᵀ R d* / ‖F1 b̂‖.
     #[inline(always)]
     pub fn wrench_mapper(
@@ -579,7 +579,7 @@ impl<T: Real> HoverController<T> {
         }
     }
 
-    /// ḟ_r = −K_p v − K_v v̇ (6.4) given the acceleration v̇.
+    /// (6.4): ḟ_r = −K_p v − K_v v̇ given the acceleration v̇.
     pub fn reference_force_rate(&self, v: &Vector3<T>, v_dot: &Vector3<T>) -> Vector3<T> {
         -(v * self.gains.kp) - v_dot * self.gains.kv
     }
@@ -601,7 +601,7 @@ pub mod as_printed {
         rrt + (Matrix3::identity() - rrt) * theta_min.cos() + skew(&r) * theta_min.sin()
     }
 
-    /// R_w as printed in (5.5): [(w3 × w1) × w3, w3 × w1, w3] with w1 = R_r e1 and w3 = f̂_r (no normalisation).
+    /// (5.5) as printed: R_w = [(w3 × w1) × w3, w3 × w1, w3] with w1 = R_r e1 and w3 = f̂_r (no normalisation).
     pub fn rw(f_r_hat: &Vector3<f64>, heading: &Vector3<f64>) -> Matrix3<f64> {
         let w3 = *f_r_hat;
         let c2 = w3.cross(heading);

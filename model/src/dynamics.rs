@@ -82,7 +82,7 @@ impl Plant<f64> {
 }
 
 impl<T: Real> Plant<T> {
-    /// The state derivative of (2.22) under input `u` (held constant).
+    /// (2.22): the state derivative under input `u` (held constant).
     #[inline]
     pub fn derivative(&self, s: &State<T>, u: &RotorVector<T>) -> Tangent<T> {
         let force_body = self.f1 * u;
@@ -97,7 +97,7 @@ impl<T: Real> Plant<T> {
         (self.f1 * u, self.f2 * u)
     }
 
-    /// The state derivative of (2.22) given the body force F1 u and moment F2 u directly.
+    /// (2.22): the state derivative given the body force F1 u and moment F2 u directly.
     #[inline]
     pub fn derivative_from_wrench(
         &self,

@@ -5,6 +5,8 @@
 
 pub mod allocation;
 pub mod analysis;
+#[cfg(feature = "quickcheck")]
+pub mod arbitrary;
 pub mod controller;
 pub mod dynamics;
 pub mod error;

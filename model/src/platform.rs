@@ -57,7 +57,7 @@ impl Rotor {
     }
 }
 
-/// The thesis parametrisation of a star- or Y-shaped platform, (2.3)–(2.4).
+/// (2.3), (2.4): the thesis parametrisation of a star- or Y-shaped platform.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Layout {
@@ -89,23 +89,23 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// θ_i := (i − 1) 2π/n − ½(1 + (−1)^i) φ of (2.3), for i = 1..n.
+    /// (2.3): θ_i := (i − 1) 2π/n − ½(1 + (−1)^i) φ, for i = 1..n.
     pub fn theta(&self, i: usize) -> f64 {
-        let sign = if i % 2 == 0 { 1.0 } else { -1.0 }; // (−1)^i
+        let sign = if i.is_multiple_of(2) { 1.0 } else { -1.0 }; // (−1)^i
         (i as f64 - 1.0) * 2.0 * std::f64::consts::PI / self.n as f64
             - 0.5 * (1.0 + sign) * self.phi_deg.to_radians()
     }
 
-    /// The rotors (2.3)–(2.4): ᴮp_i = l R_Z(θ_i) e1, ᴮz_{P_i} = R_Z(θ_i) R_X(α_i) R_Y(β_i) e3.
+    /// (2.3), (2.4): the rotors, ᴮp_i = l R_Z(θ_i) e1, ᴮz_{P_i} = R_Z(θ_i) R_X(α_i) R_Y(β_i) e3.
     pub fn rotors(&self) -> Result<Vec<Rotor>, ModelError> {
-        if let Some(d) = &self.directions {
-            if d.len() != self.n {
-                return Err(ModelError::invalid(
-                    "layout.directions",
-                    format!("must list one direction per rotor (n = {})", self.n),
-                    d.len(),
-                ));
-            }
+        if let Some(d) = &self.directions
+            && d.len() != self.n
+        {
+            return Err(ModelError::invalid(
+                "layout.directions",
+                format!("must list one direction per rotor (n = {})", self.n),
+                d.len(),
+            ));
         }
         Ok((1..=self.n)
             .map(|i| {
@@ -188,7 +188,7 @@ impl Platform {
         Ok(p)
     }
 
-    /// A platform from the thesis parametrisation (2.3)–(2.4).
+    /// (2.3), (2.4): a platform from the thesis parametrisation.
     pub fn from_layout(
         name: impl Into<String>,
         mass: f64,

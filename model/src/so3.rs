@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::scalar::{Real, lift};
 
-/// The skew map S(v) of (A.1): S(v) w = v × w.
+/// (A.1): the skew map S(v), S(v) w = v × w.
 #[inline(always)]
 pub fn skew<T: Real>(v: &Vector3<T>) -> Matrix3<T> {
     let z = T::zero();
@@ -89,21 +89,21 @@ pub fn log_so3(r: &Matrix3<f64>) -> Vector3<f64> {
     s_axis * ratio
 }
 
-/// Rotation about x by `angle` (the canonical R_X of (2.4)).
+/// (2.4): the canonical R_X, rotation about x by `angle`.
 pub fn rot_x<T: Real>(angle: T) -> Matrix3<T> {
     let (s, c) = angle.sin_cos();
     let (o, z) = (T::one(), T::zero());
     Matrix3::new(o, z, z, z, c, -s, z, s, c)
 }
 
-/// Rotation about y by `angle` (the canonical R_Y of (2.4)).
+/// (2.4): the canonical R_Y, rotation about y by `angle`.
 pub fn rot_y<T: Real>(angle: T) -> Matrix3<T> {
     let (s, c) = angle.sin_cos();
     let (o, z) = (T::one(), T::zero());
     Matrix3::new(c, z, s, z, o, z, -s, z, c)
 }
 
-/// Rotation about z by `angle` (the canonical R_Z of (2.3)–(2.4)).
+/// (2.3), (2.4): the canonical R_Z, rotation about z by `angle`.
 pub fn rot_z<T: Real>(angle: T) -> Matrix3<T> {
     let (s, c) = angle.sin_cos();
     let (o, z) = (T::one(), T::zero());

@@ -166,7 +166,7 @@ pub struct ActuationStructure {
     pub free_force_space: ForceSubspace,
     /// ‖(I − Q_B Q_Bᵀ) F1 A2‖ / σ_max(F1): how far 𝔉_A sticks out of 𝔉_B (0 ⇔ 𝔉_A ⊆ 𝔉_B, Def. 3.1.3).
     pub spurious_outside_free: f64,
-    /// γ = σ_max(F1)/σ_min(F2) (6.26); None when rank F2 < 3 (σ_min(F2) = 0).
+    /// (6.26): γ = σ_max(F1)/σ_min(F2); None when rank F2 < 3 (σ_min(F2) = 0).
     pub gamma: Option<f64>,
     /// Def. 3.1/3.2; None when (3.1) fails.
     pub classification: Option<Classification>,
@@ -232,7 +232,7 @@ impl ActuationStructure {
         }
     }
 
-    /// T = [A2 B2] (3.2), n × n and orthogonal by construction.
+    /// (3.2): T = [A2 B2], n × n and orthogonal by construction.
     pub fn t(&self) -> DMatrix<f64> {
         let n = self.a2.nrows();
         let mut t = DMatrix::zeros(n, self.a2.ncols() + self.b2.ncols());

@@ -100,16 +100,16 @@ impl InputLimits {
     }
 }
 
-/// A static-hover operating point: the b̂ of Prop. 4.2, d* (4.9)/(5.2) and u = δ b̂ (4.7).
+/// Prop 4.2, (4.7), (4.9), (5.2): a static-hover operating point, b̂, d* and u = δ b̂.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HoverSolution {
     /// b̂ ∈ ker F2, unit (4.6); sign chosen so that the hover input is as far inside the limits as possible.
     pub b_hat: DVector<f64>,
-    /// d* = F1 b̂/‖F1 b̂‖ (4.9)/(5.2), body frame.
+    /// (4.9), (5.2): d* = F1 b̂/‖F1 b̂‖, body frame.
     pub d_star: Vector3<f64>,
-    /// δ = mg/‖F1 b̂‖ (4.7).
+    /// (4.7): δ = mg/‖F1 b̂‖.
     pub delta: f64,
-    /// u = δ b̂ (4.7), one entry per (controllable) rotor.
+    /// (4.7): u = δ b̂, one entry per (controllable) rotor.
     pub hover_input: DVector<f64>,
     /// min over rotors of the distance to the nearer limit as a fraction of s_i (negative: outside).
     pub margin: f64,
@@ -480,10 +480,10 @@ impl HoverProblem {
         };
         let mut best: Option<(DVector<f64>, Candidate)> = None;
         for s in starts {
-            if let Some(c) = eval(&s) {
-                if best.as_ref().is_none_or(|(_, b)| c.margin > b.margin) {
-                    best = Some((s, c));
-                }
+            if let Some(c) = eval(&s)
+                && best.as_ref().is_none_or(|(_, b)| c.margin > b.margin)
+            {
+                best = Some((s, c));
             }
         }
         let (mut s_best, mut c_best) = best?;
@@ -495,12 +495,12 @@ impl HoverProblem {
                 for t in tangent_basis(&s_best) {
                     for sign in [1.0, -1.0] {
                         let s = (&s_best + &t * (sign * h)).normalize();
-                        if let Some(c) = eval(&s) {
-                            if c.margin > c_best.margin + 1e-12 {
-                                s_best = s;
-                                c_best = c;
-                                improved = true;
-                            }
+                        if let Some(c) = eval(&s)
+                            && c.margin > c_best.margin + 1e-12
+                        {
+                            s_best = s;
+                            c_best = c;
+                            improved = true;
                         }
                     }
                 }

@@ -53,7 +53,7 @@ impl LinearProgram {
         }
     }
 
-    /// The (4.3) program over (u, t) ∈ ℝⁿ⁺¹: maximise t s.t. every `row · u = 0`, Σ u = 1, u_i ≥ t.
+    /// (4.3): the program over (u, t) ∈ ℝⁿ⁺¹: maximise t s.t. every `row · u = 0`, Σ u = 1, u_i ≥ t.
     /// Its optimum is positive iff the subspace the rows annihilate holds a strictly positive u.
     pub fn largest_smallest_entry(n: usize, rows: impl IntoIterator<Item = Vec<f64>>) -> Self {
         let mut lp = LinearProgram::new(n + 1);

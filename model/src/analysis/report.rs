@@ -426,6 +426,6 @@ mod tests {
         assert_eq!(clean(1.234_567_890_123), Some(1.234_567_89));
         assert_eq!(clean(3e-17), Some(0.0));
         assert_eq!(clean(f64::INFINITY), None);
-        assert_eq!(clean(-1500.000_000_000_2), Some(-1500.0));
+        assert_eq!(clean(-1_500.000_000_000_2), Some(-1500.0));
     }
 }
