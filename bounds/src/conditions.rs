@@ -8,18 +8,18 @@ use serde::Serialize;
 use crate::linalg::{lambda_min2, lambda_min4, operator_norm2};
 use crate::quantities::{Analysis, W2Variant};
 
-/// The three upper bounds on c1 in (6.8).
+/// (6.8): the three upper bounds on c1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum C1Bound {
-    /// √(m k_p) of (E.1): M11, M12 ≻ 0.
+    /// (E.1): √(m k_p), from M11, M12 ≻ 0.
     SqrtMassKp,
-    /// k_v(1 − e_R^max) of (E.2): W1[1,1] > 0.
+    /// (E.2): k_v(1 − e_R^max), from W1[1,1] > 0.
     VelocityDiagonal,
-    /// 4 k_p k_v m (1 − e_R^max)² / (k_v²(1 + e_R^max)² + 4 k_p m (1 − e_R^max)) of (E.2): det W1 > 0.
+    /// (E.2): 4 k_p k_v m (1 − e_R^max)² / (k_v²(1 + e_R^max)² + 4 k_p m (1 − e_R^max)), from det W1 > 0.
     DetW1,
 }
 
-/// Admissible c1 ∈ (0, upper) of (6.8).
+/// (6.8): admissible c1 ∈ (0, upper).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct C1Interval {
     /// c1^max.
@@ -37,24 +37,24 @@ pub enum C1Empty {
     NonPositiveUpperBound { bound: C1Bound, value: f64 },
 }
 
-/// The bounds on c2 in (6.9), (6.10) and (E.4).
+/// (6.9), (6.10), (E.4): the bounds on c2.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum C2Bound {
-    /// √(λ_min(J) k_R) of (E.3): M21 ≻ 0.
+    /// (E.3): √(λ_min(J) k_R), from M21 ≻ 0.
     SqrtJminKr,
-    /// √(λ_max(J) k_R 2/(2 − ψ)) of (E.4): M22 ≻ 0 (dropped from (6.9) as never active).
+    /// (E.4): √(λ_max(J) k_R 2/(2 − ψ)), from M22 ≻ 0 (dropped from (6.9) as never active).
     SqrtM22,
-    /// k_ω / (1 + k_v γ α (β + k_ω)) of (E.5): W2[1,1] > 0.
+    /// (E.5): k_ω / (1 + k_v γ α (β + k_ω)), from W2[1,1] > 0.
     AngularDiagonal,
-    /// c_{2,+} = (B + √Δ)/(2A) of (E.10).
+    /// (E.10): c_{2,+} = (B + √Δ)/(2A).
     RootPlus,
-    /// b/a of (E.5): W2[0,0] > 0 (k_v λ_max(J) α (mg + k_R γ) for the printed W2).
+    /// (E.5): b/a, from W2[0,0] > 0 (k_v λ_max(J) α (mg + k_R γ) for the printed W2).
     AttitudeDiagonal,
-    /// c_{2,−} = (B − √Δ)/(2A) of (E.10).
+    /// (E.10): c_{2,−} = (B − √Δ)/(2A).
     RootMinus,
 }
 
-/// Coefficients of det W2 = −A c2² + B c2 − C (E.6) and its roots.
+/// (E.6): the coefficients of det W2 = −A c2² + B c2 − C and its roots.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct DetW2Quadratic {
     pub a: f64,
@@ -66,7 +66,7 @@ pub struct DetW2Quadratic {
     pub roots: Option<(f64, f64)>,
 }
 
-/// Admissible c2 ∈ (lower, upper) of (6.9)–(6.10).
+/// (6.9), (6.10): admissible c2 ∈ (lower, upper).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct C2Interval {
     pub lower: f64,
@@ -135,7 +135,7 @@ fn max_by_value<T: Copy>(items: &[(T, f64)]) -> (T, f64) {
 }
 
 impl Analysis {
-    /// The c1 interval (6.8) / (E.1)–(E.2).
+    /// (6.8), (E.1), (E.2): the c1 interval.
     pub fn c1_interval(&self) -> Result<C1Interval, C1Empty> {
         let (m, kp, kv, e) = (
             self.plant.mass,
@@ -167,7 +167,7 @@ impl Analysis {
         }
     }
 
-    /// det W2 = −A c2² + B c2 − C (E.6) with its discriminant and roots (E.10).
+    /// (E.6), (E.10): det W2 = −A c2² + B c2 − C with its discriminant and roots.
     pub fn det_w2_quadratic(&self, variant: W2Variant) -> DetW2Quadratic {
         let (a, b, c) = self.w2_coefficients(variant).quadratic();
         let discriminant = b * b - 4.0 * a * c;
@@ -184,7 +184,7 @@ impl Analysis {
         }
     }
 
-    /// The c2 interval (6.9)–(6.10) / (E.3)–(E.10), for the chosen statement of W2.
+    /// (6.9), (6.10), (E.3)–(E.10): the c2 interval, for the chosen statement of W2.
     pub fn c2_interval(&self, variant: W2Variant) -> Result<C2Interval, C2Empty> {
         let k = self.w2_coefficients(variant);
         let quadratic = self.det_w2_quadratic(variant);

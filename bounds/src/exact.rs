@@ -33,11 +33,12 @@ pub fn is_pd_exact(mut m: Vec<Vec<Q>>) -> bool {
         if !m[k][k].is_positive() {
             return false;
         }
-        for i in k + 1..n {
-            let f = &m[i][k] / &m[k][k];
-            for j in k..n {
-                let t = &f * &m[k][j];
-                m[i][j] -= t;
+        let (top, bottom) = m.split_at_mut(k + 1);
+        let pivot = &top[k];
+        for row in bottom.iter_mut() {
+            let f = &row[k] / &pivot[k];
+            for (x, p) in row.iter_mut().zip(pivot.iter()).skip(k) {
+                *x -= &f * p;
             }
         }
     }
@@ -162,7 +163,7 @@ impl Point {
         Q::one() - &self.e
     }
 
-    /// W1 (6.29).
+    /// (6.29): W1.
     fn w1(&self) -> [[Q; 2]; 2] {
         let two = q(2, 1);
         let off = -(&self.c1 * &self.kv / (&two * &self.m)) * (Q::one() + &self.e);
@@ -175,7 +176,7 @@ impl Point {
         ]
     }
 
-    /// Third term of (6.8) / (E.2).
+    /// (6.8), (E.2): the third term.
     fn t3(&self) -> Q {
         let four = q(4, 1);
         &four * &self.kp * &self.kv * &self.m * self.one_minus_e() * self.one_minus_e()
@@ -187,7 +188,7 @@ impl Point {
         &self.m * &self.g + &self.kr * &self.gamma
     }
 
-    /// W2 per variant: (6.41), Prop. 6.1, or re-derived from (6.37).
+    /// (6.41), Prop 6.1, (6.37): W2 per variant, as printed in either or re-derived.
     fn w2(&self, v: W2Variant) -> [[Q; 2]; 2] {
         let j00 = if v == W2Variant::Proposition {
             &self.jmin
@@ -291,7 +292,7 @@ fn run(
     }
 }
 
-/// det W2 = −A c2² + B c2 − C with the printed (E.7)–(E.9), for W2 of `variant`.
+/// (E.6), (E.7)–(E.9): det W2 = −A c2² + B c2 − C with the printed A, B, C, for W2 of `variant`.
 pub fn check_det_w2(variant: W2Variant, points: usize, seed: u64) -> AlgebraCheck {
     run(
         "(E.6)-(E.9): det W2 = -A c2^2 + B c2 - C",

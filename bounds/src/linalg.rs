@@ -42,7 +42,7 @@ pub fn lambda_min4(m: &Matrix4<f64>) -> f64 {
     SymmetricEigen::new(*m).eigenvalues.min()
 }
 
-/// Spectral (operator 2-) norm, the ‖·‖ of (6.11): σ_max of [[a, b], [c, d]] is
+/// (6.11): the spectral (operator 2-) norm ‖·‖; σ_max of [[a, b], [c, d]] is
 /// (√((a + d)² + (b − c)²) + √((a − d)² + (b + c)²))/2 (no cancellation: a sum of two norms).
 pub fn operator_norm2(m: &Matrix2<f64>) -> f64 {
     let (a, b, c, d) = (m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]);

@@ -17,7 +17,7 @@ pub struct PlantConstants {
     pub j_min: f64,
     /// λ_max(J) [kg m²].
     pub j_max: f64,
-    /// γ = σ_max(F1)/σ_min(F2) of (6.26).
+    /// (6.26): γ = σ_max(F1)/σ_min(F2).
     pub gamma: f64,
 }
 
@@ -68,7 +68,7 @@ impl PlantConstants {
     }
 }
 
-/// γ := σ_max(F1)/σ_min(F2) of (6.26), the bound on ‖P⊥ R F1 F2†‖. `None` when F2 is rank
+/// (6.26): γ := σ_max(F1)/σ_min(F2), the bound on ‖P⊥ R F1 F2†‖. `None` when F2 is rank
 /// deficient (σ_min(F2) = 0 among its min(rows, cols) singular values): the bound does not exist.
 pub fn gamma(f1: &DMatrix<f64>, f2: &DMatrix<f64>) -> Option<f64> {
     // A 3 × n F2 with n < 3 has only n singular values, none of them the missing third one.

@@ -2,7 +2,7 @@
 //! introduces them. z1 = [‖e_p‖, ‖v‖], z2 = [‖e_R‖, ‖ω‖].
 
 use model::Gains;
-use nalgebra::Matrix2;
+use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
 use crate::params::AnalysisParams;
@@ -13,7 +13,7 @@ use crate::plant::PlantConstants;
 pub enum W2Variant {
     /// (6.41) as printed: λ_max(J) in entry (0,0), σ with the factor γ on its middle term.
     Printed,
-    /// The statement of Prop. 6.1: λ_min(J) in entry (0,0), σ as printed.
+    /// Prop 6.1: the statement's W2, λ_min(J) in entry (0,0), σ as printed.
     Proposition,
     /// Re-derived from (6.36)/(6.37): λ_max(J) in (0,0) as (6.32) gives, and σ without the
     /// extra γ, i.e. c2(k_ω/λ_min(J) + k_v α(mg + k_R γ)) + k_R k_v γ α(β + k_ω).
@@ -50,7 +50,7 @@ pub struct W2Coefficients {
 }
 
 impl W2Coefficients {
-    /// det W2 = −A c2² + B c2 − C (E.6), from the affine structure (not from (E.7)–(E.9)).
+    /// (E.6): det W2 = −A c2² + B c2 − C, from the affine structure (not from (E.7)–(E.9)).
     pub fn quadratic(&self) -> (f64, f64, f64) {
         let a = self.s1 * self.s1 / 4.0 + self.a * self.d;
         let b = self.a * self.kw + self.b * self.d - self.s1 * self.s0 / 2.0;
@@ -80,22 +80,22 @@ impl Analysis {
         }
     }
 
-    /// e_R^max = √(ψ(2 − ψ)) of (6.53).
+    /// (6.53): e_R^max = √(ψ(2 − ψ)).
     pub fn attitude_error_max(&self) -> f64 {
         attitude_error_max(self.params.psi)
     }
 
-    /// α = (1 + δ/(1 − δ²)) / (m² g) of (6.38).
+    /// (6.38): α = (1 + δ/(1 − δ²)) / (m² g).
     pub fn alpha(&self) -> f64 {
         alpha(self.params.delta, self.plant.mass, self.plant.gravity)
     }
 
-    /// β = λ_max(J) ω^max of (6.39).
+    /// (6.39): β = λ_max(J) ω^max.
     pub fn beta(&self) -> f64 {
         self.plant.j_max * self.params.omega_max
     }
 
-    /// W1 of (6.29) (identical in Prop. 6.1).
+    /// (6.29), Prop 6.1: W1 (the same matrix in both).
     pub fn w1(&self, c1: f64) -> Matrix2<f64> {
         let (m, kp, kv, e) = (
             self.plant.mass,
@@ -107,7 +107,7 @@ impl Analysis {
         Matrix2::new(c1 * kp / m * (1.0 - e), off, off, kv * (1.0 - e) - c1)
     }
 
-    /// W12 of (6.30) (Prop. 6.1 writes β + k_ω for λ_max(J)ω^max + k_ω: the same matrix).
+    /// (6.30), Prop 6.1: W12 (Prop 6.1 writes β + k_ω for λ_max(J)ω^max + k_ω: the same matrix).
     pub fn w12(&self, c1: f64) -> Matrix2<f64> {
         let p = self.plant;
         let Gains { kp, kr, kw, .. } = self.gains;
@@ -143,20 +143,20 @@ impl Analysis {
         }
     }
 
-    /// σ_{R,ω}: Prop. 6.1 and after (6.42) as printed, or re-derived from (6.37).
+    /// (6.41), Prop 6.1, (6.37): σ_{R,ω} as printed after (6.42) and in Prop 6.1, or re-derived from (6.37).
     pub fn sigma(&self, c2: f64, variant: W2Variant) -> f64 {
         let k = self.w2_coefficients(variant);
         k.s1 * c2 + k.s0
     }
 
-    /// W2 of (6.41), of Prop. 6.1, or re-derived, per `variant`.
+    /// (6.41), Prop 6.1: W2 as printed in either, or re-derived, per `variant`.
     pub fn w2(&self, c2: f64, variant: W2Variant) -> Matrix2<f64> {
         let k = self.w2_coefficients(variant);
         let off = -(k.s1 * c2 + k.s0) / 2.0;
         Matrix2::new(k.a * c2 - k.b, off, off, k.kw - k.d * c2)
     }
 
-    /// W21 of (6.42) (identical in Prop. 6.1).
+    /// (6.42), Prop 6.1: W21 (the same matrix in both).
     pub fn w21(&self, c2: f64) -> Matrix2<f64> {
         let (m, kp, kv, kr) = (self.plant.mass, self.gains.kp, self.gains.kv, self.gains.kr);
         let (al, e) = (self.alpha(), self.attitude_error_max());
@@ -165,7 +165,7 @@ impl Analysis {
         Matrix2::new(kr * pos, c2 * pos, kr * vel, c2 * vel)
     }
 
-    /// W̃ = W12 + W21 (Prop. 6.1, (6.43)).
+    /// (6.43), Prop 6.1: W̃ = W12 + W21.
     pub fn w_tilde(&self, c1: f64, c2: f64) -> Matrix2<f64> {
         self.w_tilde_weighted(c1, c2, 1.0)
     }
@@ -176,22 +176,22 @@ impl Analysis {
         self.w12(c1) + self.w21(c2) * kappa
     }
 
-    /// M11 of (6.45): ½ z1ᵀ M11 z1 ≤ V1.
+    /// (6.45): M11, with ½ z1ᵀ M11 z1 ≤ V1.
     pub fn m11(&self, c1: f64) -> Matrix2<f64> {
         Matrix2::new(self.gains.kp, -c1, -c1, self.plant.mass)
     }
 
-    /// M12 of (6.46): V1 ≤ ½ z1ᵀ M12 z1 (identical in Prop. 6.1).
+    /// (6.46), Prop 6.1: M12, with V1 ≤ ½ z1ᵀ M12 z1.
     pub fn m12(&self, c1: f64) -> Matrix2<f64> {
         Matrix2::new(self.gains.kp, c1, c1, self.plant.mass)
     }
 
-    /// M21 of (6.55): ½ z2ᵀ M21 z2 ≤ V2.
+    /// (6.55): M21, with ½ z2ᵀ M21 z2 ≤ V2.
     pub fn m21(&self, c2: f64) -> Matrix2<f64> {
         Matrix2::new(self.gains.kr, -c2, -c2, self.plant.j_min)
     }
 
-    /// M22 of (6.56): V2 ≤ ½ z2ᵀ M22 z2 (identical in Prop. 6.1).
+    /// (6.56), Prop 6.1: M22, with V2 ≤ ½ z2ᵀ M22 z2.
     pub fn m22(&self, c2: f64) -> Matrix2<f64> {
         Matrix2::new(
             2.0 * self.gains.kr / (2.0 - self.params.psi),
@@ -200,14 +200,56 @@ impl Analysis {
             self.plant.j_max,
         )
     }
+
+    /// (6.36): ‖ω_d‖ ≤ (1 + δ/(1 − δ²)) [a_p‖e_p‖ + a_v‖v‖ + a_R‖e_R‖ + a_ω‖ω‖] on 𝒟, with
+    /// a_p = k_p k_v (1 + e_R^max)/(m² g), a_v = (|k_v²/m − k_p| + k_v² e_R^max/m)/(mg),
+    /// a_R = k_v (g + γ k_R/m)/(mg), a_ω = k_v γ (λ_max(J) ω^max + k_ω)/(m² g).
+    pub fn omega_d_bound(&self) -> OmegaDBound {
+        let (m, g, gamma) = (self.plant.mass, self.plant.gravity, self.plant.gamma);
+        let mg = self.plant.weight();
+        let Gains { kp, kv, kr, kw } = self.gains;
+        let (e, d) = (self.attitude_error_max(), self.params.delta);
+        // The same grouping as the printed formula, so callers that used to inline it get the same bits.
+        OmegaDBound {
+            heading_factor: 1.0 + d / (1.0 - d * d),
+            e_p: kp * kv / (m * mg) * (1.0 + e),
+            v: 1.0 / mg * ((kv * kv / m - kp).abs() + kv * kv / m * e),
+            e_r: kv / mg * (g + gamma * kr / m),
+            omega: kv / (m * mg) * gamma * (self.plant.j_max * self.params.omega_max + kw),
+        }
+    }
 }
 
-/// e_R^max = √(ψ(2 − ψ)) of (6.53).
+/// (6.36): the bound on ‖ω_d‖ over 𝒟 as its heading factor and four coefficients
+/// (see [`Analysis::omega_d_bound`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct OmegaDBound {
+    /// 1 + δ/(1 − δ²), from |r̂1ᵀ f̂_r| ≤ δ (D.8).
+    pub heading_factor: f64,
+    /// Coefficient of ‖e_p‖.
+    pub e_p: f64,
+    /// Coefficient of ‖v‖.
+    pub v: f64,
+    /// Coefficient of ‖e_R‖.
+    pub e_r: f64,
+    /// Coefficient of ‖ω‖.
+    pub omega: f64,
+}
+
+impl OmegaDBound {
+    /// (6.36): the right-hand side at z1 = [‖e_p‖, ‖v‖], z2 = [‖e_R‖, ‖ω‖].
+    pub fn at(&self, z1: &Vector2<f64>, z2: &Vector2<f64>) -> f64 {
+        self.heading_factor
+            * (self.e_p * z1[0] + self.v * z1[1] + self.e_r * z2[0] + self.omega * z2[1])
+    }
+}
+
+/// (6.53): e_R^max = √(ψ(2 − ψ)).
 pub fn attitude_error_max(psi: f64) -> f64 {
     (psi * (2.0 - psi)).sqrt()
 }
 
-/// α = (1 + δ/(1 − δ²)) / (m² g) of (6.38).
+/// (6.38): α = (1 + δ/(1 − δ²)) / (m² g).
 pub fn alpha(delta: f64, mass: f64, gravity: f64) -> f64 {
     (1.0 + delta / (1.0 - delta * delta)) / (mass * mass * gravity)
 }
@@ -326,6 +368,51 @@ pub(crate) mod tests {
         let z1 = nalgebra::Vector2::from(z1);
         let z2 = nalgebra::Vector2::from(z2);
         -(z2.transpose() * an.w2(c2, variant) * z2)[0] + (z1.transpose() * an.w21(c2) * z2)[0]
+    }
+
+    /// (6.36) typed in from the thesis text: (1 + δ/(1−δ²)) [k_p k_v/(m²g) (1 + e_R^max)‖e_p‖
+    /// + 1/(mg)(|k_v²/m − k_p| + k_v²/m e_R^max)‖v‖ + k_v/(mg)(g + γk_R/m)‖e_R‖
+    /// + k_v/(m²g) γ (λ_max(J)ω^max + k_ω)‖ω‖]; `skip` drops the term with that index (negative control).
+    fn bound_636(an: &Analysis, z1: [f64; 2], z2: [f64; 2], skip: Option<usize>) -> f64 {
+        let (m, g, gam, jmax) = (
+            an.plant.mass,
+            an.plant.gravity,
+            an.plant.gamma,
+            an.plant.j_max,
+        );
+        let k = an.gains;
+        let (d, e) = (an.params.delta, an.attitude_error_max());
+        let terms = [
+            k.kp * k.kv / (m * m * g) * (1.0 + e) * z1[0],
+            ((k.kv * k.kv / m - k.kp).abs() + k.kv * k.kv / m * e) / (m * g) * z1[1],
+            k.kv / (m * g) * (g + gam * k.kr / m) * z2[0],
+            k.kv / (m * m * g) * gam * (jmax * an.params.omega_max + k.kw) * z2[1],
+        ];
+        let sum: f64 = (0..4).filter(|&i| Some(i) != skip).map(|i| terms[i]).sum();
+        (1.0 + d / (1.0 - d * d)) * sum
+    }
+
+    #[test]
+    fn omega_d_bound_is_636_term_by_term() {
+        let an = thesis_analysis();
+        let (z1, z2) = ([0.3, 0.7], [0.2, 1.1]);
+        let b = an.omega_d_bound();
+        let at = b.at(&Vector2::from(z1), &Vector2::from(z2));
+        assert_relative_eq!(at, bound_636(&an, z1, z2, None), max_relative = 1e-13);
+        // Negative control: dropping any one term changes the value.
+        for skip in 0..4 {
+            assert!(
+                (at - bound_636(&an, z1, z2, Some(skip))).abs() > 1e-6 * at,
+                "{skip}"
+            );
+        }
+        // α of (6.38) is the heading factor over m²g.
+        let (m, g) = (an.plant.mass, an.plant.gravity);
+        assert_relative_eq!(
+            b.heading_factor / (m * m * g),
+            an.alpha(),
+            max_relative = 1e-14
+        );
     }
 
     #[test]

@@ -17,7 +17,7 @@ use crate::synthesis::{SynthesisConfig, SynthesisResult, synthesize};
 use crate::tuning::{Tuning, tune};
 
 /// What to compute beyond the intervals and the tuned verdicts.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct ReportOptions {
     /// Solve for the Sec. 7.2 parameters (meaningful for the thesis platform and gains).
     pub reproduce: bool,
@@ -25,16 +25,6 @@ pub struct ReportOptions {
     pub synthesize: Option<SynthesisConfig>,
     /// App. E checks at this many rational points (0 = skip).
     pub exact_points: usize,
-}
-
-impl Default for ReportOptions {
-    fn default() -> Self {
-        ReportOptions {
-            reproduce: false,
-            synthesize: None,
-            exact_points: 0,
-        }
-    }
 }
 
 /// One criterion's verdict for one W2 statement.

@@ -146,7 +146,7 @@ fn c2_endpoints(
     delta: f64,
     u: f64,
 ) -> Option<(f64, f64, C2Bound, C2Bound)> {
-    if !(delta > -1.0 && delta < 1.0) || !u.is_finite() {
+    if !(delta > -1.0 && delta < 1.0 && u.is_finite()) {
         return None;
     }
     let mut an = *base;
