@@ -215,7 +215,6 @@ impl Claim {
 struct K<'a> {
     s: &'a Setup,
     m: f64,
-    g: f64,
     mg: f64,
     kp: f64,
     kv: f64,
@@ -230,6 +229,8 @@ struct K<'a> {
     hf: f64,
     c1: f64,
     c2: f64,
+    /// (6.36), computed once per setup.
+    omega_d_636: bounds::quantities::OmegaDBound,
 }
 
 impl<'a> K<'a> {
@@ -238,7 +239,6 @@ impl<'a> K<'a> {
         K {
             s,
             m: a.plant.mass,
-            g: a.plant.gravity,
             mg: a.plant.weight(),
             kp: a.gains.kp,
             kv: a.gains.kv,
@@ -253,6 +253,7 @@ impl<'a> K<'a> {
             hf: s.heading_factor(),
             c1: s.c1,
             c2: s.c2,
+            omega_d_636: a.omega_d_bound(),
         }
     }
 }
@@ -306,7 +307,7 @@ fn force_triangle(k: &K, p: &Point) -> f64 {
     k.kp * p.z1[0] + k.kv * p.z1[1] + k.mg
 }
 
-/// The steps of (6.27): ‖X‖ = ‖f_r‖ sin β (equality, since f_r = ‖f_r‖ R_d d*), sin β ≤ ‖e_R‖,
+/// (6.27): the steps, ‖X‖ = ‖f_r‖ sin β (equality, since f_r = ‖f_r‖ R_d d*), sin β ≤ ‖e_R‖,
 /// the force triangle inequality, the first inequality of (6.27), and (6.53).
 fn steps_627(k: &K, p: &Point, v: Value) -> Value {
     let tri = force_triangle(k, p);
@@ -514,7 +515,7 @@ fn s_d9(k: &K, p: &Point, w: bool) -> Step {
     )
 }
 
-/// The bracket of (D.11): k_v k_p/m ‖e_p‖ + |k_v²/m − k_p| ‖v‖ + k_v/m ‖X‖ + k_v γ/m ‖τ_r‖.
+/// (D.11): the bracket, k_v k_p/m ‖e_p‖ + |k_v²/m − k_p| ‖v‖ + k_v/m ‖X‖ + k_v γ/m ‖τ_r‖.
 fn bracket_d11(k: &K, p: &Point, drop_v: bool) -> f64 {
     let vel = if drop_v {
         0.0
@@ -555,17 +556,15 @@ fn c_d11(k: &K, p: &Point, w: bool) -> Value {
         .term("|r1' f_r_hat|", p.heading_cos.abs())
 }
 
-/// RHS of (6.36).
+/// (6.36): the RHS from `bounds` ([`bounds::Analysis::omega_d_bound`]); `drop_v` zeroes ‖v‖, which
+/// removes exactly the velocity term (the negative control).
 fn rhs_636(k: &K, p: &Point, drop_v: bool) -> f64 {
-    let vel = if drop_v {
-        0.0
+    let z1 = if drop_v {
+        nalgebra::Vector2::new(p.z1[0], 0.0)
     } else {
-        1.0 / k.mg * ((k.kv * k.kv / k.m - k.kp).abs() + k.kv * k.kv / k.m * k.e) * p.z1[1]
+        p.z1
     };
-    k.hf * (k.kp * k.kv / (k.m * k.mg) * (1.0 + k.e) * p.z1[0]
-        + vel
-        + k.kv / k.mg * (k.g + k.gamma * k.kr / k.m) * p.z2[0]
-        + k.kv / (k.m * k.mg) * k.gamma * (k.jmax * k.wmax + k.kw) * p.z2[1])
+    k.omega_d_636.at(&z1, &p.z2)
 }
 
 fn steps_636(k: &K, p: &Point, v: Value) -> Value {
