@@ -1,4 +1,4 @@
-//! The conditions of Prop. 6.1 and App. E: the c1 interval (6.8)/(E.1)–(E.2), the c2 interval
+//! The conditions of Prop 6.1 and App. E: the c1 interval (6.8)/(E.1)–(E.2), the c2 interval
 //! (6.9)–(6.10)/(E.3)–(E.10), the final condition (6.11), and the single block criterion of
 //! Sec. 8.2 (i).
 

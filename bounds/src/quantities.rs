@@ -425,7 +425,7 @@ pub(crate) mod tests {
             hand,
             epsilon = 1e-12
         );
-        // Negative control: the printed σ (extra γ) and Prop. 6.1's λ_min do not give (6.37).
+        // Negative control: the printed σ (extra γ) and Prop 6.1's λ_min do not give (6.37).
         for v in [W2Variant::Printed, W2Variant::Proposition] {
             assert!((form_640(&an, 0.2, v, z1, z2) - hand).abs() > 1e-6, "{v:?}");
         }

@@ -345,7 +345,7 @@ mod tests {
             (s[0].delta - THESIS_DELTA).abs() < 1e-9
                 && (s[0].omega_max - THESIS_OMEGA_MAX).abs() < 1e-9
         );
-        // The Prop. 6.1 statement also reproduces the numbers, with other parameters; the
+        // The Prop 6.1 statement also reproduces the numbers, with other parameters; the
         // re-derived W2 needs δ < 0 (α below 1/(m²g)), which is not an admissible δ.
         assert_eq!(r.c2[1].reproducing().count(), 1);
         assert_eq!(r.c2[2].reproducing().count(), 0);

@@ -431,7 +431,7 @@ fn s631(k: &K, p: &Point, w: bool) -> Step {
     )
 }
 
-/// (6.32): −c2 k_R e_Rᵀ J⁻¹ e_R ≤ −c2 k_R/λ_max(J) ‖e_R‖² (weakened: λ_min(J), Prop. 6.1's entry).
+/// (6.32): −c2 k_R e_Rᵀ J⁻¹ e_R ≤ −c2 k_R/λ_max(J) ‖e_R‖² (weakened: λ_min(J), Prop 6.1's entry).
 fn s632(k: &K, p: &Point, w: bool) -> Step {
     let e_r = p.flow.terms.e_r;
     let jinv = p

@@ -1,4 +1,4 @@
-//! Rotor failures: the analysis redone on the controllable rotors 𝒞 (Prop. 4.4), for one failure set or
+//! Rotor failures: the analysis redone on the controllable rotors 𝒞 (Prop 4.4), for one failure set or
 //! for every single and every pair of failures.
 //!
 //! A rotor stuck at zero contributes nothing to F, so the platform without it is analysed from scratch

@@ -1,4 +1,4 @@
-//! Static hoverability, thesis Ch. 4: Def. 4.2–4.4, Prop. 4.1–4.4, (4.2)–(4.9), (5.2).
+//! Static hoverability, thesis Ch. 4: Def. 4.2–4.4, Prop 4.1–4.4, (4.2)–(4.9), (5.2).
 //!
 //! Every existence question is a linear program decided by `clarabel` (see [`super::lp`]), never by
 //! sampling inputs. Two notions of admissible input appear and are kept apart:
@@ -171,14 +171,14 @@ pub struct LpVerdict {
     pub solver_failure: Option<String>,
 }
 
-/// Each condition of Def. 4.2–4.4 and Prop. 4.2/4.4, decided separately.
+/// Each condition of Def. 4.2–4.4 and Prop 4.2/4.4, decided separately.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Hoverability {
     /// |𝒞|, the number of controllable (not failed) rotors.
     pub controllable_rotors: usize,
-    /// Prop. 4.4's necessary condition |𝒞| ≥ 4.
+    /// Prop 4.4's necessary condition |𝒞| ≥ 4.
     pub enough_rotors: bool,
-    /// (3.1) rank F2 = 3 — Prop. 4.2.1.
+    /// (3.1) rank F2 = 3 — Prop 4.2.1.
     pub rank_f2_full: bool,
     /// (4.3) ∃u ∈ 𝒰₊: F2 u = 0, by the LP max t s.t. F2 u = 0, Σu = 1, u_i ≥ t (holds iff t* > 0);
     /// the value is t*.
@@ -186,16 +186,16 @@ pub struct Hoverability {
     /// (4.2) every moment is realisable with u ≥ 0, decided directly: the six moments ±e_j are LP-feasible
     /// (their conic hull is ℝ³). By [11] this equals (3.1) ∧ (4.3) (tested).
     pub any_moment: LpVerdict,
-    /// (4.6) ∃b̂ ∈ ker F2 with F1 b̂ ≠ 0, i.e. dim 𝔉_B ≥ 1 — Prop. 4.2.2.1 (linear algebra, no sign).
+    /// (4.6) ∃b̂ ∈ ker F2 with F1 b̂ ≠ 0, i.e. dim 𝔉_B ≥ 1 — Prop 4.2.2.1 (linear algebra, no sign).
     pub kernel_thrust: bool,
-    /// (4.5) ∃u ∈ 𝒰 (u ≥ 0): F2 u = 0, F1 u ≠ 0 — by Prop. 4.1 equivalent to (4.4). LP: max ±e_jᵀF1u over
+    /// (4.5) ∃u ∈ 𝒰 (u ≥ 0): F2 u = 0, F1 u ≠ 0 — by Prop 4.1 equivalent to (4.4). LP: max ±e_jᵀF1u over
     /// u ≥ 0, F2 u = 0, Σu = 1; the value is the largest of the six optima over σ_max(F1).
     pub nonnegative_kernel_thrust: LpVerdict,
     /// The margin-maximising hover point (None when (4.6) fails).
     pub solution: Option<HoverSolution>,
-    /// Prop. 4.2.2.2: δ b̂ ∈ ℋ.
+    /// Prop 4.2.2.2: δ b̂ ∈ ℋ.
     pub in_margin_set: bool,
-    /// Prop. 4.2: 4.2.1 ∧ 4.2.2.1 ∧ 4.2.2.2 — "statically hoverable" as the tool reports it.
+    /// Prop 4.2: 4.2.1 ∧ 4.2.2.1 ∧ 4.2.2.2 — "statically hoverable" as the tool reports it.
     pub statically_hoverable: bool,
     /// Def. 4.4: (3.1) ∧ (4.2) ∧ (4.4) (no actuator limits involved).
     pub definition_4_4: bool,

@@ -355,7 +355,7 @@ fn hover_conditions_agree_with_each_other_on_random_platforms() {
         // (4.6) is dim 𝔉_B ≥ 1 and (4.5) implies it.
         assert_eq!(h.kernel_thrust, a.structure.free_force_space.dim() >= 1);
         assert!(!h.nonnegative_kernel_thrust.holds || h.kernel_thrust);
-        // Prop. 4.2 with a positive margin forces u > 0 in ker F2, i.e. (4.3).
+        // Prop 4.2 with a positive margin forces u > 0 in ker F2, i.e. (4.3).
         if h.statically_hoverable {
             assert!(h.positive_kernel.holds && h.definition_4_4);
             hoverable += 1;
