@@ -76,6 +76,12 @@ impl Allocation {
         self.f1.ncols()
     }
 
+    /// dim ker F2 = n − rank F2 (4.6): 1 on the thesis quadrotor, ≥ 2 on a hexa- or octorotor, where b̂
+    /// and d* are no longer unique up to sign (see `HoverDirection::preferential`).
+    pub fn kernel_dim(&self) -> usize {
+        self.n() - rank(&self.f2)
+    }
+
     /// The control force and moment (2.13) for input `u`.
     pub fn wrench(&self, u: &DVector<f64>) -> (Vector3<f64>, Vector3<f64>) {
         let f = &self.f1 * u;

@@ -47,8 +47,8 @@ impl HoverDirection {
     /// A default b̂: the projection of the balanced input 𝟙 onto ker F2 (every rotor working alike),
     /// or, if that projection vanishes or gives no force, the kernel basis vector with the largest
     /// ‖F1 b‖; its sign makes Σ b̂_i ≥ 0 (nonnegative thrust where possible). `None` when the platform
-    /// is outside the class of Sec. 5.1 (no kernel direction with F1 b̂ ≠ 0). The actuation analysis
-    /// offers a margin-maximising choice for dim ker F2 > 1.
+    /// is outside the class of Sec. 5.1 (no kernel direction with F1 b̂ ≠ 0). For dim ker F2 > 1 the
+    /// simulator uses the margin-maximising [`HoverDirection::preferential`] instead.
     pub fn default_for(alloc: &Allocation) -> Option<Self> {
         let kernel = crate::allocation::kernel_basis(&alloc.f2);
         if kernel.ncols() == 0 {
@@ -76,6 +76,32 @@ impl HoverDirection {
             }
         }
         best
+    }
+
+    /// (4.6)–(4.9), (5.2): the preferential direction the simulator flies with. For dim ker F2 ≤ 1 it is
+    /// [`HoverDirection::default_for`] (bit for bit: b̂ is then unique up to sign). For dim ker F2 ≥ 2,
+    /// b̂ is the hover point of the margin LP of (4.8) in [`crate::analysis::hover_direction`]: the unit
+    /// b̂ ∈ ker F2 whose hover input δ b̂ lies farthest (as a fraction of each rotor's range) from the
+    /// thrust limits, searched over the sphere of admissible d* (not re-coded here). If that search finds
+    /// nothing (rank F2 < 3, or the weight cannot be carried), the default is returned, as before.
+    ///
+    /// What changes in the thesis when dim ker F2 ≥ 2:
+    /// - *Uniqueness of d\* after (4.9)* ("determined solely by the platform's characteristics …
+    ///   independent of the specific hovering configuration"): d* is then one point of a sphere in 𝔉_B
+    ///   (dim 𝔉_B − 1 free parameters). Which point is a choice; here it depends on m g and the thrust
+    ///   limits through the margin, and the max-margin optimum need not be unique either (the LP's
+    ///   optimal face can be a set; the interior-point solver returns one point of it).
+    /// - *Remark 2* ("this force lies in 𝔉_A ∩ 𝔉_B^⊥ … where there is no control authority"): the mapper
+    ///   (5.11)–(5.17) still uses the one column b̂, so the spurious force P*⊥ R F1 F2† τ_r is only
+    ///   orthogonal to d*; when dim 𝔉_B ≥ 2 it can have a component in 𝔉_B ∩ d*^⊥, a direction the
+    ///   platform *could* produce without moment but this mapper does not use.
+    pub fn preferential(platform: &Platform, alloc: &Allocation) -> Option<Self> {
+        if alloc.kernel_dim() <= 1 {
+            return Self::default_for(alloc);
+        }
+        crate::analysis::hover_direction(platform, alloc)
+            .and_then(|h| Self::from_b_hat(alloc, h.b_hat))
+            .or_else(|| Self::default_for(alloc))
     }
 
     /// δ = m g / ‖F1 b̂‖ of (4.7): the hover input is u = δ b̂.

@@ -14,6 +14,8 @@
 //! The per-step work allocates nothing; the only heap traffic is the push of the log row (and of
 //! ‖e_p‖ for the settling time).
 
+pub mod failure;
+
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Matrix3, Vector3};
@@ -32,6 +34,8 @@ use crate::integrator::rkmk4_step;
 use crate::platform::{MAX_ROTORS, Platform};
 use crate::so3::{exp_so3, log_so3, orthonormality_defect};
 use crate::state::{RotorVector, State};
+
+pub use failure::{FailurePlan, FailureSpec, FailureSummary};
 
 // ---------------------------------------------------------------------------------------------
 // Scenario
@@ -610,6 +614,8 @@ pub struct Simulator {
     /// The initial state.
     pub initial: State<f64>,
     thrust_coefficients: RotorVector<f64>,
+    /// A rotor failing in flight ([`Simulator::with_failure`]; [`failure`]).
+    pub failure: Option<FailurePlan>,
 }
 
 impl Simulator {
@@ -620,7 +626,8 @@ impl Simulator {
         scenario.validate()?;
         let platform = scenario.load_platform()?;
         let alloc = Allocation::new(&platform);
-        let hover = HoverDirection::default_for(&alloc).ok_or_else(|| {
+        // dim ker F2 = 1: the default b̂ (unchanged); ≥ 2: the margin LP of (4.8).
+        let hover = HoverDirection::preferential(&platform, &alloc).ok_or_else(|| {
             ModelError::invalid(
                 "platform",
                 "must admit a hover direction b̂ ∈ ker F2 with F1 b̂ ≠ 0 (Prop. 4.2) to be flown by the controller of Ch. 5",
@@ -650,6 +657,7 @@ impl Simulator {
             reference,
             initial,
             thrust_coefficients,
+            failure: None,
         })
     }
 
@@ -669,8 +677,11 @@ impl Simulator {
     /// summary. This is the loop the Monte-Carlo mode uses without a log.
     pub fn run_from<F: FnMut(&LogRow)>(&self, initial: &State<f64>, mut observe: F) -> Summary {
         let sc = &self.scenario;
-        let c = &self.controller;
-        let plant = &c.plant;
+        // The plant is always the intact vehicle; after a reconfiguration `c` is the controller of the
+        // remaining rotors (built in `FailurePlan::new`, swapped here by reference: no allocation).
+        let mut c = &self.controller;
+        let plant = &self.controller.plant;
+        let failure = self.failure.as_ref();
         let period = sc.control_period;
         let h = period / sc.substeps as f64;
         let steps = sc.steps();
@@ -698,6 +709,13 @@ impl Simulator {
 
         for k in 0..=steps {
             let t = k as f64 * period;
+            if let Some(f) = failure {
+                if f.reconfigure_step == Some(k) {
+                    if let Some(rc) = f.reconfigured.as_ref() {
+                        c = rc;
+                    }
+                }
+            }
             let feedforward = match sc.controller {
                 AttitudeLaw::Thesis => None,
                 AttitudeLaw::Lee => {
@@ -735,6 +753,9 @@ impl Simulator {
                     }
                 }
                 u = plant.saturate(&u);
+            }
+            if let Some(f) = failure {
+                f.apply(k, &mut u, &mut low, &mut high);
             }
 
             // ω_d as the audit computes it: (D.6) with ḟ_r from the acceleration actually produced.
@@ -1040,6 +1061,9 @@ pub struct Summary {
     pub degenerate_steps: usize,
     /// If the state became non-finite or left a 10⁶ m ball: when (the run stopped there).
     pub diverged_at: Option<f64>,
+    /// The rotor failure, the reconfiguration and the recovery ([`failure`]); absent without a failure.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<FailureSummary>,
 }
 
 /// Streaming accumulation of a [`Summary`]: fixed-size state plus one f64 per instant (‖e_p‖).
@@ -1085,6 +1109,7 @@ struct SummaryBuilder {
     v_largest_increase: f64,
     degenerate: usize,
     diverged_at: Option<f64>,
+    failure: Option<failure::FailureTracker>,
 }
 
 impl SummaryBuilder {
@@ -1137,6 +1162,10 @@ impl SummaryBuilder {
             v_largest_increase: 0.0,
             degenerate: 0,
             diverged_at: None,
+            failure: sim
+                .failure
+                .as_ref()
+                .map(|f| failure::FailureTracker::new(f, n, steps)),
         }
     }
 
@@ -1209,11 +1238,18 @@ impl SummaryBuilder {
         }
         self.v_max.raise(r.lyapunov, t);
         self.degenerate += usize::from(r.degenerate);
+        if let Some(f) = self.failure.as_mut() {
+            f.push(r);
+        }
         self.last = Some(*r);
     }
 
     fn finish(self) -> Summary {
         let last = self.last.expect("every run logs t = 0");
+        let failure = self
+            .failure
+            .as_ref()
+            .map(|f| f.finish(self.diverged_at.is_some()));
         let samples = self.samples as f64;
         let band = 0.02 * self.max_ep.value;
         let settling_time = match self.ep_history.iter().rposition(|&e| e > band) {
@@ -1287,6 +1323,7 @@ impl SummaryBuilder {
             },
             degenerate_steps: self.degenerate,
             diverged_at: self.diverged_at,
+            failure,
         }
     }
 }
