@@ -64,6 +64,65 @@ pub struct SimulateArgs {
     /// Monte Carlo: radius of the ball of initial positions around p_r [m].
     #[arg(long, default_value_t = 10.0, requires = "monte_carlo")]
     pub radius: f64,
+    /// Stop rotor ROTOR (1-based) at time T [s]: its thrust is zero from then on. Without --scenario the
+    /// run is a 20 s hover at the origin (`failure_hover`).
+    #[arg(long, value_name = "ROTOR@T", conflicts_with = "monte_carlo")]
+    pub fail: Option<String>,
+    /// With --fail: rebuild the controller for the remaining rotors DELAY seconds after the failure
+    /// (refused, and reported, when they are not statically hoverable).
+    #[arg(long, value_name = "DELAY", requires = "fail")]
+    pub reconfigure: Option<f64>,
+}
+
+/// The hover flown by `--fail` without `--scenario` \[s\]: long enough for the thesis gains (7.6) to
+/// bring a 2.5–3 kg multirotor back within 5 cm (≈ 8 s after a failure at 2 s).
+pub const FAILURE_HOVER_DURATION: f64 = 20.0;
+
+/// `--fail ROTOR@T` and `--reconfigure DELAY`, validated against the scenario's platform.
+pub fn failure_from_args(
+    args: &SimulateArgs,
+    sc: &Scenario,
+) -> Result<Option<model::simulation::FailureSpec>, CliError> {
+    let Some(text) = &args.fail else {
+        return Ok(None);
+    };
+    let bad = |rule: String| CliError::input("--fail", rule);
+    let (rotor, time) = text
+        .split_once('@')
+        .ok_or_else(|| bad(format!("must be ROTOR@T, e.g. 3@2, got {text:?}")))?;
+    let rotor: usize = rotor
+        .trim()
+        .parse()
+        .map_err(|_| bad(format!("ROTOR must be a rotor index, got {rotor:?}")))?;
+    let time: f64 = time
+        .trim()
+        .parse()
+        .map_err(|_| bad(format!("T must be a number of seconds, got {time:?}")))?;
+    let n = sc.load_platform()?.n();
+    if rotor == 0 || rotor > n {
+        return Err(bad(format!(
+            "ROTOR must be in 1..={n} (the platform has {n} rotors), got {rotor}"
+        )));
+    }
+    if !(time.is_finite() && time >= 0.0 && time <= sc.duration) {
+        return Err(bad(format!(
+            "T must be finite, >= 0 and at most the duration {} s, got {time}",
+            sc.duration
+        )));
+    }
+    if let Some(d) = args.reconfigure {
+        if !(d.is_finite() && d >= 0.0) {
+            return Err(CliError::input(
+                "--reconfigure",
+                format!("DELAY must be finite and >= 0, got {d}"),
+            ));
+        }
+    }
+    Ok(Some(model::simulation::FailureSpec {
+        rotor,
+        time,
+        reconfigure_delay: args.reconfigure,
+    }))
 }
 
 /// The attitude law on the command line.
@@ -89,7 +148,13 @@ pub fn scenario_from_args(args: &SimulateArgs) -> Result<Scenario, CliError> {
         .scenario
         .as_deref()
         .unwrap_or(if monte_carlo { "7.3.3" } else { "7.3.1" });
+    let failure_hover = args.fail.is_some() && args.scenario.is_none();
     let mut sc = match Scenario::builtin(name) {
+        _ if failure_hover => {
+            let mut s = Scenario::hover(FAILURE_HOVER_DURATION);
+            s.name = "failure_hover".into();
+            s
+        }
         Some(s) => s,
         None => {
             let path = Path::new(name);
@@ -179,10 +244,17 @@ pub struct RunRecord<'a> {
     pub tool: crate::report::ToolInfo,
     /// The scenario as flown (every field, defaults included; seeds in `noise`).
     pub scenario: &'a Scenario,
+    /// `--fail` / `--reconfigure`, if given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<model::simulation::FailureSpec>,
 }
 
 fn run_single(args: &SimulateArgs, sc: Scenario) -> Result<(), CliError> {
-    let simulator = Simulator::new(&sc)?;
+    let failure = failure_from_args(args, &sc)?;
+    let simulator = match failure {
+        Some(spec) => Simulator::new(&sc)?.with_failure(spec)?,
+        None => Simulator::new(&sc)?,
+    };
     let dir = args
         .out
         .clone()
@@ -197,6 +269,7 @@ fn run_single(args: &SimulateArgs, sc: Scenario) -> Result<(), CliError> {
     let record = RunRecord {
         tool: crate::report::ToolInfo::current(),
         scenario: &sc,
+        failure,
     };
     let path = dir.join("run.json");
     let text = serde_json::to_string_pretty(&record).expect("a scenario serialises");
@@ -211,7 +284,9 @@ fn run_single(args: &SimulateArgs, sc: Scenario) -> Result<(), CliError> {
     let figures = if args.no_figures {
         Vec::new()
     } else {
-        figures::write_figures(&sim, &dir, &variant(&sc))?
+        let mut written = figures::write_figures(&sim, &dir, &variant(&sc))?;
+        written.extend(figures::write_failure_figures(&sim, &dir)?);
+        written
     };
     if args.json {
         println!("{json}");
@@ -293,6 +368,77 @@ pub fn render_summary(s: &Summary) -> String {
     );
     if let Some(t) = s.diverged_at {
         out += &format!("  DIVERGED at t = {t:.3} s\n");
+    }
+    if let Some(f) = &s.failure {
+        out += &render_failure(f);
+    }
+    out
+}
+
+/// The failure part of the summary as text.
+fn render_failure(f: &model::simulation::FailureSummary) -> String {
+    use model::simulation::failure::ReconfigurationStatus as S;
+    let r = &f.reconfiguration;
+    let mut out = format!("  rotor {} failed at t = {:.3} s; ", f.rotor, f.time);
+    out += &match r.status {
+        S::NotRequested => "no reconfiguration (the controller kept its allocation)".to_string(),
+        S::Applied => format!(
+            "controller reconfigured for the remaining rotors at t = {:.3} s",
+            r.time.unwrap_or(f64::NAN)
+        ),
+        S::RefusedOutOfClass => format!(
+            "reconfiguration refused, old allocation kept: {}",
+            r.reason.as_deref().unwrap_or("out of class")
+        ),
+        S::AfterEnd => "reconfiguration scheduled after the end of the run".to_string(),
+    };
+    let p = &f.reduced_platform;
+    out += &format!(
+        "\n  remaining {} rotors: rank F2 = {}, dim ker F2 = {}, statically hoverable (Prop. 4.2, ℋ margin {}): {}{}\n",
+        p.rotors,
+        p.rank_f2,
+        p.kernel_dim,
+        p.margin_fraction,
+        if p.statically_hoverable { "yes" } else { "no" },
+        p.margin
+            .map_or(String::new(), |m| format!(" (margin {m:.4})"))
+    );
+    out += &format!(
+        "  after the failure: max ‖e_p‖ = {:.4} m at {:.3} s, max Ψ = {:.3e} at {:.3} s, max ‖ω‖ = {:.4} rad/s\n",
+        f.peak_position_error.value,
+        f.peak_position_error.t,
+        f.peak_psi.value,
+        f.peak_psi.t,
+        f.peak_angular_speed.value
+    );
+    let rec = &f.recovery;
+    out += &format!(
+        "  hover recovered (‖e_p‖ < {} m and Ψ < {} over the last {} s): {}\n",
+        rec.position_tolerance,
+        rec.psi_tolerance,
+        rec.window,
+        match rec.recovery_time {
+            Some(t) => format!("yes, {t:.3} s after the failure"),
+            None => "no".into(),
+        }
+    );
+    if !f.rotors_saturated.is_empty() {
+        let list: Vec<String> = f
+            .rotors_saturated
+            .iter()
+            .map(|r| {
+                format!(
+                    "{} ({:.1} % low, {:.1} % high)",
+                    r.rotor,
+                    100.0 * r.at_lower_limit_fraction,
+                    100.0 * r.at_upper_limit_fraction
+                )
+            })
+            .collect();
+        out += &format!(
+            "  rotors saturated after the failure: {}\n",
+            list.join(", ")
+        );
     }
     out
 }

@@ -368,6 +368,198 @@ fn panel(
     Ok(())
 }
 
+// ---------------------------------------------------------------------------------------------
+// Failure runs (`simulate --fail`): not thesis figures
+// ---------------------------------------------------------------------------------------------
+
+/// The three figures of a run with a rotor failure — position error, attitude error, rotor thrusts —
+/// with the failure instant and (if applied) the reconfiguration instant marked by vertical lines.
+/// Nothing for a run without a failure. Titles say "not a thesis figure".
+pub fn write_failure_figures(sim: &Simulation, dir: &Path) -> Result<Vec<PathBuf>, CliError> {
+    let Some(f) = &sim.summary.failure else {
+        return Ok(Vec::new());
+    };
+    let mut markers = vec![(f.time, format!("rotor {} fails", f.rotor))];
+    let mut event = format!("rotor {} fails at {:.3} s", f.rotor, f.time);
+    if let Some(t) = f.reconfiguration.time {
+        markers.push((t, "reconfigured".to_string()));
+        event += &format!(", controller reconfigured at {t:.3} s");
+    } else {
+        event += ", no reconfiguration";
+    }
+    let platform = Path::new(&sim.scenario.platform)
+        .file_stem()
+        .map_or(sim.scenario.platform.clone(), |s| {
+            s.to_string_lossy().into_owned()
+        });
+    let log = &sim.log;
+    let len = log.len();
+    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let series = |name: &str, f: &dyn Fn(&LogRow) -> f64| Curve {
+        name: name.into(),
+        values: log.iter().map(f).collect(),
+        dashed: false,
+    };
+    let n = sim.n;
+    let mut thrust: Vec<Curve> = (0..n)
+        .map(|i| series(&format!("T{}", i + 1), &|r| r.thrust[i]))
+        .collect();
+    let limits = sim_limits(sim);
+    thrust.push(constant("limits", limits[0], len));
+    if limits[1].is_finite() {
+        thrust.push(constant("", limits[1], len));
+    }
+    let mut position = curves3(log, "e_p", |r| r.e_p);
+    position.push(series("‖e_p‖", &|r| norm(r.e_p)));
+    position.push(constant(
+        "5 cm (recovery)",
+        f.recovery.position_tolerance,
+        len,
+    ));
+    let figures: Vec<(&str, &str, Vec<(&str, &str, Vec<Curve>)>)> = vec![
+        (
+            "failure_position",
+            "position error",
+            vec![("e_p = p − p_r", "e_p [m]", position)],
+        ),
+        (
+            "failure_attitude",
+            "attitude error",
+            vec![
+                ("(a) e_R (5.9)", "e_R [-]", curves3(log, "e_R", |r| r.e_r)),
+                (
+                    "(b) Ψ(R, R_d) (5.8)",
+                    "Ψ [-]",
+                    vec![series("Ψ", &|r| r.psi)],
+                ),
+            ],
+        ),
+        (
+            "failure_inputs",
+            "rotor thrusts",
+            vec![("rotor thrusts T_i = c_f u_i (applied)", "T [N]", thrust)],
+        ),
+    ];
+    let t: Vec<f64> = log.iter().map(|r| r.t).collect();
+    let mut written = Vec::new();
+    for (file, what, panels) in figures {
+        let title = format!(
+            "{platform}, {}: {what} — {event} (not a thesis figure)",
+            sim.scenario.name
+        );
+        let path = dir.join(format!("{file}.svg"));
+        draw_marked(&path, &title, &t, &panels, &markers).map_err(|e| CliError::Io {
+            path: path.display().to_string(),
+            message: format!("drawing failed: {e}"),
+        })?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+fn draw_marked(
+    path: &Path,
+    title: &str,
+    t: &[f64],
+    panels: &[(&str, &str, Vec<Curve>)],
+    markers: &[(f64, String)],
+) -> DrawResult {
+    let height = 420 * panels.len() as u32 + 60;
+    let root = SVGBackend::new(path, (1000, height)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(title, ("sans-serif", 18))?;
+    let areas = root.split_evenly((panels.len(), 1));
+    for (area, (sub, y_label, curves)) in areas.iter().zip(panels) {
+        // The markers are drawn as two-point dashed curves spanning the panel's value range.
+        let (lo, hi) = curves
+            .iter()
+            .flat_map(|c| c.values.iter().copied())
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        let (lo, hi) = if lo.is_finite() {
+            (lo, hi)
+        } else {
+            (-1.0, 1.0)
+        };
+        panel_with_markers(area, sub, y_label, t, curves, markers, (lo, hi))?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+fn panel_with_markers(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    sub: &str,
+    y_label: &str,
+    t: &[f64],
+    curves: &[Curve],
+    markers: &[(f64, String)],
+    (lo, hi): (f64, f64),
+) -> DrawResult {
+    let (t0, t1) = (
+        t.first().copied().unwrap_or(0.0),
+        t.last().copied().unwrap_or(1.0).max(1e-9),
+    );
+    let pad = ((hi - lo) * 0.06).max(1e-6 * (1.0 + hi.abs()));
+    let (y0, y1) = (lo - pad, hi + pad);
+    let mut chart = ChartBuilder::on(area)
+        .caption(sub, ("sans-serif", 17))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(72)
+        .build_cartesian_2d(t0..t1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc(y_label)
+        .label_style(("sans-serif", 14))
+        .draw()?;
+    let mut solid = 0;
+    for c in curves {
+        let pts = decimate(t, &c.values);
+        if c.dashed {
+            let style = BLACK.mix(0.55).stroke_width(1);
+            let s = chart.draw_series(DashedLineSeries::new(pts, 6, 4, style))?;
+            if !c.name.is_empty() {
+                s.label(c.name.as_str())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            }
+        } else {
+            let color = COLORS[solid % COLORS.len()];
+            solid += 1;
+            chart
+                .draw_series(LineSeries::new(pts, color.stroke_width(2)))?
+                .label(c.name.as_str())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+    }
+    for (k, (tm, label)) in markers.iter().enumerate() {
+        let color = if k == 0 { RED } else { RGBColor(0, 128, 0) };
+        let style = color.stroke_width(2);
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(*tm, y0), (*tm, y1)],
+                8,
+                5,
+                style,
+            ))?
+            .label(format!("{label} (t = {tm:.3} s)"))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.4))
+        .label_font(("sans-serif", 14))
+        .draw()?;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
