@@ -82,8 +82,9 @@ impl HoverDirection {
     /// [`HoverDirection::default_for`] (bit for bit: b̂ is then unique up to sign). For dim ker F2 ≥ 2,
     /// b̂ is the hover point of the margin LP of (4.8) in [`crate::analysis::hover_direction`]: the unit
     /// b̂ ∈ ker F2 whose hover input δ b̂ lies farthest (as a fraction of each rotor's range) from the
-    /// thrust limits, searched over the sphere of admissible d* (not re-coded here). If that search finds
-    /// nothing (rank F2 < 3, or the weight cannot be carried), the default is returned, as before.
+    /// thrust limits, searched over the sphere of admissible d* (not re-coded here); the default competes
+    /// as one more candidate and the larger margin wins. If the search finds nothing (rank F2 < 3, or
+    /// the weight cannot be carried), the default is returned, as before.
     ///
     /// What changes in the thesis when dim ker F2 ≥ 2:
     /// - *Uniqueness of d\* after (4.9)* ("determined solely by the platform's characteristics …
@@ -99,9 +100,22 @@ impl HoverDirection {
         if alloc.kernel_dim() <= 1 {
             return Self::default_for(alloc);
         }
-        crate::analysis::hover_direction(platform, alloc)
-            .and_then(|h| Self::from_b_hat(alloc, h.b_hat))
-            .or_else(|| Self::default_for(alloc))
+        let lp = crate::analysis::hover_direction(platform, alloc)
+            .and_then(|h| Self::from_b_hat(alloc, h.b_hat));
+        let default = Self::default_for(alloc);
+        // The LP search over d* is a pattern search (best found, not a certified optimum): on the intact
+        // Y hexarotor it ends 1.1e-4 below the projection of 𝟙, so the default competes as one more
+        // candidate and the larger margin wins (ties: the LP point).
+        let limits = crate::analysis::InputLimits::of(platform);
+        let margin = |h: &Self| {
+            let u = &h.b_hat * h.hover_scale(platform);
+            limits.margin(&u).0
+        };
+        match (lp, default) {
+            (Some(l), Some(d)) if margin(&d) > margin(&l) => Some(d),
+            (Some(l), _) => Some(l),
+            (None, d) => d,
+        }
     }
 
     /// δ = m g / ‖F1 b̂‖ of (4.7): the hover input is u = δ b̂.

@@ -28,7 +28,11 @@ static GLOBAL: Counting = Counting;
 fn a_failure_run_allocates_nothing_per_step() {
     let count = |duration: f64| {
         let mut sc = Scenario::hover(duration);
-        sc.platform = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/platforms/y_hexarotor.toml").into();
+        sc.platform = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../examples/platforms/y_hexarotor.toml"
+        )
+        .into();
         let sim = Simulator::new(&sc)
             .unwrap()
             .with_failure(FailureSpec {
@@ -46,6 +50,14 @@ fn a_failure_run_allocates_nothing_per_step() {
         after - before
     };
     let (short, long) = (count(1.0), count(3.0));
-    assert_eq!(short, long, "1000 more steps allocated {} times", long - short);
-    assert!(short > 0, "negative control: the set-up and the summary do allocate");
+    assert_eq!(
+        short,
+        long,
+        "1000 more steps allocated {} times",
+        long - short
+    );
+    assert!(
+        short > 0,
+        "negative control: the set-up and the summary do allocate"
+    );
 }
