@@ -4,5 +4,6 @@
 pub mod checks;
 pub mod cmd;
 pub mod labels;
+pub mod proof_graph;
 pub mod registry;
 pub mod report;

@@ -5,6 +5,7 @@
 //! appendices), and a report lists claims in exactly this order.
 
 mod context;
+mod dependencies;
 mod entries;
 mod outcome;
 
@@ -13,6 +14,9 @@ use std::fmt;
 use serde::{Serialize, Serializer};
 
 pub use context::{AnalysisParams, AuditContext, DEFAULT_BUDGET, DEFAULT_SEED, DEFAULT_TOLERANCE};
+pub use dependencies::{
+    Dependencies, DependencyTable, PROOF_GRAPH_TOML, dependencies, parse_table,
+};
 pub use outcome::{Outcome, Verdict};
 
 /// A claim's identifier, exactly the thesis label: "(6.28)", "(D.6)", "Prop 6.1", "Def 3.1",
@@ -132,11 +136,21 @@ impl Claim {
     pub fn run(&self, ctx: &AuditContext) -> Outcome {
         (self.check)(ctx)
     }
+
+    /// What the claim rests on (the proof graph's row for its label), if the table has one.
+    pub fn dependencies(&self) -> Option<&'static Dependencies> {
+        dependencies::dependencies(self.id.as_str())
+    }
 }
 
 /// The whole registry, in thesis order.
 pub fn registry() -> Vec<Claim> {
     entries::all()
+}
+
+/// The registry's ids, in thesis order.
+pub fn ids() -> Vec<String> {
+    registry().into_iter().map(|c| c.id.0).collect()
 }
 
 /// The entry with this id, if any.
