@@ -11,7 +11,9 @@ use rayon::prelude::*;
 use serde::Serialize;
 use serde_json::{Value, json};
 
-use crate::registry::{AuditContext, Claim, Outcome, Verdict, registry};
+use crate::bottom_line::{AuditView, Summary, summarise};
+use crate::proof_graph::{EdgeKind, ProofGraph, RootFinding, Support};
+use crate::registry::{AuditContext, Claim, Outcome, Verdict, registry, table};
 
 /// The version of the tool and the revision it was built from.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -58,6 +60,51 @@ pub struct ClaimResult {
     pub evidence: Value,
     /// For violated claims, a point that reproduces.
     pub counterexample: Option<Value>,
+    /// Labels its derivation rests on (the proof graph, registry/proof_graph.toml).
+    pub uses: Vec<String>,
+    /// Labels of the premises the thesis states for it.
+    pub premises: Vec<String>,
+    /// Those premises in words, if the thesis states them.
+    pub premise_text: Option<String>,
+    /// The root label when this claim's finding repeats another's.
+    pub same_finding_as: Option<String>,
+    /// Whether every step it rests on stands.
+    pub support: Support,
+}
+
+/// The proof graph as data: nodes (every claim in the graph) and edges "used → user".
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GraphJson {
+    /// The main result at the top.
+    pub main_result: String,
+    /// One per claim that has a row in the table or an edge.
+    pub nodes: Vec<GraphNode>,
+    /// Edges from the used label (or premise) to the user.
+    pub edges: Vec<GraphEdge>,
+    /// True when the graph has a cycle (a defect; the tests forbid it).
+    pub cyclic: bool,
+}
+
+/// A node of [`GraphJson`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GraphNode {
+    /// The label.
+    pub id: String,
+    /// Its verdict.
+    pub verdict: Verdict,
+    /// For a finding: the root it is counted under (itself for a root).
+    pub root: Option<String>,
+}
+
+/// An edge of [`GraphJson`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GraphEdge {
+    /// The used label or premise.
+    pub from: String,
+    /// The user.
+    pub to: String,
+    /// `uses` or `premise`.
+    pub kind: EdgeKind,
 }
 
 /// The whole audit. Field order is the JSON order; see docs/audit-json.md.
@@ -75,10 +122,16 @@ pub struct AuditReport {
     pub params: Value,
     /// Seed, budget, tolerance.
     pub settings: Settings,
+    /// The bottom line: each main result, the explicit questions, computed.
+    pub summary: Summary,
     /// Every claim, in registry (thesis) order.
     pub claims: Vec<ClaimResult>,
     /// Number of claims per verdict (every verdict present, zeros included).
     pub counts: BTreeMap<String, usize>,
+    /// Root findings (duplicates counted once), ranked by how much of Prop 6.1 they break.
+    pub root_findings: Vec<RootFinding>,
+    /// The proof graph.
+    pub graph: GraphJson,
 }
 
 /// The title used when the thesis text is not available.
@@ -105,16 +158,47 @@ pub fn run_audit(ctx: &AuditContext) -> AuditReport {
 /// Runs the given claims (in the given order) against `ctx`.
 pub fn run_claims(ctx: &AuditContext, claims: &[Claim]) -> AuditReport {
     let outcomes: Vec<Outcome> = claims.par_iter().map(|c| run_one(c, ctx)).collect();
+    report_from(ctx, claims, outcomes)
+}
+
+/// The report of `claims` with their computed `outcomes` (same order): the proof graph, support,
+/// root findings and the bottom line are computed here.
+pub fn report_from(ctx: &AuditContext, claims: &[Claim], outcomes: Vec<Outcome>) -> AuditReport {
+    let ids: Vec<&str> = claims.iter().map(|c| c.id.as_str()).collect();
+    let graph = ProofGraph::build(&ids, table());
+    let verdicts: Vec<Verdict> = outcomes.iter().map(|o| o.verdict).collect();
+    let analysis = graph.analyse(&verdicts);
+    let pairs: Vec<(String, Verdict)> = ids
+        .iter()
+        .zip(&verdicts)
+        .map(|(i, v)| (i.to_string(), *v))
+        .collect();
+    let summary = summarise(&AuditView {
+        ctx,
+        verdicts: &pairs,
+        graph: &graph,
+        analysis: &analysis,
+    });
+    let graph_json = graph_json(&graph, &verdicts, &analysis.root_of);
     let results: Vec<ClaimResult> = claims
         .iter()
         .zip(outcomes)
-        .map(|(c, o)| ClaimResult {
-            id: c.id.to_string(),
-            kind: c.kind.as_str().into(),
-            verdict: o.verdict,
-            summary: o.summary,
-            evidence: o.evidence,
-            counterexample: o.counterexample,
+        .zip(analysis.support.iter().cloned())
+        .map(|((c, o), support)| {
+            let deps = c.dependencies();
+            ClaimResult {
+                id: c.id.to_string(),
+                kind: c.kind.as_str().into(),
+                verdict: o.verdict,
+                summary: o.summary,
+                evidence: o.evidence,
+                counterexample: o.counterexample,
+                uses: deps.map(|d| d.uses.clone()).unwrap_or_default(),
+                premises: deps.map(|d| d.premises.clone()).unwrap_or_default(),
+                premise_text: deps.and_then(|d| d.premise_text.clone()),
+                same_finding_as: deps.and_then(|d| d.same_finding_as.clone()),
+                support,
+            }
         })
         .collect();
     let mut counts: BTreeMap<String, usize> = Verdict::ALL
@@ -146,8 +230,44 @@ pub fn run_claims(ctx: &AuditContext, claims: &[Claim]) -> AuditReport {
             budget: ctx.budget,
             tolerance: ctx.tolerance,
         },
+        summary,
         claims: results,
         counts,
+        root_findings: analysis.root_findings,
+        graph: graph_json,
+    }
+}
+
+fn graph_json(
+    graph: &ProofGraph,
+    verdicts: &[Verdict],
+    root_of: &std::collections::HashMap<petgraph::graph::NodeIndex, petgraph::graph::NodeIndex>,
+) -> GraphJson {
+    use petgraph::visit::EdgeRef;
+    let g = &graph.graph;
+    let in_graph = |n: petgraph::graph::NodeIndex| {
+        graph.declared.contains(graph.label(n)) || g.neighbors_undirected(n).next().is_some()
+    };
+    GraphJson {
+        main_result: crate::proof_graph::MAIN_RESULT.into(),
+        nodes: g
+            .node_indices()
+            .filter(|&n| in_graph(n))
+            .map(|n| GraphNode {
+                id: graph.label(n).to_string(),
+                verdict: verdicts[n.index()],
+                root: root_of.get(&n).map(|r| graph.label(*r).to_string()),
+            })
+            .collect(),
+        edges: g
+            .edge_references()
+            .map(|e| GraphEdge {
+                from: graph.label(e.source()).to_string(),
+                to: graph.label(e.target()).to_string(),
+                kind: *e.weight(),
+            })
+            .collect(),
+        cyclic: graph.is_cyclic(),
     }
 }
 
@@ -167,8 +287,14 @@ impl AuditReport {
             .count()
     }
 
-    /// The terminal table: id, kind, verdict, one-line summary; then the counts.
+    /// The terminal table at the terminal's width (see [`terminal_width`]).
     pub fn to_table(&self) -> String {
+        self.to_table_width(terminal_width())
+    }
+
+    /// The terminal report: the bottom line first, then id, kind, verdict and the one-line
+    /// summary cut to fit `width` columns; then the counts.
+    pub fn to_table_width(&self, width: usize) -> String {
         let mut out = String::new();
         let _ = writeln!(out, "hoverproof audit — {}", self.thesis);
         let _ = writeln!(
@@ -183,8 +309,16 @@ impl AuditReport {
             self.settings.budget,
             self.settings.tolerance
         );
+        let _ = writeln!(out, "BOTTOM LINE");
+        for line in self.summary.lines() {
+            let _ = writeln!(out, "{line}");
+        }
+        let _ = writeln!(out);
+        // id 44 + kind 18 + verdict 17 + three spaces.
+        let summary_width = width.saturating_sub(44 + 18 + 17 + 3).max(20);
+        let rule = "-".repeat(width.clamp(80, 400));
         let _ = writeln!(out, "{:<44} {:<18} {:<17} summary", "id", "kind", "verdict");
-        let _ = writeln!(out, "{}", "-".repeat(140));
+        let _ = writeln!(out, "{rule}");
         for c in &self.claims {
             let _ = writeln!(
                 out,
@@ -192,10 +326,10 @@ impl AuditReport {
                 c.id,
                 c.kind,
                 c.verdict.as_str(),
-                one_line(&c.summary, 110)
+                one_line(&c.summary, summary_width)
             );
         }
-        let _ = writeln!(out, "{}", "-".repeat(140));
+        let _ = writeln!(out, "{rule}");
         let _ = writeln!(out, "{}", self.counts_line());
         out
     }
@@ -224,6 +358,15 @@ impl AuditReport {
             "<!-- Generated by `hoverproof audit --markdown docs/audit-report.md`. Do not edit by hand. -->\n"
         );
         let _ = writeln!(out, "Thesis: *{}*\n", self.thesis);
+        let _ = writeln!(out, "## Bottom line\n");
+        for line in self.summary.lines() {
+            let (indent, text) = match line.strip_prefix("  ") {
+                Some(rest) => ("  ", rest),
+                None => ("", line.as_str()),
+            };
+            let _ = writeln!(out, "{indent}- {}", md(text));
+        }
+        let _ = writeln!(out);
         let _ = writeln!(
             out,
             "Tool: hoverproof {} (revision `{}`)\n",
@@ -263,6 +406,27 @@ impl AuditReport {
             );
         }
         let _ = writeln!(out, "| **total** | **{}** |\n", self.claims.len());
+        if !self.root_findings.is_empty() {
+            let _ = writeln!(
+                out,
+                "## Root findings\n\nRanked: on the path to {} first, then by the number of claims downstream; duplicates are counted once, under their root.\n\n| rank | root | verdict | breaks {} | downstream | duplicates |\n|---|---|---|---|---|---|",
+                crate::proof_graph::MAIN_RESULT,
+                crate::proof_graph::MAIN_RESULT
+            );
+            for r in &self.root_findings {
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {} | {} | {} | {} |",
+                    r.rank,
+                    md(&r.id),
+                    r.verdict.as_str(),
+                    if r.breaks_main_result { "yes" } else { "no" },
+                    r.downstream_count,
+                    md(&r.duplicates.join(", "))
+                );
+            }
+            let _ = writeln!(out);
+        }
         let _ = writeln!(
             out,
             "## Claims\n\n| id | kind | verdict | summary |\n|---|---|---|---|"
@@ -315,6 +479,37 @@ impl AuditReport {
     }
 }
 
+/// Columns for the terminal table: `COLUMNS` if set, else the terminal's width (`stty size` on
+/// the controlling terminal) when stdout is a terminal, else [`DEFAULT_WIDTH`].
+pub fn terminal_width() -> usize {
+    use std::io::IsTerminal as _;
+    if let Some(w) = std::env::var("COLUMNS")
+        .ok()
+        .and_then(|c| c.trim().parse::<usize>().ok())
+        .filter(|&w| w > 0)
+    {
+        return w;
+    }
+    if std::io::stdout().is_terminal() {
+        let queried = std::fs::File::open("/dev/tty").ok().and_then(|tty| {
+            let out = std::process::Command::new("stty")
+                .arg("size")
+                .stdin(tty)
+                .output()
+                .ok()?;
+            let text = String::from_utf8(out.stdout).ok()?;
+            text.split_whitespace().nth(1)?.parse::<usize>().ok()
+        });
+        if let Some(w) = queried.filter(|&w| w > 0) {
+            return w;
+        }
+    }
+    DEFAULT_WIDTH
+}
+
+/// Width of the terminal table when no terminal width is known.
+pub const DEFAULT_WIDTH: usize = 160;
+
 fn verdict_md(v: Verdict) -> String {
     match v {
         Verdict::Violated | Verdict::Inconsistent => format!("**{}**", v.as_str()),
@@ -328,7 +523,7 @@ fn md(s: &str) -> String {
 
 fn one_line(s: &str, max: usize) -> String {
     let s = s.replace('\n', " ");
-    if s.chars().count() <= max {
+    if max == 0 || s.chars().count() <= max {
         s
     } else {
         format!("{}…", s.chars().take(max - 1).collect::<String>())

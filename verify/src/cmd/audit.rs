@@ -11,9 +11,10 @@ use crate::registry::{
 use crate::report::run_audit;
 use model::Platform;
 
-/// Arguments of `hoverproof audit`.
+/// The platform, gains, analysis parameters and sampling settings of an audit (shared by
+/// `hoverproof audit` and `hoverproof graph`).
 #[derive(Debug, clap::Args)]
-pub struct AuditArgs {
+pub struct ContextArgs {
     /// Platform TOML file (default: the thesis quadrotor of Table 7.1).
     #[arg(long)]
     pub platform: Option<PathBuf>,
@@ -38,6 +39,14 @@ pub struct AuditArgs {
     /// Samples per sampled check.
     #[arg(long, default_value_t = DEFAULT_BUDGET)]
     pub budget: usize,
+}
+
+/// Arguments of `hoverproof audit`.
+#[derive(Debug, clap::Args)]
+pub struct AuditArgs {
+    /// Platform, gains, parameters, seed and budget.
+    #[command(flatten)]
+    pub context: ContextArgs,
     /// Write the Markdown report here.
     #[arg(long)]
     pub markdown: Option<PathBuf>,
@@ -50,6 +59,13 @@ pub struct AuditArgs {
 }
 
 impl AuditArgs {
+    /// The audit context these arguments describe, validated.
+    pub fn context(&self) -> Result<AuditContext, CliError> {
+        self.context.context()
+    }
+}
+
+impl ContextArgs {
     /// The audit context these arguments describe, validated.
     pub fn context(&self) -> Result<AuditContext, CliError> {
         let mut ctx = AuditContext::thesis_default();

@@ -15,7 +15,7 @@ use serde::{Serialize, Serializer};
 
 pub use context::{AnalysisParams, AuditContext, DEFAULT_BUDGET, DEFAULT_SEED, DEFAULT_TOLERANCE};
 pub use dependencies::{
-    Dependencies, DependencyTable, PROOF_GRAPH_TOML, dependencies, parse_table,
+    Dependencies, DependencyTable, PROOF_GRAPH_TOML, dependencies, parse_table, table,
 };
 pub use outcome::{Outcome, Verdict};
 

@@ -6,6 +6,8 @@
 //! `same_finding_as` is counted once, under its root) and ranked by how much of the main result
 //! (Prop 6.1) they break.
 
+pub mod render;
+
 use std::collections::{BTreeSet, HashMap};
 
 use petgraph::Direction;
@@ -67,7 +69,10 @@ impl ProofGraph {
                 unknown.push((label.clone(), "table key".into()));
                 continue;
             };
-            for (list, kind) in [(&deps.uses, EdgeKind::Uses), (&deps.premises, EdgeKind::Premise)] {
+            for (list, kind) in [
+                (&deps.uses, EdgeKind::Uses),
+                (&deps.premises, EdgeKind::Premise),
+            ] {
                 for used in list {
                     match index.get(used) {
                         Some(&from) => {
@@ -218,14 +223,14 @@ impl ProofGraph {
         // finding of the group in registry order. One finding, one root, counted once.
         let mut groups: std::collections::BTreeMap<String, Vec<NodeIndex>> = Default::default();
         for i in self.graph.node_indices().filter(|&i| finding(i)) {
-            groups.entry(self.group_key(self.label(i))).or_default().push(i);
+            groups
+                .entry(self.group_key(self.label(i)))
+                .or_default()
+                .push(i);
         }
         let mut root_of = HashMap::new();
         for (key, members) in &groups {
-            let rep = self
-                .node(key)
-                .filter(|&k| finding(k))
-                .unwrap_or(members[0]);
+            let rep = self.node(key).filter(|&k| finding(k)).unwrap_or(members[0]);
             for &m in members {
                 root_of.insert(m, rep);
             }
@@ -329,7 +334,9 @@ impl ProofGraph {
             .map(|i| {
                 let declared = self.declared.contains(self.label(i));
                 let (b, c) = (&broken[i.index()], &cond[i.index()]);
-                let status = if !declared && self.graph.edges_directed(i, Direction::Incoming).count() == 0 {
+                let status = if !declared
+                    && self.graph.edges_directed(i, Direction::Incoming).count() == 0
+                {
                     "not_in_graph"
                 } else if !b.is_empty() {
                     "unsupported"
@@ -370,7 +377,10 @@ mod tests {
     "#;
 
     fn toy() -> ProofGraph {
-        ProofGraph::build(&["a", "b", "c", "d", "e", "main"], &parse_table(TOY).unwrap())
+        ProofGraph::build(
+            &["a", "b", "c", "d", "e", "main"],
+            &parse_table(TOY).unwrap(),
+        )
     }
 
     #[test]
@@ -378,7 +388,11 @@ mod tests {
         let g = toy();
         let ok = vec![Verdict::Verified; 6];
         let a = g.analyse(&ok);
-        assert!(a.support.iter().all(|s| s.status == "supported"), "{:?}", a.support);
+        assert!(
+            a.support.iter().all(|s| s.status == "supported"),
+            "{:?}",
+            a.support
+        );
         assert!(a.root_findings.is_empty());
         // Negative control: a violated at the bottom.
         let mut bad = ok.clone();
@@ -437,7 +451,10 @@ mod tests {
             uses = ["r"]
         "#;
         // x has 3 downstream (y, z, w) but q breaks Prop 6.1 (downstream r, Prop 6.1).
-        let g = ProofGraph::build(&["x", "y", "z", "w", "q", "r", "Prop 6.1"], &parse_table(&t).unwrap());
+        let g = ProofGraph::build(
+            &["x", "y", "z", "w", "q", "r", "Prop 6.1"],
+            &parse_table(&t).unwrap(),
+        );
         let mut v = vec![Verdict::Verified; 7];
         v[0] = Verdict::Violated;
         v[4] = Verdict::Unstated;
@@ -450,7 +467,8 @@ mod tests {
 
     #[test]
     fn unknown_labels_and_cycles_are_detected() {
-        let t = parse_table("[\"a\"]\nuses = [\"b\", \"nope\"]\n[\"b\"]\nuses = [\"a\"]\n").unwrap();
+        let t =
+            parse_table("[\"a\"]\nuses = [\"b\", \"nope\"]\n[\"b\"]\nuses = [\"a\"]\n").unwrap();
         let g = ProofGraph::build(&["a", "b"], &t);
         assert_eq!(g.unknown_labels.len(), 1);
         assert!(g.is_cyclic());
