@@ -8,8 +8,6 @@
 //! Certificates (a certified region of attraction, a certified answer on whether V decreases near
 //! hover) plug in as [`CertifiedLine`]s through [`CERTIFIERS`].
 
-use std::fmt::Write as _;
-
 use bounds::region::Criterion;
 use bounds::synthesis::{SynthesisConfig, synthesize};
 use bounds::{Analysis, PlantConstants, W2Variant};
@@ -123,12 +121,48 @@ impl AuditView<'_> {
             set.extend(s.unsupported_by.iter().cloned());
             set.extend(s.premises_not_discharged.iter().cloned());
         }
-        self.analysis
+        // Closest to the result first (edges from it backwards), then the global rank.
+        let mut dist: std::collections::HashMap<String, usize> = Default::default();
+        let mut frontier: Vec<String> = ids.iter().map(|s| s.to_string()).collect();
+        for d in 0..=self.graph.graph.node_count() {
+            let mut next = Vec::new();
+            for id in frontier {
+                if dist.contains_key(&id) {
+                    continue;
+                }
+                dist.insert(id.clone(), d);
+                if let Some(n) = self.graph.node(&id) {
+                    next.extend(
+                        self.graph
+                            .graph
+                            .neighbors_directed(n, petgraph::Direction::Incoming)
+                            .map(|p| self.graph.label(p).to_string()),
+                    );
+                }
+            }
+            if next.is_empty() {
+                break;
+            }
+            frontier = next;
+        }
+        let mut ranked: Vec<(usize, usize, String)> = self
+            .analysis
             .root_findings
             .iter()
             .filter(|r| set.contains(&r.id))
-            .map(|r| r.id.clone())
-            .collect()
+            .map(|r| {
+                // A root's distance: the nearest of its group (its duplicates count as itself).
+                let d = std::iter::once(&r.id)
+                    .chain(&r.duplicates)
+                    .filter_map(|m| dist.get(m))
+                    .min()
+                    .copied()
+                    .unwrap_or(usize::MAX);
+                (d, r.rank, r.id.clone())
+            })
+            .collect();
+        ranked.sort();
+        ranked.into_iter().map(|(_, _, id)| id).collect()
     }
 
     fn with_verdicts(&self, ids: &[String]) -> String {
@@ -660,32 +694,35 @@ fn fixed(x: f64) -> String {
 }
 
 impl Summary {
-    /// The bottom line as text lines (terminal and Markdown share them).
+    /// The bottom line as text lines (terminal and Markdown share them): Prop 6.1 with why, the
+    /// deciding root findings, what holds instead and the explicit questions; then the other main
+    /// results; then the finding counts. Indented lines belong to the result above them.
     pub fn lines(&self) -> Vec<String> {
         let mut out = Vec::new();
         for r in &self.main_results {
             let status = r.status.to_uppercase().replace('_', " ");
-            let mut line = format!("{} — {}: {status}. {}", r.id, r.statement, r.because);
+            out.push(format!("{} — {}: {status}", r.id, r.statement));
+            out.push(format!("  why: {}", r.because));
             if !r.deciding_findings.is_empty() {
                 let shown: Vec<&str> = r
                     .deciding_findings
                     .iter()
-                    .take(6)
+                    .take(8)
                     .map(String::as_str)
                     .collect();
-                let more = r.deciding_findings.len().saturating_sub(shown.len());
-                let _ = write!(
-                    line,
-                    ". Deciding root findings: {}{}",
-                    shown.join(", "),
-                    if more > 0 {
-                        format!(" (+{more} more)")
-                    } else {
-                        String::new()
-                    }
-                );
+                let more = r.deciding_findings.len() - shown.len();
+                let what = if r.status == "established" {
+                    "findings in its support (not deciding: the result is computed for this platform)"
+                } else {
+                    "deciding root findings, nearest first"
+                };
+                let tail = if more > 0 {
+                    format!(" (+{more} more)")
+                } else {
+                    String::new()
+                };
+                out.push(format!("  {what}: {}{tail}", shown.join(", ")));
             }
-            out.push(line);
             if let Some(h) = &r.holds_instead {
                 out.push(format!("  what holds instead: {h}"));
             }
@@ -693,18 +730,14 @@ impl Summary {
                 for c in &self.certified {
                     out.push(format!("  certified: {}", c.statement));
                 }
+                for q in &self.questions {
+                    let a = q.answer.replace('_', " ").to_uppercase();
+                    out.push(format!("  Q: {} {a} — {}", q.question, q.because));
+                }
             }
         }
-        for q in &self.questions {
-            out.push(format!(
-                "Q: {} A: {} — {}",
-                q.question,
-                q.answer.replace('_', " "),
-                q.because
-            ));
-        }
         out.push(format!(
-            "{} root findings ({} findings, duplicates counted once); ranked in root_findings of the JSON",
+            "{} root findings ({} claims with a finding; duplicates counted once), ranked in the JSON's root_findings",
             self.root_findings, self.findings
         ));
         out
@@ -786,6 +819,48 @@ mod tests {
         assert!(!l.hurwitz());
         let line = prop_6_1(&view_with(&bad, &v, &graph, &a), Some(&l), &adm);
         assert!(line.holds_instead.unwrap().contains("not Hurwitz"));
+    }
+
+    /// The local quadratic test agrees with the exact V̇ along the flow (fuzz::flow, dual numbers):
+    /// at x = ε u, u the top eigenvector of sym(PA), V̇(x) ≈ ε² λ_max; and at the bottom
+    /// eigenvector V̇ ≈ ε² λ_min (negative control: the other sign).
+    #[test]
+    fn the_local_quadratic_matches_the_exact_rate_of_v() {
+        let ctx = AuditContext::thesis_default();
+        let l = LocalFacts::of(&ctx).unwrap();
+        let mut setup = fuzz::Setup::thesis().unwrap();
+        let (c1, c2) = (
+            0.5 * setup.c1_upper,
+            0.5 * (setup.c2_interval.0 + setup.c2_interval.1),
+        );
+        setup.c1 = c1;
+        setup.c2 = c2;
+        let p0 = hessian(&l, 0.0, 0.0);
+        let p = p0 + (hessian(&l, 1.0, 0.0) - p0) * c1 + (hessian(&l, 0.0, 1.0) - p0) * c2;
+        let a = l.lin.jacobian;
+        let sym = (p * a + a.transpose() * p) * 0.5;
+        let eig = SymmetricEigen::new(sym);
+        for pick in [eig.eigenvalues.imax(), eig.eigenvalues.imin()] {
+            let (lambda, u) = (
+                eig.eigenvalues[pick],
+                eig.eigenvectors.column(pick).into_owned(),
+            );
+            let eps = 1e-4;
+            let x = u * eps;
+            let state = State {
+                p: Vector3::new(x[0], x[1], x[2]),
+                v: Vector3::new(x[3], x[4], x[5]),
+                r: l.lin.equilibrium_attitude * exp_so3(&Vector3::new(x[6], x[7], x[8])),
+                omega: Vector3::new(x[9], x[10], x[11]),
+            };
+            let f = fuzz::flow::flow(&setup, &state);
+            let exact = f.v1_dot + f.v2_dot;
+            let quad = lambda * eps * eps;
+            assert!(
+                (exact - quad).abs() <= 1e-3 * quad.abs() + 1e-12,
+                "λ = {lambda}: exact V̇ = {exact}, quadratic {quad}"
+            );
+        }
     }
 
     /// The Hessian of V at hover is P ≻ 0 for small positive c1, c2, and its (e_p, v) block is the

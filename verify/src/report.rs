@@ -165,7 +165,11 @@ pub fn run_claims(ctx: &AuditContext, claims: &[Claim]) -> AuditReport {
 /// root findings and the bottom line are computed here.
 pub fn report_from(ctx: &AuditContext, claims: &[Claim], outcomes: Vec<Outcome>) -> AuditReport {
     let ids: Vec<&str> = claims.iter().map(|c| c.id.as_str()).collect();
-    let graph = ProofGraph::build(&ids, table());
+    let steps = claims
+        .iter()
+        .map(|c| c.kind == crate::registry::ClaimKind::DerivationStep)
+        .collect();
+    let graph = ProofGraph::build(&ids, table()).with_derivation_steps(steps);
     let verdicts: Vec<Verdict> = outcomes.iter().map(|o| o.verdict).collect();
     let analysis = graph.analyse(&verdicts);
     let pairs: Vec<(String, Verdict)> = ids

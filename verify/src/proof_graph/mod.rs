@@ -51,6 +51,9 @@ pub struct ProofGraph {
     pub declared: BTreeSet<String>,
     /// `same_finding_as` of each label that declares one.
     pub same_finding_as: HashMap<String, String>,
+    /// Per node: a derivation step (its `verified` says the step follows, not that its
+    /// conclusion holds, so it does not stop the spread of a finding upstream of it).
+    pub derivation_step: Vec<bool>,
 }
 
 impl ProofGraph {
@@ -65,20 +68,22 @@ impl ProofGraph {
         let mut unknown = Vec::new();
         let mut same = HashMap::new();
         for (label, deps) in table {
-            let Some(&to) = index.get(label) else {
+            // An unknown key is listed, and so is every unknown label it names.
+            let to = index.get(label).copied();
+            if to.is_none() {
                 unknown.push((label.clone(), "table key".into()));
-                continue;
-            };
+            }
             for (list, kind) in [
                 (&deps.uses, EdgeKind::Uses),
                 (&deps.premises, EdgeKind::Premise),
             ] {
                 for used in list {
-                    match index.get(used) {
-                        Some(&from) => {
+                    match (index.get(used), to) {
+                        (Some(&from), Some(to)) => {
                             graph.update_edge(from, to, kind);
                         }
-                        None => unknown.push((used.clone(), format!("{kind:?} of {label}"))),
+                        (Some(_), None) => {}
+                        (None, _) => unknown.push((used.clone(), format!("{kind:?} of {label}"))),
                     }
                 }
             }
@@ -96,7 +101,16 @@ impl ProofGraph {
             unknown_labels: unknown,
             declared: table.keys().cloned().collect(),
             same_finding_as: same,
+            derivation_step: vec![false; ids.len()],
         }
+    }
+
+    /// Marks the derivation steps (registry order), see [`ProofGraph::derivation_step`].
+    pub fn with_derivation_steps(mut self, steps: Vec<bool>) -> Self {
+        if steps.len() == self.graph.node_count() {
+            self.derivation_step = steps;
+        }
+        self
     }
 
     /// The node of a label.
@@ -241,17 +255,25 @@ impl ProofGraph {
         let main = self.node(MAIN_RESULT);
         for members in groups.values() {
             let rep = root_of[&members[0]];
-            let mut down = BTreeSet::new();
-            for &m in members {
-                down.extend(self.downstream(self.label(m)));
-            }
-            for m in members {
-                down.remove(m);
-            }
+            let root_label = self.label(rep);
+            // Downstream: the claims whose support names this root (so a verified claim in
+            // between, which stands on its own evidence, stops the spread).
+            let down: BTreeSet<NodeIndex> = self
+                .graph
+                .node_indices()
+                .filter(|i| !members.contains(i))
+                .filter(|i| {
+                    let s = &support[i.index()];
+                    s.unsupported_by
+                        .iter()
+                        .chain(&s.premises_not_discharged)
+                        .any(|r| r == root_label)
+                })
+                .collect();
             let breaks = main.is_some_and(|p| down.contains(&p) || members.contains(&p));
             roots.push(RootFinding {
                 rank: 0,
-                id: self.label(rep).to_string(),
+                id: root_label.to_string(),
                 verdict: verdicts[rep.index()],
                 duplicates: members
                     .iter()
@@ -302,6 +324,16 @@ impl ProofGraph {
         let mut broken: Vec<BTreeSet<NodeIndex>> = vec![BTreeSet::new(); n];
         let mut cond: Vec<BTreeSet<NodeIndex>> = vec![BTreeSet::new(); n];
         let mut unchecked: Vec<BTreeSet<NodeIndex>> = vec![BTreeSet::new(); n];
+        // A claim we verified with proof-grade evidence stands on its own (unless it is only a
+        // derivation step): a defect in the thesis's derivation of it does not spread past it.
+        let stands_alone = |p: NodeIndex| {
+            verdicts.get(p.index()) == Some(&Verdict::Verified)
+                && !self
+                    .derivation_step
+                    .get(p.index())
+                    .copied()
+                    .unwrap_or(false)
+        };
         for &x in &order {
             let (mut b, mut c, mut u) = (BTreeSet::new(), BTreeSet::new(), BTreeSet::new());
             for p in self.parents(x, EdgeKind::Uses) {
@@ -311,16 +343,22 @@ impl ProofGraph {
                 if verdicts.get(p.index()) == Some(&Verdict::NotChecked) {
                     u.insert(p);
                 }
-                b.extend(broken[p.index()].iter().copied());
-                c.extend(cond[p.index()].iter().copied());
-                u.extend(unchecked[p.index()].iter().copied());
+                // A step we verified (proof-grade) stands on its own evidence: a defect in the
+                // thesis's derivation of it does not propagate past it.
+                if !stands_alone(p) {
+                    b.extend(broken[p.index()].iter().copied());
+                    c.extend(cond[p.index()].iter().copied());
+                    u.extend(unchecked[p.index()].iter().copied());
+                }
             }
             for p in self.parents(x, EdgeKind::Premise) {
                 if let Some(r) = root_of.get(&p) {
                     c.insert(*r);
                 }
-                c.extend(broken[p.index()].iter().copied());
-                c.extend(cond[p.index()].iter().copied());
+                if !stands_alone(p) {
+                    c.extend(broken[p.index()].iter().copied());
+                    c.extend(cond[p.index()].iter().copied());
+                }
             }
             broken[x.index()] = b;
             cond[x.index()] = c;
@@ -386,7 +424,7 @@ mod tests {
     #[test]
     fn a_planted_violation_makes_its_downstream_unsupported() {
         let g = toy();
-        let ok = vec![Verdict::Verified; 6];
+        let ok = vec![Verdict::HoldsOnSamples; 6];
         let a = g.analyse(&ok);
         assert!(
             a.support.iter().all(|s| s.status == "supported"),
@@ -403,6 +441,12 @@ mod tests {
         assert_eq!(a.support[3].status, "conditional", "a is a premise of d");
         assert_eq!(a.support[3].premises_not_discharged, vec!["a".to_string()]);
         assert_eq!(a.support[5].status, "unsupported");
+        assert_eq!(a.root_findings[0].downstream_count, 5, "b, c, d, e, main");
+        // A verified step stands on its own evidence: b verified stops the spread to c.
+        bad[1] = Verdict::Verified;
+        let a = g.analyse(&bad);
+        assert_eq!(a.support[1].status, "unsupported", "b's own derivation");
+        assert_eq!(a.support[2].status, "supported");
     }
 
     #[test]
@@ -455,7 +499,7 @@ mod tests {
             &["x", "y", "z", "w", "q", "r", "Prop 6.1"],
             &parse_table(&t).unwrap(),
         );
-        let mut v = vec![Verdict::Verified; 7];
+        let mut v = vec![Verdict::HoldsOnSamples; 7];
         v[0] = Verdict::Violated;
         v[4] = Verdict::Unstated;
         let a = g.analyse(&v);
