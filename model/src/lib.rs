@@ -5,11 +5,13 @@
 
 pub mod allocation;
 pub mod analysis;
+pub mod chart;
 pub mod controller;
 pub mod dynamics;
 pub mod error;
 pub mod gains;
 pub mod integrator;
+pub mod interval;
 pub mod linearization;
 pub mod platform;
 pub mod scalar;

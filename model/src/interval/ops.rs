@@ -1,0 +1,302 @@
+//! Arithmetic of [`Ival`]: the value by inari (outward rounding), the derivatives by the chain rule.
+
+use std::cmp::Ordering;
+use std::ops::{
+    Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Rem, RemAssign, Sub, SubAssign,
+};
+
+use inari::Interval;
+
+use super::{Ival, point, record_domain, record_undecided, record_unsupported};
+
+fn zero() -> Interval {
+    point(0.0)
+}
+
+/// Records a domain event when an enclosure came out empty.
+fn check(i: Interval) -> Interval {
+    if i.is_empty() {
+        record_domain();
+    }
+    i
+}
+
+impl<const N: usize> Add for Ival<N> {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        let mut d = self.d;
+        for (a, b) in d.iter_mut().zip(o.d) {
+            *a = *a + b;
+        }
+        Ival {
+            re: self.re + o.re,
+            d,
+        }
+    }
+}
+
+impl<const N: usize> Sub for Ival<N> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        let mut d = self.d;
+        for (a, b) in d.iter_mut().zip(o.d) {
+            *a = *a - b;
+        }
+        Ival {
+            re: self.re - o.re,
+            d,
+        }
+    }
+}
+
+impl<const N: usize> Neg for Ival<N> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        let mut d = self.d;
+        for a in d.iter_mut() {
+            *a = -*a;
+        }
+        Ival { re: -self.re, d }
+    }
+}
+
+impl<const N: usize> Mul for Ival<N> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        let mut d = self.d;
+        for (a, b) in d.iter_mut().zip(o.d) {
+            // (uv)' = u' v + u v'.
+            *a = *a * o.re + self.re * b;
+        }
+        Ival {
+            re: self.re * o.re,
+            d,
+        }
+    }
+}
+
+impl<const N: usize> Div for Ival<N> {
+    type Output = Self;
+    #[inline]
+    fn div(self, o: Self) -> Self {
+        if o.re.contains(0.0) {
+            record_domain();
+        }
+        let re = check(self.re / o.re);
+        let mut d = self.d;
+        for (a, b) in d.iter_mut().zip(o.d) {
+            // (u/v)' = (u' − (u/v) v') / v: the enclosure of u/v stands for the quotient itself.
+            *a = (*a - re * b) / o.re;
+        }
+        Ival { re, d }
+    }
+}
+
+impl<const N: usize> Rem for Ival<N> {
+    type Output = Self;
+    fn rem(self, _o: Self) -> Self {
+        record_unsupported();
+        Ival::entire()
+    }
+}
+
+macro_rules! assign {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<const N: usize> $tr for Ival<N> {
+            #[inline]
+            fn $f(&mut self, o: Self) {
+                *self = *self $op o;
+            }
+        }
+    };
+}
+assign!(AddAssign, add_assign, +);
+assign!(SubAssign, sub_assign, -);
+assign!(MulAssign, mul_assign, *);
+assign!(DivAssign, div_assign, /);
+assign!(RemAssign, rem_assign, %);
+
+/// The decided order of two value enclosures, or `None` (and an undecided event) when they overlap
+/// and are not the same singleton.
+fn decided_cmp(a: Interval, b: Interval) -> Option<Ordering> {
+    if a.is_empty() || b.is_empty() {
+        record_domain();
+        return None;
+    }
+    if a.sup() < b.inf() {
+        Some(Ordering::Less)
+    } else if a.inf() > b.sup() {
+        Some(Ordering::Greater)
+    } else if a.is_singleton() && b.is_singleton() && a.inf() == b.inf() {
+        Some(Ordering::Equal)
+    } else {
+        record_undecided();
+        None
+    }
+}
+
+/// Compares value parts only (like `num-dual`), and only when the intervals decide it.
+impl<const N: usize> PartialEq for Ival<N> {
+    fn eq(&self, o: &Self) -> bool {
+        decided_cmp(self.re, o.re) == Some(Ordering::Equal)
+    }
+}
+
+impl<const N: usize> PartialOrd for Ival<N> {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        decided_cmp(self.re, o.re)
+    }
+    fn lt(&self, o: &Self) -> bool {
+        decide(
+            self.re.sup() < o.re.inf(),
+            self.re.inf() >= o.re.sup(),
+            self,
+            o,
+        )
+    }
+    fn le(&self, o: &Self) -> bool {
+        decide(
+            self.re.sup() <= o.re.inf(),
+            self.re.inf() > o.re.sup(),
+            self,
+            o,
+        )
+    }
+    fn gt(&self, o: &Self) -> bool {
+        o.lt(self)
+    }
+    fn ge(&self, o: &Self) -> bool {
+        o.le(self)
+    }
+}
+
+/// `true` if `yes` holds for every pair of points, `false` if `no` holds for every pair; otherwise an
+/// undecided event and `false`.
+fn decide<const N: usize>(yes: bool, no: bool, a: &Ival<N>, b: &Ival<N>) -> bool {
+    if a.re.is_empty() || b.re.is_empty() {
+        record_domain();
+        return false;
+    }
+    if yes {
+        true
+    } else {
+        if !no {
+            record_undecided();
+        }
+        false
+    }
+}
+
+impl<const N: usize> Ival<N> {
+    /// Scales every part by the interval `k` (used by the chain rule of unary functions).
+    #[inline]
+    fn chain(self, re: Interval, slope: Interval) -> Self {
+        let mut d = self.d;
+        for a in d.iter_mut() {
+            *a = *a * slope;
+        }
+        Ival { re: check(re), d }
+    }
+
+    /// √x; a domain event if the box reaches below 0.
+    pub fn isqrt(self) -> Self {
+        if self.re.inf() < 0.0 {
+            record_domain();
+        }
+        let re = check(self.re.sqrt());
+        // (√x)' = x' / (2√x); at √x ∋ 0 this is unbounded, which the caller sees as a wide enclosure.
+        let slope = point(1.0) / (point(2.0) * re);
+        self.chain(re, slope)
+    }
+
+    /// x².
+    pub fn isqr(self) -> Self {
+        let re = self.re.sqr();
+        self.chain(re, point(2.0) * self.re)
+    }
+
+    /// 1/x.
+    pub fn irecip(self) -> Self {
+        Ival::<N>::constant(point(1.0)) / self
+    }
+
+    /// |x|: exact sign when decided; otherwise |x| and the hull of ±x' (no branch taken).
+    pub fn iabs(self) -> Self {
+        if self.re.inf() >= 0.0 {
+            self
+        } else if self.re.sup() <= 0.0 {
+            -self
+        } else {
+            let mut d = self.d;
+            for a in d.iter_mut() {
+                *a = a.convex_hull(-*a);
+            }
+            Ival {
+                re: self.re.abs(),
+                d,
+            }
+        }
+    }
+
+    /// max(a, b): the operand that is decided larger, else inari's max and the hull of both gradients.
+    pub fn imax(self, o: Self) -> Self {
+        if self.re.inf() >= o.re.sup() {
+            self
+        } else if o.re.inf() >= self.re.sup() {
+            o
+        } else {
+            let mut d = self.d;
+            for (a, b) in d.iter_mut().zip(o.d) {
+                *a = a.convex_hull(b);
+            }
+            Ival {
+                re: self.re.max(o.re),
+                d,
+            }
+        }
+    }
+
+    /// min(a, b), as [`Ival::imax`].
+    pub fn imin(self, o: Self) -> Self {
+        -((-self).imax(-o))
+    }
+
+    /// x^n by repeated multiplication (n < 0 through 1/x).
+    pub fn ipowi(self, n: i32) -> Self {
+        let mut acc = Ival::constant(point(1.0));
+        let mut base = self;
+        let mut k = n.unsigned_abs();
+        while k > 0 {
+            if k & 1 == 1 {
+                acc = acc * base;
+            }
+            base = base.isqr();
+            k >>= 1;
+        }
+        if n < 0 { acc.irecip() } else { acc }
+    }
+
+    /// A function with no sound enclosure here: an unsupported event and the entire line.
+    pub fn unsupported(self) -> Self {
+        record_unsupported();
+        Ival::entire()
+    }
+
+    /// The sign test x ≥ 0 decided by the enclosure (undecided event otherwise).
+    pub fn decided_nonnegative(self) -> bool {
+        decide(
+            self.re.inf() >= 0.0,
+            self.re.sup() < 0.0,
+            &self,
+            &Ival::from_f64(0.0),
+        )
+    }
+}
+
+pub(super) fn zero_interval() -> Interval {
+    zero()
+}
