@@ -137,6 +137,19 @@ impl ChartLoop {
         Ok((values, jac))
     }
 
+    /// f in the interval scalar at `x` (unchecked: wrap the call in [`certified`]).
+    pub fn interval_field(&self, x: &SVector<Iv, 12>) -> SVector<Iv, 12> {
+        let (c, r, q) = &*self.iv;
+        chart_field(c, r, q, x)
+    }
+
+    /// f in the interval dual numbers at `x` (unchecked: wrap the call in [`certified`]); compose
+    /// with a change of coordinates to get enclosures of derivatives in other coordinates.
+    pub fn dual_field(&self, x: &SVector<IvDual<12>, 12>) -> SVector<IvDual<12>, 12> {
+        let (c, r, q) = &*self.dual;
+        chart_field(c, r, q, x)
+    }
+
     /// The rigorous enclosure of the Jacobian at hover x = 0 (a box of width zero: only rounding
     /// widens it).
     pub fn jacobian_at_hover(&self) -> Result<IntervalMatrix, Events> {

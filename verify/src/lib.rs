@@ -1,6 +1,7 @@
 //! hoverproof's audit: the claim registry of the thesis (one entry per label, each with a check that
 //! computes its verdict), the reports, and the `hoverproof` command line.
 
+pub mod checker;
 pub mod checks;
 pub mod cmd;
 pub mod labels;

@@ -5,6 +5,8 @@
 //! violated claim, 2 for bad input or usage errors, with a one-line `hoverproof: <msg>`.
 
 pub mod audit;
+pub mod certify;
+pub mod check;
 pub mod classify;
 pub mod fuzz;
 pub mod gains;
@@ -35,6 +37,9 @@ pub enum CliError {
     /// The subcommand exists but is not built yet.
     #[error("{0}: not built yet")]
     NotBuilt(&'static str),
+    /// `check`: the certificate does not hold (names the step).
+    #[error("{0}")]
+    CertificateRejected(String),
     /// `--strict` and at least one claim is violated.
     #[error("{0} claim(s) violated (--strict)")]
     StrictViolations(usize),
@@ -44,7 +49,7 @@ impl CliError {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> i32 {
         match self {
-            CliError::StrictViolations(_) => 1,
+            CliError::StrictViolations(_) | CliError::CertificateRejected(_) => 1,
             _ => 2,
         }
     }
@@ -95,6 +100,10 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Search the stability region for counterexamples.
     Fuzz(fuzz::FuzzArgs),
+    /// Certify LES at hover and a region of attraction; write a certificate.
+    Certify(certify::CertifyArgs),
+    /// Re-verify a certificate file independently (exit 0 only if every step holds).
+    Check(check::CheckArgs),
 }
 
 /// Runs a parsed command line.
@@ -105,5 +114,7 @@ pub fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Gains(a) => gains::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Fuzz(a) => fuzz::run(a),
+        Command::Certify(a) => certify::run(a),
+        Command::Check(a) => check::run(a),
     }
 }

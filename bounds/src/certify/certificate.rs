@@ -1,0 +1,96 @@
+//! The certificate file (JSON): everything a checker needs to re-verify the result from the file alone.
+//!
+//! Every real number is a decimal string that parses (Rust `str::parse::<f64>`, IEEE round-to-nearest)
+//! to exactly the f64 the certifier used: the shortest round-trip representation. The content hash is
+//! FNV-1a 64 over the canonical JSON of the certificate with `content_hash` empty — it detects edits,
+//! it is not a signature.
+
+use serde::{Deserialize, Serialize};
+
+use super::region::{Leaf, RegionOptions};
+
+/// The certificate format tag.
+pub const FORMAT: &str = "hoverproof-certificate/1";
+
+/// A decimal string of an f64 that parses back to exactly it.
+pub fn exact(x: f64) -> String {
+    format!("{x:?}")
+}
+
+/// The certificate.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Certificate {
+    /// [`FORMAT`].
+    pub format: String,
+    /// The hoverproof version that wrote it.
+    pub tool_version: String,
+    /// The coordinates and the chart, in words.
+    pub coordinates: String,
+    /// The claim, in words.
+    pub claim: String,
+    /// The platform, as the TOML `Platform::from_toml` reads.
+    pub platform_toml: String,
+    /// k_p, k_v, k_R, k_ω.
+    pub gains: [String; 4],
+    /// The constant reference: p_r and r̂1.
+    pub reference_position: [String; 3],
+    /// r̂1.
+    pub reference_heading: [String; 3],
+    /// R_eq = R_d at rest (row-major), the chart's base point.
+    pub equilibrium_attitude: [[String; 3]; 3],
+    /// L, lower triangular with positive diagonal (row-major); V(x) = xᵀ L Lᵀ x = ‖Lᵀx‖².
+    pub lyapunov_factor: Vec<Vec<String>>,
+    /// P = L Lᵀ rounded to f64 (information only: the certified matrix is L Lᵀ exactly).
+    pub p_rounded: Vec<Vec<String>>,
+    /// Q of AᵀP + PA = −Q (how L was found; not needed to check).
+    pub q_diagonal: Vec<String>,
+    /// μ_LES: N + Nᵀ ≼ −μ I for the whitened Jacobian at hover (as proved by the certifier).
+    pub les_margin: String,
+    /// λ in V̇ ≤ −λV.
+    pub lambda: String,
+    /// The level c.
+    pub c: String,
+    /// ρ: the claim holds on ρ² ≤ V ≤ c.
+    pub inner_radius: String,
+    /// R ≥ √c: the root cube [−R, R]¹² of the partition (y coordinates).
+    pub root_half_width: String,
+    /// The pieces of the segment [0, y] of the mean-value form.
+    pub t_splits: Vec<String>,
+    /// The leaves of the dyadic partition of the root cube.
+    pub boxes: Vec<Leaf>,
+    /// The options of the search (information).
+    pub search: RegionOptions,
+    /// FNV-1a 64 of the canonical JSON with this field empty, hex.
+    pub content_hash: String,
+}
+
+/// FNV-1a, 64 bit.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf29ce484222325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x100000001b3);
+    }
+    h
+}
+
+impl Certificate {
+    /// The hash of the content (with `content_hash` blanked).
+    pub fn compute_hash(&self) -> String {
+        let mut c = self.clone();
+        c.content_hash = String::new();
+        let text = serde_json::to_string(&c).expect("serialisable");
+        format!("{:016x}", fnv1a(text.as_bytes()))
+    }
+
+    /// Sets `content_hash`.
+    pub fn seal(mut self) -> Self {
+        self.content_hash = self.compute_hash();
+        self
+    }
+
+    /// Pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("serialisable")
+    }
+}

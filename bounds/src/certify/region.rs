@@ -1,0 +1,243 @@
+//! Certified region of attraction: the largest level c (bisection) such that V̇ ≤ −λV on
+//! {ρ² ≤ V ≤ c}, V = ‖y‖², y = Lᵀx, by branch-and-bound over boxes of y.
+//!
+//! Every box Y of a dyadic partition of the root cube [−R, R]¹² (R ≥ √c) is either
+//! - *outside*: a rigorous lower bound of ‖y‖² over Y exceeds c, or
+//! - *decreasing*: with h(y) = Lᵀ f(L⁻ᵀ y), h(y) = h(0) + M(y) y with M(y) = ∫₀¹ Dh(ty) dt, and M(y) lies
+//!   in M_Y = Σ_k (t_{k+1} − t_k) [Dh([t_k, t_{k+1}] Y)] (the segment [0, y] swept in pieces, each piece
+//!   enclosed by interval dual numbers). Then V̇ + λV = 2yᵀh(0) + yᵀ(M + Mᵀ + λI)y, and a proof that
+//!   M + Mᵀ + λI ≼ −μ_Y I for all M in M_Y gives V̇ + λV ≤ 2‖y‖‖h(0)‖ − μ_Y‖y‖² ≤ 0 once
+//!   ‖y‖ ≥ ρ_Y = 2‖h(0)‖/μ_Y. (h(0) is the rounding-level residual of the f64 platform constants:
+//!   ≈ 1e-15, so ρ is far below anything physical.)
+//!
+//! A box that is neither is split in half along its widest side (lowest index on ties). The search
+//! is capped; the bisection on c keeps the largest level whose partition closed.
+
+use inari::Interval;
+use model::chart::IntervalMatrix;
+use model::interval::{interval, point};
+use serde::{Deserialize, Serialize};
+
+use super::imat::negative_definite_margin;
+use super::whitened::Whitened;
+
+/// Options of the branch-and-bound.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RegionOptions {
+    /// λ in V̇ ≤ −λV.
+    pub lambda: f64,
+    /// 0 = t_0 < t_1 < … < t_K = 1: the pieces of the segment [0, y].
+    pub t_splits: Vec<f64>,
+    /// At most this many boxes are examined per level.
+    pub max_boxes: usize,
+    /// At most this many halvings from the root.
+    pub max_depth: usize,
+    /// Bisection steps on log c after bracketing.
+    pub bisection_steps: usize,
+}
+
+/// One leaf of the partition: the path of halvings from the root (dimension·2 + upper-half bit).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Leaf {
+    /// The halvings, root first.
+    pub path: Vec<u8>,
+    /// What was proved on it.
+    pub verdict: LeafVerdict,
+}
+
+/// What a leaf's box satisfies.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LeafVerdict {
+    /// min ‖y‖² over the box > c.
+    Outside,
+    /// M + Mᵀ + λI ≼ −μ I on the box's mean-value enclosure.
+    Decreasing,
+}
+
+/// A certified level and its partition.
+#[derive(Clone, Debug)]
+pub struct Region {
+    /// The level c.
+    pub c: f64,
+    /// R ≥ √c, the root cube's half-width.
+    pub root_half_width: f64,
+    /// The leaves.
+    pub leaves: Vec<Leaf>,
+    /// ρ: V̇ ≤ −λV is proved on ρ² ≤ V ≤ c.
+    pub inner_radius: f64,
+    /// Boxes examined (leaves and split boxes) for this level.
+    pub boxes_examined: usize,
+}
+
+/// The box of a path.
+pub fn box_of(root_half_width: f64, path: &[u8]) -> [Interval; 12] {
+    let mut lo = [-root_half_width; 12];
+    let mut hi = [root_half_width; 12];
+    for &step in path {
+        let (d, upper) = ((step / 2) as usize, step % 2 == 1);
+        let m = 0.5 * (lo[d] + hi[d]);
+        if upper { lo[d] = m } else { hi[d] = m }
+    }
+    std::array::from_fn(|i| interval(lo[i], hi[i]).expect("lo ≤ hi by construction"))
+}
+
+/// A rigorous lower bound of ‖y‖² over the box.
+pub fn min_norm_sq(y: &[Interval; 12]) -> f64 {
+    y.iter().fold(point(0.0), |acc, v| acc + v.sqr()).inf()
+}
+
+/// M_Y = Σ_k (t_{k+1} − t_k) [Dh([t_k, t_{k+1}] Y)]: encloses ∫₀¹ Dh(ty) dt for every y ∈ Y.
+pub fn mean_value_jacobian(
+    w: &Whitened<'_>,
+    y: &[Interval; 12],
+    t_splits: &[f64],
+) -> Option<IntervalMatrix> {
+    let mut m = [[point(0.0); 12]; 12];
+    for k in 0..t_splits.len().saturating_sub(1) {
+        let t = interval(t_splits[k], t_splits[k + 1])?;
+        let piece: [Interval; 12] = std::array::from_fn(|i| t * y[i]);
+        let dh = w.dh_enclosure(&piece).ok()?;
+        let dt = point(t_splits[k + 1]) - point(t_splits[k]);
+        for i in 0..12 {
+            for j in 0..12 {
+                m[i][j] = m[i][j] + dt * dh[i][j];
+            }
+        }
+    }
+    Some(m)
+}
+
+/// μ_Y > 0 with M + Mᵀ + λI ≼ −μ_Y I on M_Y, if provable.
+pub fn decrease_margin(w: &Whitened<'_>, y: &[Interval; 12], opts: &RegionOptions) -> Option<f64> {
+    let m = mean_value_jacobian(w, y, &opts.t_splits)?;
+    let lam = point(opts.lambda);
+    let s: IntervalMatrix = std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let v = m[i][j] + m[j][i];
+            if i == j { v + lam } else { v }
+        })
+    });
+    negative_definite_margin(&s)
+}
+
+/// A rigorous upper bound of ‖h(0)‖.
+pub fn residual_norm(w: &Whitened<'_>) -> Option<f64> {
+    let h0 = w.h_enclosure(&[point(0.0); 12]).ok()?;
+    Some(
+        h0.iter()
+            .fold(point(0.0), |acc, v| acc + point(v.mag()).sqr())
+            .sqrt()
+            .sup(),
+    )
+}
+
+/// The partition proving V̇ ≤ −λV on {ρ² ≤ V ≤ c}, or `None` if the capped search does not close.
+pub fn certify_level(
+    w: &Whitened<'_>,
+    c: f64,
+    opts: &RegionOptions,
+    progress: &dyn Fn(usize),
+) -> Option<Region> {
+    let h0 = residual_norm(w)?;
+    let root = point(c).sqrt().sup();
+    let mut stack: Vec<Vec<u8>> = vec![Vec::new()];
+    let mut leaves = Vec::new();
+    let mut examined = 0usize;
+    let mut inner = 0.0f64;
+    while let Some(path) = stack.pop() {
+        examined += 1;
+        if examined > opts.max_boxes {
+            return None;
+        }
+        if examined % 64 == 0 {
+            progress(examined);
+        }
+        let y = box_of(root, &path);
+        if min_norm_sq(&y) > c {
+            leaves.push(Leaf {
+                path,
+                verdict: LeafVerdict::Outside,
+            });
+            continue;
+        }
+        if let Some(mu) = decrease_margin(w, &y, opts) {
+            // Twice the bound the margin gives: slack for a checker that bounds h(0) its own way.
+            inner = inner.max((point(4.0) * point(h0) / point(mu)).sup());
+            leaves.push(Leaf {
+                path,
+                verdict: LeafVerdict::Decreasing,
+            });
+            continue;
+        }
+        if path.len() >= opts.max_depth {
+            return None;
+        }
+        let d = widest(&y);
+        for side in [1u8, 0] {
+            let mut child = path.clone();
+            child.push(d as u8 * 2 + side);
+            stack.push(child);
+        }
+    }
+    Some(Region {
+        c,
+        root_half_width: root,
+        leaves,
+        inner_radius: inner,
+        boxes_examined: examined,
+    })
+}
+
+fn widest(y: &[Interval; 12]) -> usize {
+    let mut best = 0;
+    for i in 1..12 {
+        if y[i].wid() > y[best].wid() {
+            best = i;
+        }
+    }
+    best
+}
+
+/// The largest level (bisection on log c from `c0`) whose capped search closes, with its partition.
+pub fn largest_level(
+    w: &Whitened<'_>,
+    c0: f64,
+    opts: &RegionOptions,
+    progress: &dyn Fn(usize),
+) -> Option<Region> {
+    let mut best: Option<Region> = None;
+    let mut c = c0;
+    let mut fail: Option<f64> = None;
+    // Bracket: grow from c0 while it closes, shrink while it does not.
+    for _ in 0..60 {
+        match certify_level(w, c, opts, progress) {
+            Some(r) => {
+                best = Some(r);
+                c *= 4.0;
+            }
+            None => {
+                fail = Some(c);
+                if best.is_some() {
+                    break;
+                }
+                c /= 4.0;
+            }
+        }
+        if best.is_some() && fail.is_some() {
+            break;
+        }
+    }
+    let (mut lo, mut hi) = (best.as_ref()?.c, fail?);
+    for _ in 0..opts.bisection_steps {
+        let mid = (lo * hi).sqrt();
+        match certify_level(w, mid, opts, progress) {
+            Some(r) => {
+                lo = mid;
+                best = Some(r);
+            }
+            None => hi = mid,
+        }
+    }
+    best
+}

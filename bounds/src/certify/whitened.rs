@@ -1,0 +1,72 @@
+//! The closed loop in whitened coordinates y = Lᵀ x, where V(x) = xᵀ L Lᵀ x = ‖y‖²: the sublevel sets of
+//! V are balls, so boxes cover them without the waste of a skewed ellipsoid.
+//!
+//! h(y) = Lᵀ f(L⁻ᵀ y), with x = L⁻ᵀ y computed by back substitution in the scalar itself (so the interval
+//! dual numbers carry ∂x/∂y = L⁻ᵀ exactly as far as rounding allows).
+
+use inari::Interval;
+use model::Real;
+use model::chart::{ChartLoop, IntervalMatrix};
+use model::interval::{Events, Iv, IvDual, certified};
+use nalgebra::SVector;
+
+use super::imat::Mat;
+
+/// x = L⁻ᵀ y for the upper-triangular Lᵀ (`lt`), by back substitution.
+pub fn x_of_y<T: Real>(lt: &Mat, y: &SVector<T, 12>) -> SVector<T, 12> {
+    let mut x = SVector::<T, 12>::zeros();
+    for i in (0..12).rev() {
+        let mut acc = y[i];
+        for j in i + 1..12 {
+            acc -= model::lift::<T>(lt[(i, j)]) * x[j];
+        }
+        x[i] = acc / model::lift::<T>(lt[(i, i)]);
+    }
+    x
+}
+
+/// Lᵀ v.
+fn lt_times<T: Real>(lt: &Mat, v: &SVector<T, 12>) -> SVector<T, 12> {
+    SVector::from_fn(|i, _| {
+        (i..12).fold(T::zero(), |acc, j| {
+            acc + model::lift::<T>(lt[(i, j)]) * v[j]
+        })
+    })
+}
+
+/// The chart closed loop seen in whitened coordinates.
+#[derive(Clone, Debug)]
+pub struct Whitened<'a> {
+    /// The chart closed loop.
+    pub chart: &'a ChartLoop,
+    /// Lᵀ (upper triangular, positive diagonal).
+    pub lt: Mat,
+}
+
+impl Whitened<'_> {
+    /// An enclosure of {h(y) : y ∈ Y}.
+    pub fn h_enclosure(&self, y: &[Interval; 12]) -> Result<[Interval; 12], Events> {
+        let yv = SVector::<Iv, 12>::from_fn(|i, _| Iv::constant(y[i]));
+        let h = certified(|| {
+            let x = x_of_y(&self.lt, &yv);
+            lt_times(&self.lt, &self.chart.interval_field(&x))
+        })?;
+        Ok(std::array::from_fn(|i| h[i].re))
+    }
+
+    /// An enclosure of {Dh(y) : y ∈ Y}.
+    pub fn dh_enclosure(&self, y: &[Interval; 12]) -> Result<IntervalMatrix, Events> {
+        let yv = SVector::<IvDual<12>, 12>::from_fn(|i, _| IvDual::variable(y[i], i));
+        let h = certified(|| {
+            let x = x_of_y(&self.lt, &yv);
+            lt_times(&self.lt, &self.chart.dual_field(&x))
+        })?;
+        Ok(std::array::from_fn(|i| h[i].d))
+    }
+
+    /// h in f64.
+    pub fn h(&self, y: &SVector<f64, 12>) -> SVector<f64, 12> {
+        let x = x_of_y(&self.lt, y);
+        lt_times(&self.lt, &self.chart.field(&x))
+    }
+}

@@ -1,0 +1,78 @@
+//! The independent checker of certificate files (issue 14): re-verifies a certificate from the file
+//! alone, by a route that shares with the certifier only the model's closed loop itself.
+//!
+//! Differences from `bounds::certify` on purpose: the LES step is checked in chart coordinates on
+//! AᵀP + PA with P = L Lᵀ enclosed entrywise (the certifier works on the whitened Jacobian); every
+//! definiteness test is exact rational Gaussian elimination on the midpoint minus a rigorous radius
+//! (the certifier uses interval Cholesky); the whitening x = L⁻ᵀ y is this module's own; coverage is
+//! checked structurally on the listed partition; there is no search of any kind.
+
+mod steps;
+
+use std::path::Path;
+
+use bounds::certify::certificate::{Certificate, FORMAT};
+
+pub use steps::CheckedValues;
+
+/// Why a certificate is not accepted.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CheckError {
+    /// The file cannot be read or parsed (exit 2).
+    Unreadable(String),
+    /// A step of the proof does not hold (exit 1).
+    Failed {
+        /// The step's name.
+        step: &'static str,
+        /// What failed.
+        detail: String,
+    },
+}
+
+impl std::fmt::Display for CheckError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CheckError::Unreadable(m) => write!(f, "unreadable certificate: {m}"),
+            CheckError::Failed { step, detail } => write!(f, "step '{step}' fails: {detail}"),
+        }
+    }
+}
+
+pub(crate) fn fail(step: &'static str, detail: impl Into<String>) -> CheckError {
+    CheckError::Failed {
+        step,
+        detail: detail.into(),
+    }
+}
+
+/// Reads and checks a certificate file.
+pub fn check_file(path: &Path) -> Result<CheckedValues, CheckError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CheckError::Unreadable(format!("{}: {e}", path.display())))?;
+    let cert: Certificate = serde_json::from_str(&text)
+        .map_err(|e| CheckError::Unreadable(format!("{}: {e}", path.display())))?;
+    check(&cert)
+}
+
+/// Checks a parsed certificate: every step must hold; the content hash last (so that a tampered
+/// file re-sealed with a fresh hash still fails on the mathematics).
+pub fn check(cert: &Certificate) -> Result<CheckedValues, CheckError> {
+    if cert.format != FORMAT {
+        return Err(fail(
+            "format",
+            format!("expected {FORMAT}, found {}", cert.format),
+        ));
+    }
+    let values = steps::run(cert)?;
+    let h = cert.compute_hash();
+    if h != cert.content_hash {
+        return Err(fail(
+            "content hash",
+            format!("file says {}, content hashes to {h}", cert.content_hash),
+        ));
+    }
+    Ok(values)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,380 @@
+//! The steps of the check, each a function returning the step's name on failure.
+
+use std::collections::BTreeMap;
+
+use bounds::certify::certificate::Certificate;
+use bounds::certify::controller_for;
+use inari::Interval;
+use model::chart::{ChartLoop, IntervalMatrix};
+use model::interval::{IvDual, certified, interval, point};
+use model::{Gains, Platform, Reference};
+use nalgebra::{SMatrix, SVector, Vector3};
+use num_rational::BigRational;
+
+use super::{CheckError, fail};
+
+type Mat = SMatrix<f64, 12, 12>;
+
+/// What the check established (for the report line).
+#[derive(Clone, Debug)]
+pub struct CheckedValues {
+    /// c.
+    pub c: f64,
+    /// λ.
+    pub lambda: f64,
+    /// Boxes checked.
+    pub boxes: usize,
+    /// Boxes proved decreasing.
+    pub decreasing: usize,
+}
+
+fn num(step: &'static str, field: &str, s: &str) -> Result<f64, CheckError> {
+    s.parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| fail(step, format!("{field}: '{s}' is not a finite number")))
+}
+
+/// −S ≻ μ I for every symmetric S in the interval matrix, by exact rationals on mid(−S) − (r + μ) I,
+/// r ≥ ‖S − mid S‖_F rigorous.
+fn exact_negative_definite(s: &IntervalMatrix, mu: f64) -> bool {
+    let mut sum = point(0.0);
+    let mid = Mat::from_fn(|i, j| s[i][j].convex_hull(s[j][i]).mid());
+    for i in 0..12 {
+        for j in 0..12 {
+            sum = sum + point((s[i][j] - point(mid[(i, j)])).mag()).sqr();
+        }
+    }
+    let r = sum.sqrt().sup();
+    if !r.is_finite() || !mu.is_finite() || mid.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
+    let shift = BigRational::from_float(r).unwrap() + BigRational::from_float(mu).unwrap();
+    let m: Vec<Vec<BigRational>> = (0..12)
+        .map(|i| {
+            (0..12)
+                .map(|j| {
+                    let v = -BigRational::from_float(mid[(i, j)]).unwrap();
+                    if i == j { v - shift.clone() } else { v }
+                })
+                .collect()
+        })
+        .collect();
+    bounds::exact::is_pd_exact(m)
+}
+
+/// This module's own whitening: x = L⁻ᵀ y by forward… back substitution on Lᵀ.
+fn unwhiten<const N: usize>(l: &Mat, y: &SVector<IvDual<N>, 12>) -> SVector<IvDual<N>, 12> {
+    let mut x = SVector::<IvDual<N>, 12>::from_element(IvDual::from_f64(0.0));
+    for i in (0..12).rev() {
+        let mut acc = y[i];
+        for j in i + 1..12 {
+            // (Lᵀ)_ij = L_ji.
+            acc = acc - IvDual::from_f64(l[(j, i)]) * x[j];
+        }
+        x[i] = acc / IvDual::from_f64(l[(i, i)]);
+    }
+    x
+}
+
+struct Ctx {
+    chart: ChartLoop,
+    l: Mat,
+    c: f64,
+    lambda: f64,
+    rho: f64,
+    root: f64,
+    t: Vec<f64>,
+}
+
+fn setup(cert: &Certificate) -> Result<Ctx, CheckError> {
+    let platform =
+        Platform::from_toml(&cert.platform_toml).map_err(|e| fail("platform", e.to_string()))?;
+    let g: Vec<f64> = cert
+        .gains
+        .iter()
+        .map(|s| num("gains", "gains", s))
+        .collect::<Result<_, _>>()?;
+    let gains = Gains::new(g[0], g[1], g[2], g[3]).map_err(|e| fail("gains", e.to_string()))?;
+    let controller =
+        controller_for(&platform, &gains).ok_or_else(|| fail("platform", "no hover direction"))?;
+    let pos = Vector3::from_fn(|i, _| {
+        num(
+            "reference",
+            "reference_position",
+            &cert.reference_position[i],
+        )
+    });
+    let head =
+        Vector3::from_fn(|i, _| num("reference", "reference_heading", &cert.reference_heading[i]));
+    if let Some(e) = pos.iter().chain(head.iter()).find_map(|r| r.as_ref().err()) {
+        return Err(e.clone());
+    }
+    let reference = Reference {
+        position: pos.map(|r| r.unwrap()),
+        heading: head.map(|r| r.unwrap()),
+    };
+    let chart = ChartLoop::new(&controller, &reference);
+    for i in 0..3 {
+        for j in 0..3 {
+            let v = num(
+                "equilibrium",
+                "equilibrium_attitude",
+                &cert.equilibrium_attitude[i][j],
+            )?;
+            if v != chart.r_eq[(i, j)] {
+                return Err(fail(
+                    "equilibrium",
+                    format!(
+                        "R_eq[{i}][{j}] = {v} is not R_d at rest ({})",
+                        chart.r_eq[(i, j)]
+                    ),
+                ));
+            }
+        }
+    }
+    if cert.lyapunov_factor.len() != 12 || cert.lyapunov_factor.iter().any(|r| r.len() != 12) {
+        return Err(fail("lyapunov factor", "L must be 12 × 12"));
+    }
+    let mut l = Mat::zeros();
+    for i in 0..12 {
+        for j in 0..12 {
+            l[(i, j)] = num(
+                "lyapunov factor",
+                "lyapunov_factor",
+                &cert.lyapunov_factor[i][j],
+            )?;
+        }
+    }
+    let t: Vec<f64> = cert
+        .t_splits
+        .iter()
+        .map(|s| num("mean-value pieces", "t_splits", s))
+        .collect::<Result<_, _>>()?;
+    Ok(Ctx {
+        chart,
+        l,
+        c: num("level", "c", &cert.c)?,
+        lambda: num("decay rate", "lambda", &cert.lambda)?,
+        rho: num("inner radius", "inner_radius", &cert.inner_radius)?,
+        root: num("coverage", "root_half_width", &cert.root_half_width)?,
+        t,
+    })
+}
+
+/// P = L Lᵀ ≻ 0: L lower triangular with a positive diagonal (exactly).
+fn step_positive(ctx: &Ctx) -> Result<(), CheckError> {
+    for i in 0..12 {
+        if ctx.l[(i, i)] <= 0.0 {
+            return Err(fail(
+                "P positive definite",
+                format!("L[{i}][{i}] = {} is not > 0", ctx.l[(i, i)]),
+            ));
+        }
+        for j in i + 1..12 {
+            if ctx.l[(i, j)] != 0.0 {
+                return Err(fail(
+                    "P positive definite",
+                    format!("L[{i}][{j}] ≠ 0: L is not lower triangular"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// AᵀP + PA ≺ 0 for every A in the enclosure of the Jacobian at hover, P = L Lᵀ enclosed entrywise.
+fn step_les(ctx: &Ctx) -> Result<(), CheckError> {
+    let a = ctx
+        .chart
+        .jacobian_at_hover()
+        .map_err(|e| fail("LES", e.to_string()))?;
+    let p: IntervalMatrix = std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            (0..12).fold(point(0.0), |acc, k| {
+                acc + point(ctx.l[(i, k)]) * point(ctx.l[(j, k)])
+            })
+        })
+    });
+    let pa = |i: usize, j: usize| (0..12).fold(point(0.0), |acc, k| acc + p[i][k] * a[k][j]);
+    let s: IntervalMatrix = std::array::from_fn(|i| std::array::from_fn(|j| pa(i, j) + pa(j, i)));
+    if exact_negative_definite(&s, 0.0) {
+        Ok(())
+    } else {
+        Err(fail(
+            "LES",
+            "AᵀP + PA ≺ 0 does not hold on the enclosure of the Jacobian at hover",
+        ))
+    }
+}
+
+/// The listed boxes are the leaves of a dyadic partition of the root cube, and the cube contains the ball.
+fn step_coverage(ctx: &Ctx, cert: &Certificate) -> Result<(), CheckError> {
+    if point(ctx.root).sqr().inf() < ctx.c || ctx.c <= 0.0 {
+        return Err(fail(
+            "coverage",
+            format!(
+                "the root cube of half-width {} does not contain {{V ≤ {}}}",
+                ctx.root, ctx.c
+            ),
+        ));
+    }
+    // Every internal node must split one dimension into exactly both halves, and no leaf may be an
+    // ancestor of another: walk the paths as a trie.
+    let mut split_dim: BTreeMap<Vec<u8>, u8> = BTreeMap::new();
+    let mut leaves: BTreeMap<Vec<u8>, ()> = BTreeMap::new();
+    for b in &cert.boxes {
+        if b.path.iter().any(|s| *s >= 24) {
+            return Err(fail("coverage", "a path step names a dimension ≥ 12"));
+        }
+        if leaves.insert(b.path.clone(), ()).is_some() {
+            return Err(fail("coverage", "a box is listed twice"));
+        }
+        for k in 0..b.path.len() {
+            let prefix = b.path[..k].to_vec();
+            let d = b.path[k] / 2;
+            if *split_dim.entry(prefix).or_insert(d) != d {
+                return Err(fail(
+                    "coverage",
+                    "two boxes disagree on how their common ancestor is split",
+                ));
+            }
+        }
+    }
+    for p in leaves.keys() {
+        if split_dim.contains_key(p) {
+            return Err(fail("coverage", "a listed box contains another listed box"));
+        }
+    }
+    for (prefix, d) in &split_dim {
+        for side in 0..2u8 {
+            let mut child = prefix.clone();
+            child.push(d * 2 + side);
+            if !leaves.contains_key(&child) && !split_dim.contains_key(&child) {
+                return Err(fail(
+                    "coverage",
+                    format!("a box is missing: the partition has a hole at path {child:?}"),
+                ));
+            }
+        }
+    }
+    if cert.boxes.is_empty() {
+        return Err(fail("coverage", "no boxes"));
+    }
+    Ok(())
+}
+
+fn box_of(root: f64, path: &[u8]) -> [Interval; 12] {
+    let (mut lo, mut hi) = ([-root; 12], [root; 12]);
+    for &s in path {
+        let d = (s / 2) as usize;
+        let m = 0.5 * (lo[d] + hi[d]);
+        if s % 2 == 1 { lo[d] = m } else { hi[d] = m }
+    }
+    std::array::from_fn(|i| interval(lo[i], hi[i]).unwrap())
+}
+
+/// ‖Lᵀ f(0)‖ bounded above.
+fn residual(ctx: &Ctx) -> Result<f64, CheckError> {
+    let f0 = ctx
+        .chart
+        .field_enclosure(&[point(0.0); 12])
+        .map_err(|e| fail("inner radius", e.to_string()))?;
+    let mut sum = point(0.0);
+    for i in 0..12 {
+        let hi = (0..12).fold(point(0.0), |acc, j| acc + point(ctx.l[(j, i)]) * f0[j]);
+        sum = sum + point(hi.mag()).sqr();
+    }
+    Ok(sum.sqrt().sup())
+}
+
+/// One box: outside the ball, or M + Mᵀ + λI ≼ −μ I with μ = 2‖h(0)‖/ρ on its mean-value enclosure.
+fn step_box(ctx: &Ctx, path: &[u8], outside: bool, mu: f64) -> Result<(), CheckError> {
+    let y = box_of(ctx.root, path);
+    let min_sq = y.iter().fold(point(0.0), |acc, v| acc + v.sqr()).inf();
+    if outside {
+        return if min_sq > ctx.c {
+            Ok(())
+        } else {
+            Err(fail(
+                "outside boxes",
+                format!("box {path:?} listed outside {{V ≤ c}} meets it"),
+            ))
+        };
+    }
+    let mut m = [[point(0.0); 12]; 12];
+    if ctx.t.len() < 2
+        || ctx.t[0] != 0.0
+        || *ctx.t.last().unwrap() != 1.0
+        || ctx.t.windows(2).any(|w| w[0] >= w[1])
+    {
+        return Err(fail(
+            "mean-value pieces",
+            "t_splits must increase from 0 to 1",
+        ));
+    }
+    for k in 0..ctx.t.len() - 1 {
+        let t = interval(ctx.t[k], ctx.t[k + 1]).unwrap();
+        let yv = SVector::<IvDual<12>, 12>::from_fn(|i, _| IvDual::variable(t * y[i], i));
+        let h = certified(|| {
+            let x = unwhiten(&ctx.l, &yv);
+            let f = ctx.chart.dual_field(&x);
+            SVector::<IvDual<12>, 12>::from_fn(|i, _| {
+                (i..12).fold(IvDual::from_f64(0.0), |acc, j| {
+                    acc + IvDual::from_f64(ctx.l[(j, i)]) * f[j]
+                })
+            })
+        })
+        .map_err(|e| fail("decreasing boxes", format!("box {path:?}: {e}")))?;
+        let dt = point(ctx.t[k + 1]) - point(ctx.t[k]);
+        for i in 0..12 {
+            for j in 0..12 {
+                m[i][j] = m[i][j] + dt * h[i].d[j];
+            }
+        }
+    }
+    let s: IntervalMatrix = std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let v = m[i][j] + m[j][i];
+            if i == j { v + point(ctx.lambda) } else { v }
+        })
+    });
+    if exact_negative_definite(&s, mu) {
+        Ok(())
+    } else {
+        Err(fail(
+            "decreasing boxes",
+            format!(
+                "V̇ ≤ −λV is not proved on box {path:?} (depth {})",
+                path.len()
+            ),
+        ))
+    }
+}
+
+/// Runs every step.
+pub fn run(cert: &Certificate) -> Result<CheckedValues, CheckError> {
+    let ctx = setup(cert)?;
+    if ctx.lambda <= 0.0 {
+        return Err(fail("decay rate", "λ must be > 0"));
+    }
+    step_positive(&ctx)?;
+    step_les(&ctx)?;
+    step_coverage(&ctx, cert)?;
+    if !(ctx.rho > 0.0) || ctx.rho * ctx.rho >= ctx.c {
+        return Err(fail("inner radius", "need 0 < ρ² < c"));
+    }
+    let mu = (point(2.0) * point(residual(&ctx)?) / point(ctx.rho)).sup();
+    let mut decreasing = 0;
+    for b in &cert.boxes {
+        let outside = b.verdict == bounds::certify::region::LeafVerdict::Outside;
+        step_box(&ctx, &b.path, outside, mu)?;
+        decreasing += usize::from(!outside);
+    }
+    Ok(CheckedValues {
+        c: ctx.c,
+        lambda: ctx.lambda,
+        boxes: cert.boxes.len(),
+        decreasing,
+    })
+}

@@ -1,0 +1,135 @@
+//! Tampering tests: each edit must be rejected, naming the step; re-sealed edits (a fresh content
+//! hash) must still fail on the mathematics.
+
+use std::sync::OnceLock;
+
+use bounds::certify::certificate::Certificate;
+use bounds::certify::region::{Leaf, LeafVerdict};
+use bounds::certify::{CertifyOptions, certify};
+use model::{Gains, Platform};
+
+use super::*;
+
+fn cert() -> Certificate {
+    static CERT: OnceLock<Certificate> = OnceLock::new();
+    CERT.get_or_init(|| {
+        certify(
+            &Platform::thesis_quadrotor(),
+            &Gains::THESIS,
+            &CertifyOptions::small(),
+            &|_| {},
+        )
+        .expect("certified")
+        .certificate
+    })
+    .clone()
+}
+
+fn step_of(r: Result<CheckedValues, CheckError>) -> &'static str {
+    match r {
+        Err(CheckError::Failed { step, .. }) => step,
+        other => panic!("expected a failed step, got {other:?}"),
+    }
+}
+
+#[test]
+fn the_certifiers_file_passes() {
+    let v = check(&cert()).expect("the certificate holds");
+    assert!(v.c > 0.0 && v.boxes >= 1);
+}
+
+#[test]
+fn an_edit_without_a_new_hash_is_caught_by_the_hash() {
+    let mut c = cert();
+    c.tool_version = "0.0.0".into();
+    assert_eq!(step_of(check(&c)), "content hash");
+}
+
+#[test]
+fn a_changed_entry_of_p_is_rejected() {
+    let mut c = cert();
+    let v: f64 = c.lyapunov_factor[11][11].parse().unwrap();
+    c.lyapunov_factor[11][11] = format!("{:?}", v * 100.0);
+    let c = c.seal();
+    let s = step_of(check(&c));
+    assert!(["LES", "decreasing boxes"].contains(&s), "{s}");
+}
+
+#[test]
+fn an_entry_above_the_diagonal_is_rejected() {
+    let mut c = cert();
+    c.lyapunov_factor[0][5] = "0.5".into();
+    assert_eq!(step_of(check(&c.seal())), "P positive definite");
+}
+
+#[test]
+fn a_larger_c_is_rejected() {
+    let mut c = cert();
+    let v: f64 = c.c.parse().unwrap();
+    c.c = format!("{:?}", 2.0 * v);
+    assert_eq!(step_of(check(&c.seal())), "coverage");
+    // Enlarging the root cube too: the boxes no longer prove the decrease.
+    let mut c = cert();
+    c.c = format!("{:?}", 1e4 * v);
+    c.root_half_width = format!("{:?}", (1e4 * v).sqrt() * 1.001);
+    assert_ne!(check(&c.seal()).is_ok(), true);
+}
+
+#[test]
+fn a_sign_flip_is_rejected() {
+    let mut c = cert();
+    let v: f64 = c.lyapunov_factor[3][3].parse().unwrap();
+    c.lyapunov_factor[3][3] = format!("{:?}", -v);
+    assert_eq!(step_of(check(&c.seal())), "P positive definite");
+    let mut c = cert();
+    c.lambda = format!("-{}", c.lambda);
+    assert_eq!(step_of(check(&c.seal())), "decay rate");
+}
+
+#[test]
+fn a_missing_box_is_rejected() {
+    let mut c = cert();
+    // Replace the partition by one half of its first box: the other half is a hole.
+    let mut path = c.boxes[0].path.clone();
+    path.push(0);
+    c.boxes = vec![Leaf {
+        path,
+        verdict: LeafVerdict::Decreasing,
+    }];
+    if c.boxes.len() == 1 {
+        assert_eq!(step_of(check(&c.clone().seal())), "coverage");
+    }
+    let mut c = cert();
+    c.boxes.clear();
+    assert_eq!(step_of(check(&c.seal())), "coverage");
+}
+
+#[test]
+fn a_box_falsely_listed_outside_is_rejected() {
+    let mut c = cert();
+    for b in c.boxes.iter_mut() {
+        b.verdict = LeafVerdict::Outside;
+    }
+    assert_eq!(step_of(check(&c.seal())), "outside boxes");
+}
+
+#[test]
+fn a_changed_gain_or_platform_is_rejected() {
+    let mut c = cert();
+    c.gains[3] = "-0.7".into();
+    assert_eq!(step_of(check(&c.seal())), "gains");
+    let mut c = cert();
+    c.gains[3] = "0.07".into();
+    let s = step_of(check(&c.seal()));
+    assert!(["LES", "decreasing boxes"].contains(&s), "{s}");
+    let mut c = cert();
+    c.platform_toml = c.platform_toml.replacen("mass = ", "mass = 1", 1);
+    let s = step_of(check(&c.seal()));
+    assert!(
+        ["platform", "equilibrium", "LES", "decreasing boxes"].contains(&s),
+        "{s}"
+    );
+    let mut c = cert();
+    c.gains[0] = "0.56".into();
+    assert_eq!(step_of(check(&c)), "content hash");
+}
