@@ -140,7 +140,10 @@ fn an_unreadable_file_is_not_a_failed_certificate() {
     let p = dir.path().join("c.json");
     std::fs::write(&p, "{ not json").unwrap();
     assert!(matches!(check_file(&p), Err(CheckError::Unreadable(_))));
-    assert!(matches!(check_file(&dir.path().join("missing.json")), Err(CheckError::Unreadable(_))));
+    assert!(matches!(
+        check_file(&dir.path().join("missing.json")),
+        Err(CheckError::Unreadable(_))
+    ));
     std::fs::write(&p, cert().to_json()).unwrap();
     assert!(check_file(&p).is_ok());
 }
