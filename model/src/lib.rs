@@ -7,11 +7,13 @@ pub mod allocation;
 pub mod analysis;
 #[cfg(feature = "quickcheck")]
 pub mod arbitrary;
+pub mod chart;
 pub mod controller;
 pub mod dynamics;
 pub mod error;
 pub mod gains;
 pub mod integrator;
+pub mod interval;
 pub mod linearization;
 pub mod platform;
 pub mod scalar;

@@ -2,6 +2,7 @@
 //! computes its verdict), the reports, and the `hoverproof` command line.
 
 pub mod bottom_line;
+pub mod checker;
 pub mod checks;
 pub mod cmd;
 pub mod labels;

@@ -5,6 +5,8 @@
 //! violated claim, 2 for bad input or usage errors, with a one-line `hoverproof: <msg>`.
 
 pub mod audit;
+pub mod certify;
+pub mod check;
 pub mod classify;
 pub mod fuzz;
 pub mod gains;
@@ -36,6 +38,9 @@ pub enum CliError {
     /// The subcommand exists but is not built yet.
     #[error("{0}: not built yet")]
     NotBuilt(&'static str),
+    /// `check`: the certificate does not hold (names the step).
+    #[error("{0}")]
+    CertificateRejected(String),
     /// `--strict` and at least one claim is violated.
     #[error("{0} claim(s) violated (--strict)")]
     StrictViolations(usize),
@@ -45,7 +50,7 @@ impl CliError {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> i32 {
         match self {
-            CliError::StrictViolations(_) => 1,
+            CliError::StrictViolations(_) | CliError::CertificateRejected(_) => 1,
             _ => 2,
         }
     }
@@ -98,6 +103,10 @@ pub enum Command {
     Fuzz(fuzz::FuzzArgs),
     /// Write the proof graph (DOT and SVG, root findings coloured) to --out DIR.
     Graph(graph::GraphArgs),
+    /// Certify LES at hover and a region of attraction; write a certificate.
+    Certify(certify::CertifyArgs),
+    /// Re-verify a certificate file independently (exit 0 only if every step holds).
+    Check(check::CheckArgs),
 }
 
 /// Runs a parsed command line.
@@ -109,5 +118,7 @@ pub fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Simulate(a) => simulate::run(a),
         Command::Fuzz(a) => fuzz::run(a),
         Command::Graph(a) => graph::run(a),
+        Command::Certify(a) => certify::run(a),
+        Command::Check(a) => check::run(a),
     }
 }
