@@ -7,6 +7,7 @@
 //! of Sec. 7.2), [`tuning`] (Sec. 8.2 (ii)), [`synthesis`] (search of 𝒢), [`maps`] (Figs. 7.3–7.4),
 //! [`exact`] (App. E in rational arithmetic) and [`report`] (what `hoverproof gains` prints).
 
+pub mod certified;
 pub mod conditions;
 pub mod derivative;
 pub mod error;

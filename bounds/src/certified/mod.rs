@@ -1,0 +1,15 @@
+//! Certificates (issue 14, parts 5–6): sound arithmetic on the scalar claims of Ch. 6 / App. E
+//! and on the thesis's own Lyapunov function near hover.
+//!
+//! * [`scalar`]: the one scalar trait (f64 and inari intervals) the claims are written against.
+//! * [`ilinalg`]: interval matrices and the interval-Cholesky proof of positive definiteness.
+//! * [`hover_quadratic`]: the Hessian of V (6.15)–(6.17) at hover and V̇'s quadratic form.
+//! * [`thesis_v`]: Sec. 8.2 / Prop. 6.1 — does any admissible (c1, c2, κ) make V decrease near
+//!   hover? A certified answer either way.
+
+pub mod hover_quadratic;
+pub mod ilinalg;
+pub mod scalar;
+pub mod thesis_v;
+
+pub use thesis_v::{LmiVerdict, ThesisVVerdict, thesis_v_near_hover};

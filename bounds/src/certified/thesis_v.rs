@@ -1,0 +1,534 @@
+//! Sec. 8.2, (6.15)–(6.17), Prop. 6.1: does the thesis's own V decrease near hover for some
+//! admissible (c1, c2) and weight κ (V = V1 + κV2)?
+//!
+//! To second order V = ½xᵀP_V x and V̇ = ½xᵀ(AᵀP_V + P_V A)x ([`super::hover_quadratic`]), with
+//! P_V affine in y = (c1, κ, κc2). "V decreases near hover" holds if P_V ≻ 0 and
+//! AᵀP_V + P_V A ≺ 0 (an LMI in y); it fails for a given y as soon as AᵀP_V + P_V A has a positive
+//! direction u (then V̇(εu) > 0 for small ε). The LMI is solved by maximising the concave
+//! t(y) = min(λ_min(P_V), λ_min(−(AᵀP_V + P_V A))) over the admissible polytope
+//! (c1 ∈ [0, c1^max] of (6.8), c2 ∈ [c2^min, c2^max] of (6.9)–(6.10), κ ∈ [κ_lo, κ_hi]).
+//! clarabel's PSD cone needs its `sdp` feature (BLAS/LAPACK), which the workspace does not
+//! build, so the 3-variable concave maximisation is done by a zooming grid — any local maximum
+//! of a concave function is global — and either verdict is then certified independently:
+//! * feasible: interval Cholesky of P_V and of −(AᵀP_V + P_V A) for every A in the enclosure;
+//! * infeasible: a Farkas certificate — unit directions u_i and weights w_i ≥ 0 with
+//!   Σ w_i u_iᵀ M_i(y) u_i < 0 at every vertex of the admissible polytope (M_i = P_V or
+//!   −(AᵀP_V + P_V A), affine in y, so the vertex bound covers the whole polytope), evaluated in
+//!   interval arithmetic. Z = Σ w_i u_i u_iᵀ ⪰ 0 by construction, so no y makes both matrices
+//!   PSD; with only V̇-directions, every admissible y has some listed u_i with V̇(εu_i) > 0.
+
+use inari::Interval;
+use model::linearization::linearize;
+use model::{Allocation, Gains, HoverController, HoverDirection, Platform, Reference};
+use nalgebra::{SVector, Vector3};
+use serde::Serialize;
+
+use super::hover_quadratic::{M12, lyapunov_form, p_of, piece_hessians};
+use super::ilinalg::{IMat, prove_pd};
+use super::scalar::{ball, point};
+use crate::params::AnalysisParams;
+use crate::plant::PlantConstants;
+use crate::quantities::{Analysis, W2Variant};
+
+/// Relative radius put around each f64 entry of A and of the Hessians until i14a's rigorous
+/// interval enclosure of the closed-loop Jacobian is wired in (PENDING: replace by that API).
+pub const PENDING_RELATIVE_RADIUS: f64 = 1e-9;
+
+/// The κ range searched (the Sec. 8.2 tuning range of `crate::tuning`).
+pub const KAPPA_RANGE: (f64, f64) = (1e-4, 1e4);
+
+/// The admissible set of y searched.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct AdmissibleBox {
+    pub c1: (f64, f64),
+    pub c2: (f64, f64),
+    pub kappa: (f64, f64),
+    /// Where the c2 range comes from ("(6.9)-(6.10) printed W2", or the M21 bound when empty).
+    pub c2_source: &'static str,
+}
+
+/// A certified feasible point.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct FeasiblePoint {
+    pub c1: f64,
+    pub c2: f64,
+    pub kappa: f64,
+    /// f64 λ_min(P_V) and λ_max(AᵀP_V + P_V A) at the point (information).
+    pub lambda_min_p: f64,
+    pub lambda_max_vdot_form: f64,
+    /// Smallest certified Cholesky pivot lower bounds (both > 0).
+    pub p_pivot: f64,
+    pub vdot_pivot: f64,
+}
+
+/// One term of the Farkas certificate.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Direction {
+    pub weight: f64,
+    /// "P_V" or "-(A'P+PA)".
+    pub matrix: &'static str,
+    pub u: Vec<f64>,
+}
+
+/// The certificate that no admissible y works.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Infeasibility {
+    pub directions: Vec<Direction>,
+    /// Certified upper bound of Σ w_i u_iᵀM_i(y)u_i over the admissible polytope (< 0).
+    pub certified_sup: f64,
+    /// The best t(y) the search found (≤ 0) and where.
+    pub best_margin: f64,
+    pub best: (f64, f64, f64),
+}
+
+/// The answer for one admissible set.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub enum LmiVerdict {
+    Feasible(FeasiblePoint),
+    Infeasible(Infeasibility),
+    /// Neither certified (e.g. the margin is within rounding of 0).
+    Inconclusive {
+        best: (f64, f64, f64),
+        best_margin: f64,
+        why: String,
+    },
+}
+
+impl LmiVerdict {
+    pub fn is_feasible(&self) -> bool {
+        matches!(self, LmiVerdict::Feasible(_))
+    }
+    pub fn is_infeasible(&self) -> bool {
+        matches!(self, LmiVerdict::Infeasible(_))
+    }
+}
+
+/// Part 5 of issue 14.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ThesisVVerdict {
+    /// κ free in [`KAPPA_RANGE`] (Sec. 8.2 weight).
+    pub free_kappa: LmiVerdict,
+    /// κ = 1 (the thesis's V).
+    pub kappa_one: LmiVerdict,
+    pub admissible: AdmissibleBox,
+    /// max Re λ(A) (A Hurwitz means the equilibrium is LES whatever V does).
+    pub spectral_abscissa: f64,
+    /// How A and the Hessians were enclosed.
+    pub enclosure: &'static str,
+}
+
+/// What the LMI needs: the Hessians of the four pieces of V and A, as f64 and as enclosures.
+pub struct HoverLmi {
+    pub h: [M12; 4],
+    pub a: M12,
+    pub h_enc: [IMat; 4],
+    pub a_enc: IMat,
+}
+
+/// ADAPTER (pending i14a): encloses an f64 matrix entrywise with relative radius
+/// [`PENDING_RELATIVE_RADIUS`] of its largest entry. Replace by the rigorous enclosure of the
+/// closed-loop Jacobian when its API lands; the rest of the certificate takes any [`IMat`].
+pub fn enclose_pending(m: &M12) -> IMat {
+    let r = PENDING_RELATIVE_RADIUS * (m.amax() + f64::MIN_POSITIVE);
+    IMat::from_fn(12, |i, j| ball(m[(i, j)], r))
+}
+
+impl HoverLmi {
+    /// From the closed loop at hover of `controller`, with the pending enclosure.
+    pub fn new(controller: &HoverController<f64>) -> (Self, f64) {
+        let reference = Reference::hover_at(Vector3::zeros());
+        let l = linearize(controller, &reference);
+        let h = piece_hessians(controller, &reference, &l.equilibrium_attitude);
+        let h_enc = [0, 1, 2, 3].map(|k| enclose_pending(&h[k]));
+        let lmi = HoverLmi {
+            h,
+            a: l.jacobian,
+            h_enc,
+            a_enc: enclose_pending(&l.jacobian),
+        };
+        (lmi, l.spectral_abscissa())
+    }
+
+    /// t(y) = min(λ_min(P_V), λ_min(−(AᵀP_V + P_V A))) in f64, and the two matrices.
+    fn margin(&self, y: [f64; 3]) -> (f64, M12, M12) {
+        let p = p_of(&self.h, y);
+        let n = -lyapunov_form(&self.a, &p);
+        let lp = p.symmetric_eigen().eigenvalues.min();
+        let ln = n.symmetric_eigen().eigenvalues.min();
+        (lp.min(ln), p, n)
+    }
+
+    fn p_enc(&self, y: [Interval; 3]) -> IMat {
+        let [h0, h1, h2, h3] = &self.h_enc;
+        h0.add(&h1.scale(y[0]))
+            .add(&h2.scale(y[1]))
+            .add(&h3.scale(y[2]))
+    }
+
+    fn vdot_enc(&self, p: &IMat) -> IMat {
+        let l = self.a_enc.transpose().mul(p).add(&p.mul(&self.a_enc));
+        l.scale(point(-1.0))
+    }
+}
+
+fn y_of(c1: f64, c2: f64, kappa: f64) -> [f64; 3] {
+    [c1, kappa, kappa * c2]
+}
+
+/// Zooming grid maximisation of t over (c1, c2, log κ) in the box.
+fn search(lmi: &HoverLmi, b: &AdmissibleBox) -> ((f64, f64, f64), f64) {
+    let (lk0, lk1) = (b.kappa.0.ln(), b.kappa.1.ln());
+    let mut lo = [b.c1.0, b.c2.0, lk0];
+    let mut hi = [b.c1.1, b.c2.1, lk1];
+    let n = 9usize;
+    let mut best = ((lo[0], lo[1], lo[2]), f64::NEG_INFINITY);
+    for _round in 0..8 {
+        for i in 0..n {
+            for j in 0..n {
+                for k in 0..n {
+                    let f = |d: usize, t: usize| {
+                        if n == 1 || hi[d] == lo[d] {
+                            lo[d]
+                        } else {
+                            lo[d] + (hi[d] - lo[d]) * t as f64 / (n - 1) as f64
+                        }
+                    };
+                    let (c1, c2, lk) = (f(0, i), f(1, j), f(2, k));
+                    let t = lmi.margin(y_of(c1, c2, lk.exp())).0;
+                    if t > best.1 {
+                        best = ((c1, c2, lk), t);
+                    }
+                }
+            }
+        }
+        let full = [(b.c1.0, b.c1.1), (b.c2.0, b.c2.1), (lk0, lk1)];
+        let centre = [best.0.0, best.0.1, best.0.2];
+        for d in 0..3 {
+            let w = (hi[d] - lo[d]) / (n - 1) as f64 * 2.0;
+            lo[d] = (centre[d] - w).max(full[d].0);
+            hi[d] = (centre[d] + w).min(full[d].1);
+        }
+    }
+    let ((c1, c2, lk), t) = best;
+    ((c1, c2, lk.exp()), t)
+}
+
+/// Certifies P_V ≻ 0 and AᵀP_V + P_V A ≺ 0 at (c1, c2, κ) for every matrix in the enclosures.
+pub fn certify_point(lmi: &HoverLmi, c1: f64, c2: f64, kappa: f64) -> Option<FeasiblePoint> {
+    let y = [point(c1), point(kappa), point(kappa) * point(c2)];
+    let p = lmi.p_enc(y);
+    let n = lmi.vdot_enc(&p);
+    let (pp, pn) = (prove_pd(&p), prove_pd(&n));
+    let (_, pf, nf) = lmi.margin(y_of(c1, c2, kappa));
+    (pp.proved && pn.proved).then(|| FeasiblePoint {
+        c1,
+        c2,
+        kappa,
+        lambda_min_p: pf.symmetric_eigen().eigenvalues.min(),
+        lambda_max_vdot_form: -nf.symmetric_eigen().eigenvalues.min(),
+        p_pivot: pp.min_pivot_lower,
+        vdot_pivot: pn.min_pivot_lower,
+    })
+}
+
+fn vertices(b: &AdmissibleBox) -> Vec<[Interval; 3]> {
+    let mut out = Vec::new();
+    for &c1 in &[b.c1.0, b.c1.1] {
+        for &c2 in &[b.c2.0, b.c2.1] {
+            for &k in &[b.kappa.0, b.kappa.1] {
+                out.push([point(c1), point(k), point(k) * point(c2)]);
+            }
+        }
+    }
+    out
+}
+
+/// The certified sup over the polytope of Σ w_i u_iᵀ M_i(y) u_i (max over its vertices: the
+/// sum is affine in y and the polytope {c1 ∈ I1, κ ∈ Iκ, κc2 ∈ κ I2} is the hull of the 8).
+pub fn farkas_sup(lmi: &HoverLmi, b: &AdmissibleBox, dirs: &[Direction]) -> f64 {
+    let mut sup = f64::NEG_INFINITY;
+    for y in vertices(b) {
+        let p = lmi.p_enc(y);
+        let n = lmi.vdot_enc(&p);
+        let mut s = point(0.0);
+        for d in dirs {
+            if !(d.weight >= 0.0) || d.u.len() != 12 {
+                return f64::INFINITY;
+            }
+            let m = if d.matrix == "P_V" { &p } else { &n };
+            let mut q = point(0.0);
+            for i in 0..12 {
+                for j in 0..12 {
+                    q = q + point(d.u[i]) * m.at(i, j) * point(d.u[j]);
+                }
+            }
+            s = s + point(d.weight) * q;
+        }
+        if s.is_empty() {
+            return f64::INFINITY;
+        }
+        sup = sup.max(s.sup());
+    }
+    sup
+}
+
+/// Candidate directions: the two lowest eigenvectors of −(AᵀP + PA) and the lowest of P at the
+/// best point and on a grid of the box.
+fn candidates(lmi: &HoverLmi, b: &AdmissibleBox, best: (f64, f64, f64)) -> Vec<Direction> {
+    let mut ys = vec![best];
+    let ks = 7;
+    for i in 0..3 {
+        for j in 0..3 {
+            for k in 0..ks {
+                let t = |lo: f64, hi: f64, s: usize, n: usize| {
+                    lo + (hi - lo) * s as f64 / (n - 1) as f64
+                };
+                let lk = t(b.kappa.0.ln(), b.kappa.1.ln(), k, ks);
+                ys.push((t(b.c1.0, b.c1.1, i, 3), t(b.c2.0, b.c2.1, j, 3), lk.exp()));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for (c1, c2, k) in ys {
+        let (_, p, n) = lmi.margin(y_of(c1, c2, k));
+        for (m, name, count) in [(&n, "-(A'P+PA)", 2usize), (&p, "P_V", 1)] {
+            let e = m.symmetric_eigen();
+            let mut idx: Vec<usize> = (0..12).collect();
+            idx.sort_by(|&a, &b| e.eigenvalues[a].total_cmp(&e.eigenvalues[b]));
+            for &i in idx.iter().take(count) {
+                out.push(Direction {
+                    weight: 0.0,
+                    matrix: name,
+                    u: e.eigenvectors.column(i).iter().copied().collect(),
+                });
+            }
+        }
+    }
+    out
+}
+
+/// Weights on the simplex minimising max over vertices (exponentiated subgradient, averaged).
+fn farkas_weights(lmi: &HoverLmi, b: &AdmissibleBox, dirs: &mut [Direction]) {
+    let verts = vertices(b);
+    // g[i][v] = u_iᵀ M_i(y_v) u_i in f64 (midpoints; the certificate is re-checked in intervals).
+    let g: Vec<Vec<f64>> = dirs
+        .iter()
+        .map(|d| {
+            verts
+                .iter()
+                .map(|y| {
+                    let (_, p, n) = lmi.margin([y[0].mid(), y[1].mid(), y[2].mid()]);
+                    let m = if d.matrix == "P_V" { p } else { n };
+                    let u = SVector::<f64, 12>::from_column_slice(&d.u);
+                    (u.transpose() * m * u)[0]
+                })
+                .collect()
+        })
+        .collect();
+    let scale = g
+        .iter()
+        .flatten()
+        .fold(0.0f64, |a, x| a.max(x.abs()))
+        .max(1e-300);
+    let k = dirs.len();
+    let mut w = vec![1.0 / k as f64; k];
+    let mut avg = vec![0.0; k];
+    let iters = 4000;
+    for it in 0..iters {
+        let (vstar, _) = (0..verts.len())
+            .map(|v| (v, (0..k).map(|i| w[i] * g[i][v]).sum::<f64>()))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        let eta = 2.0 / ((it + 1) as f64).sqrt();
+        for i in 0..k {
+            w[i] *= (-eta * g[i][vstar] / scale).exp();
+        }
+        let s: f64 = w.iter().sum();
+        w.iter_mut().for_each(|x| *x /= s);
+        if it >= iters / 2 {
+            avg.iter_mut().zip(&w).for_each(|(a, x)| *a += x);
+        }
+    }
+    let s: f64 = avg.iter().sum();
+    for (d, a) in dirs.iter_mut().zip(avg) {
+        d.weight = a / s;
+    }
+}
+
+/// Relative inset of the open intervals for the feasibility search.
+pub const INTERIOR_INSET: f64 = 1e-3;
+
+fn interior(b: &AdmissibleBox) -> AdmissibleBox {
+    let inset = |(lo, hi): (f64, f64)| {
+        let w = (hi - lo) * INTERIOR_INSET;
+        (lo + w, hi - w)
+    };
+    AdmissibleBox {
+        c1: inset(b.c1),
+        c2: inset(b.c2),
+        ..*b
+    }
+}
+
+/// Decides the LMI on one admissible box and certifies the answer.
+pub fn decide(lmi: &HoverLmi, b: &AdmissibleBox) -> LmiVerdict {
+    // The intervals (6.8)–(6.10) are open: a feasible point is sought strictly inside them;
+    // infeasibility is certified on the closed box (a stronger statement).
+    let (best, t) = search(lmi, &interior(b));
+    if t > 0.0 {
+        if let Some(f) = certify_point(lmi, best.0, best.1, best.2) {
+            return LmiVerdict::Feasible(f);
+        }
+    }
+    let mut dirs = candidates(lmi, b, best);
+    farkas_weights(lmi, b, &mut dirs);
+    dirs.retain(|d| d.weight > 1e-12);
+    let sup = farkas_sup(lmi, b, &dirs);
+    if sup < 0.0 {
+        return LmiVerdict::Infeasible(Infeasibility {
+            directions: dirs,
+            certified_sup: sup,
+            best_margin: t,
+            best,
+        });
+    }
+    LmiVerdict::Inconclusive {
+        best,
+        best_margin: t,
+        why: format!(
+            "search margin {t:.3e}: the feasible point did not certify, and the Farkas certificate's sup is {sup:.3e} (not < 0)"
+        ),
+    }
+}
+
+/// The admissible box of (6.8)–(6.10) for the analysis (printed W2, the thesis's intervals).
+pub fn admissible_box(an: &Analysis, kappa: (f64, f64)) -> AdmissibleBox {
+    let c1 = an.c1_interval().map(|i| i.upper).unwrap_or(0.0).max(0.0);
+    let (c2, c2_source) = match an.c2_interval(W2Variant::Printed) {
+        Ok(i) => ((i.lower, i.upper), "(6.9)-(6.10), printed W2"),
+        Err(_) => (
+            (0.0, (an.plant.j_min * an.gains.kr).sqrt()),
+            "(6.9)-(6.10) empty: c2 in [0, sqrt(lmin(J) kR)] (E.3) instead",
+        ),
+    };
+    AdmissibleBox {
+        c1: (0.0, c1),
+        c2,
+        kappa,
+        c2_source,
+    }
+}
+
+/// Part 5: the verdict for `platform` under `gains`, with the c1/c2 intervals of (6.8)–(6.10)
+/// for `params`. `None` when the platform is outside the thesis's class (not hoverable) or the
+/// plant constants are undefined.
+pub fn thesis_v_near_hover(
+    platform: &Platform,
+    gains: &Gains,
+    params: &AnalysisParams,
+) -> Option<ThesisVVerdict> {
+    let alloc = Allocation::new(platform);
+    let hover = HoverDirection::default_for(&alloc)?;
+    let controller = HoverController::new(platform, &alloc, &hover, gains);
+    let plant = PlantConstants::from_platform(platform).ok()?;
+    let an = Analysis::new(plant, *gains, *params);
+    let (lmi, abscissa) = HoverLmi::new(&controller);
+    let free = admissible_box(&an, KAPPA_RANGE);
+    let one = AdmissibleBox {
+        kappa: (1.0, 1.0),
+        ..free
+    };
+    Some(ThesisVVerdict {
+        free_kappa: decide(&lmi, &free),
+        kappa_one: decide(&lmi, &one),
+        admissible: free,
+        spectral_abscissa: abscissa,
+        enclosure: "PENDING: f64 Jacobian (dual numbers) and Hessians (hyper-dual) with relative radius 1e-9, not yet i14a's rigorous enclosure",
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn thesis() -> (HoverLmi, AdmissibleBox) {
+        let an = Analysis::new(
+            PlantConstants::from_platform(&Platform::thesis_quadrotor()).unwrap(),
+            Gains::THESIS,
+            AnalysisParams::thesis_reproduction(),
+        );
+        let (lmi, _) = HoverLmi::new(&HoverController::thesis());
+        (lmi, admissible_box(&an, KAPPA_RANGE))
+    }
+
+    /// The thesis answer: some weight κ works, κ = 1 does not — both certified.
+    #[test]
+    fn thesis_v_decreases_near_hover_only_with_a_weight() {
+        let v = thesis_v_near_hover(
+            &Platform::thesis_quadrotor(),
+            &Gains::THESIS,
+            &AnalysisParams::thesis_reproduction(),
+        )
+        .unwrap();
+        let LmiVerdict::Feasible(f) = &v.free_kappa else {
+            panic!("{:?}", v.free_kappa)
+        };
+        assert!(f.kappa > 1.0 && f.p_pivot > 0.0 && f.vdot_pivot > 0.0);
+        assert!(f.c1 > v.admissible.c1.0 && f.c1 < v.admissible.c1.1);
+        assert!(f.c2 > v.admissible.c2.0 && f.c2 < v.admissible.c2.1);
+        assert!(v.kappa_one.is_infeasible(), "{:?}", v.kappa_one);
+        assert!(v.spectral_abscissa < 0.0);
+    }
+
+    /// Negative controls: the κ = 1 certificate is rejected once tampered (a weight made negative,
+    /// a direction replaced, the box widened to include the feasible κ); the feasible point does
+    /// not certify at κ = 1; an unstable gain set certifies no point.
+    #[test]
+    fn certificates_reject_tampering_and_wrong_points() {
+        let (lmi, b) = thesis();
+        let one = AdmissibleBox {
+            kappa: (1.0, 1.0),
+            ..b
+        };
+        let LmiVerdict::Infeasible(cert) = decide(&lmi, &one) else {
+            panic!()
+        };
+        assert!(farkas_sup(&lmi, &one, &cert.directions) < 0.0);
+        let mut neg = cert.directions.clone();
+        neg[0].weight = -1.0;
+        assert!(farkas_sup(&lmi, &one, &neg) >= 0.0);
+        let mut swapped = cert.directions.clone();
+        for d in &mut swapped {
+            d.matrix = "P_V";
+        }
+        assert!(farkas_sup(&lmi, &one, &swapped) >= 0.0);
+        let wide = AdmissibleBox {
+            kappa: (1.0, 20.0),
+            ..b
+        };
+        assert!(farkas_sup(&lmi, &wide, &cert.directions) >= 0.0);
+        let LmiVerdict::Feasible(f) = decide(&lmi, &b) else {
+            panic!()
+        };
+        assert!(certify_point(&lmi, f.c1, f.c2, 1.0).is_none());
+        let unstable = HoverController::thesis().with_gains(&Gains {
+            kr: -Gains::THESIS.kr,
+            ..Gains::THESIS
+        });
+        let (bad, _) = HoverLmi::new(&unstable);
+        assert!(certify_point(&bad, f.c1, f.c2, f.kappa).is_none());
+        assert!(!decide(&bad, &b).is_feasible());
+    }
+
+    #[test]
+    #[ignore = "prints the thesis numbers (a few seconds)"]
+    fn print_thesis_verdict() {
+        let v = thesis_v_near_hover(
+            &Platform::thesis_quadrotor(),
+            &Gains::THESIS,
+            &AnalysisParams::thesis_reproduction(),
+        )
+        .unwrap();
+        println!("{}", serde_json::to_string_pretty(&v).unwrap());
+    }
+}
