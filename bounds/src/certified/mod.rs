@@ -4,11 +4,14 @@
 //! * [`scalar`]: the one scalar trait (f64 and inari intervals) the claims are written against.
 //! * [`ilinalg`]: interval matrices and the interval-Cholesky proof of positive definiteness.
 //! * [`hover_quadratic`]: the Hessian of V (6.15)–(6.17) at hover and V̇'s quadratic form.
+//! * [`prover`], [`claims`]: interval branch-and-bound and the scalar forms of the claims.
 //! * [`thesis_v`]: Sec. 8.2 / Prop. 6.1 — does any admissible (c1, c2, κ) make V decrease near
 //!   hover? A certified answer either way.
 
+pub mod claims;
 pub mod hover_quadratic;
 pub mod ilinalg;
+pub mod prover;
 pub mod scalar;
 pub mod thesis_v;
 

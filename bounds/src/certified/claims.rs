@@ -1,0 +1,610 @@
+//! The scalar forms of the Ch. 6 / App. E claims that are statements about a few scalars, each
+//! written once, generic over [`Sc`], with its region and a deliberately weakened copy.
+//!
+//! Reductions from the full state (stated in each form's `statement`): with z1 = (‖e_p‖, ‖v‖),
+//! z2 = (‖e_R‖, ‖ω‖), V1 = ½k_p‖e_p‖² + ½m‖v‖² + c1 s1‖e_p‖‖v‖ with s1 = cos∠(e_p, v) ∈ [−1, 1];
+//! ½ωᵀJω = ½ j‖ω‖² with j ∈ [λ_min(J), λ_max(J)]; c2 e_Rᵀω = c2 s2‖e_R‖‖ω‖, s2 ∈ [−1, 1];
+//! Ψ = φ‖e_R‖² with φ = 1/(1 + √(1 − ‖e_R‖²)) ∈ [½, 1/(2 − ψ)] under Ψ ≤ ψ (6.50), from the
+//! identity ‖e_R‖² = Ψ(2 − Ψ) of (6.53). The relaxed claim (s1, s2, j, φ free in their ranges) implies
+//! the original. Both sides are then homogeneous of degree 2 in (z1, z2), so the claim holds
+//! on ℝ⁴₊ iff it holds on the faces {max zᵢ = 1} — the region the prover covers.
+
+use super::prover::{Consts, ScalarForm};
+use super::scalar::{Sc, lambda_max2, lambda_min2, operator_norm2};
+
+/// Rounds an upper end outward by a relative 1e-15 (the region must cover the open interval whose
+/// end was computed with one rounding).
+fn up(x: f64) -> f64 {
+    x * (1.0 + 1e-15) + f64::MIN_POSITIVE
+}
+
+/// The four faces {zᵢ = 1, z_j ∈ [0, 1]} of the unit cube of ℝ⁴₊, each followed by `extra`.
+fn faces(extra: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
+    (0..4)
+        .map(|i| {
+            let mut b: Vec<(f64, f64)> = (0..4)
+                .map(|j| if i == j { (1.0, 1.0) } else { (0.0, 1.0) })
+                .collect();
+            b.extend_from_slice(extra);
+            b
+        })
+        .collect()
+}
+
+/// c1 ∈ [0, √(m k_p)] (E.1), c2 ∈ [0, √(λ_min(J) k_R)] (E.3): where M11, M21 ≻ 0.
+fn multiplier_ranges(c: &Consts) -> [(f64, f64); 2] {
+    [
+        (0.0, up((c.m * c.kp).sqrt())),
+        (0.0, up((c.j_min * c.kr).sqrt())),
+    ]
+}
+
+const V_NAMES: &[&str] = &[
+    "|e_p|", "|v|", "|e_R|", "|omega|", "c1", "c2", "s1", "s2", "j", "phi",
+];
+
+/// V is affine in s1, s2, j, φ separately (no products among them) and the bounds do not
+/// depend on them: rhs − lhs is multi-affine in these four.
+const V_AFFINE: &[usize] = &[6, 7, 8, 9];
+
+fn v_region(c: &Consts) -> Vec<Vec<(f64, f64)>> {
+    let [c1, c2] = multiplier_ranges(c);
+    faces(&[
+        c1,
+        c2,
+        (-1.0, 1.0),
+        (-1.0, 1.0),
+        (c.j_min, c.j_max),
+        (0.5, up(1.0 / (2.0 - c.psi))),
+    ])
+}
+
+/// A counterexample of the relaxed V claims made realisable: z scaled by t ≤ 1 into 𝒟 and its
+/// Ψ ≤ ψ (‖e_p‖ ≤ e_p^max, ‖e_R‖ ≤ e_R^max, ‖ω‖ ≤ ω^max; both sides are homogeneous in z at fixed
+/// φ), then φ replaced by the enclosure of its true value 1/(1 + √(1 − ‖e_R‖²)) — so the point is
+/// one the state can take (s1, s2 any cosines, j any Rayleigh quotient of J).
+fn realize_v(c: &Consts, x: &[f64]) -> Vec<inari::Interval> {
+    use super::scalar::point;
+    let e = (c.psi * (2.0 - c.psi)).sqrt();
+    let lim = [(0, c.ep_max), (2, e), (3, c.omega_max)];
+    let t = lim
+        .iter()
+        .map(|&(i, m)| if x[i] > 0.0 { 0.99 * m / x[i] } else { 1.0 })
+        .fold(1.0f64, f64::min);
+    let mut y: Vec<inari::Interval> = x.iter().map(|&v| point(v)).collect();
+    for i in 0..4 {
+        y[i] = point(x[i] * t);
+    }
+    let er = y[2];
+    y[9] = point(1.0) / (point(1.0) + (point(1.0) - er.sqr()).sqrt());
+    y
+}
+
+/// The V region with c1, c2 at most half of their (E.1), (E.3) ends (where M11, M21 are
+/// uniformly PD), for the lower-bound control: the true bound there has a margin.
+fn v_region_inner(c: &Consts) -> Vec<Vec<(f64, f64)>> {
+    let mut r = v_region(c);
+    for b in &mut r {
+        b[4].1 *= 0.5;
+        b[5].1 *= 0.5;
+    }
+    r
+}
+
+/// (6.15)–(6.17) in the reduced variables.
+fn v_reduced<T: Sc>(c: &Consts, x: &[T]) -> T {
+    let (ep, v, er, w) = (x[0], x[1], x[2], x[3]);
+    let (c1, c2, s1, s2, j, phi) = (x[4], x[5], x[6], x[7], x[8], x[9]);
+    let h = T::cst(0.5);
+    h * T::cst(c.kp) * ep.sqr()
+        + h * T::cst(c.m) * v.sqr()
+        + c1 * s1 * ep * v
+        + h * j * w.sqr()
+        + T::cst(c.kr) * phi * er.sqr()
+        + c2 * s2 * er * w
+}
+
+/// Sec 6.5 v-upper-bound: V ≤ λ_max(M12)‖z1‖² + λ_max(M22)‖z2‖² (weakened: the z2 term dropped).
+fn v_upper<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
+    let (c1, c2) = (x[4], x[5]);
+    let m12 = lambda_max2(T::cst(c.kp), c1, T::cst(c.m));
+    let two = T::cst(2.0);
+    let m22 = lambda_max2(
+        two * T::cst(c.kr) / (two - T::cst(c.psi)),
+        c2,
+        T::cst(c.j_max),
+    );
+    let z1 = x[0].sqr() + x[1].sqr();
+    let z2 = x[2].sqr() + x[3].sqr();
+    let rhs = if WEAK { m12 * z1 } else { m12 * z1 + m22 * z2 };
+    (v_reduced(c, x), rhs)
+}
+
+/// Sec 6.5 v-lower-bound as printed: λ_min(M11)‖z1‖² + λ_min(M21)‖z2‖² ≤ V. `HALF` scales the
+/// left side by 0.1 — strictly inside the ½ that (6.57) supports — as the control that must prove.
+fn v_lower<T: Sc, const HALF: bool>(c: &Consts, x: &[T]) -> (T, T) {
+    let (c1, c2) = (x[4], x[5]);
+    let m11 = lambda_min2(T::cst(c.kp), -c1, T::cst(c.m));
+    let m21 = lambda_min2(T::cst(c.kr), -c2, T::cst(c.j_min));
+    let z1 = x[0].sqr() + x[1].sqr();
+    let z2 = x[2].sqr() + x[3].sqr();
+    let f = T::cst(if HALF { 0.1 } else { 1.0 });
+    (f * (m11 * z1 + m21 * z2), v_reduced(c, x))
+}
+
+/// App E sqrt-comparison: √(λ_min(J)k_R) < √(λ_max(J)k_R·2/(2 − ψ)), strict (weakened: the right
+/// side's λ_max(J)·2/(2 − ψ) replaced by λ_min(J)(2 − ψ)/2).
+fn sqrt_comparison<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
+    let kr = x[0];
+    let two = T::cst(2.0);
+    let f = two / (two - T::cst(c.psi));
+    let rhs = if WEAK {
+        (T::cst(c.j_min) * kr / f).sqrt()
+    } else {
+        (T::cst(c.j_max) * kr * f).sqrt()
+    };
+    ((T::cst(c.j_min) * kr).sqrt(), rhs)
+}
+
+fn kr_region(_c: &Consts) -> Vec<Vec<(f64, f64)>> {
+    // Both sides scale as √k_R: [1, 4] (one factor 2 of the square roots) covers every k_R > 0.
+    vec![vec![(1.0, 4.0)]]
+}
+
+/// e_R^max = √(ψ(2 − ψ)) (6.53) and α (6.38), as enclosures.
+fn er_max<T: Sc>(c: &Consts) -> T {
+    let p = T::cst(c.psi);
+    (p * (T::cst(2.0) - p)).sqrt()
+}
+
+fn alpha<T: Sc>(c: &Consts) -> T {
+    let d = T::cst(c.delta);
+    (T::cst(1.0) + d / (T::cst(1.0) - d * d)) / (T::cst(c.m) * T::cst(c.m) * T::cst(c.g))
+}
+
+/// W1 (6.29), W̃ = W12 (6.30) + W21 (6.42), W2 as printed (6.41), at (c1, c2) — generic.
+#[allow(clippy::type_complexity)]
+fn w_matrices<T: Sc>(c: &Consts, c1: T, c2: T) -> ([T; 3], [T; 4], [T; 3]) {
+    let (m, g, kp, kv, kr, kw) = (
+        T::cst(c.m),
+        T::cst(c.g),
+        T::cst(c.kp),
+        T::cst(c.kv),
+        T::cst(c.kr),
+        T::cst(c.kw),
+    );
+    let (one, half, gam) = (T::cst(1.0), T::cst(0.5), T::cst(c.gamma));
+    let (e, al) = (er_max::<T>(c), alpha::<T>(c));
+    let beta = T::cst(c.j_max) * T::cst(c.omega_max);
+    let spin = beta + kw;
+    let mg = m * g;
+    let w1 = [
+        c1 * kp / m * (one - e),
+        -(c1 * kv / (T::cst(2.0) * m) * (one + e)),
+        kv * (one - e) - c1,
+    ];
+    let w12 = [
+        c1 * (g + kr * gam / m),
+        c1 * gam / m * spin,
+        kp * T::cst(c.ep_max) + mg + gam * kr,
+        gam * spin,
+    ];
+    let pos = kp * kv * al * (one + e);
+    let vel = al * m * ((kv * kv / m - kp).abs() + kv * kv / m * e);
+    let w21 = [kr * pos, c2 * pos, kr * vel, c2 * vel];
+    let wt = [
+        w12[0] + w21[0],
+        w12[1] + w21[1],
+        w12[2] + w21[2],
+        w12[3] + w21[3],
+    ];
+    let sigma =
+        c2 * (kw / T::cst(c.j_min) + kv * gam * al * (mg + kr * gam)) + kr * kv * gam * al * spin;
+    let w2 = [
+        c2 * kr / T::cst(c.j_max) - kr * kv * al * (mg + kr * gam),
+        -(sigma * half),
+        kw - c2 * (one + kv * gam * al * spin),
+    ];
+    (w1, wt, w2)
+}
+
+/// Sec 6.5 vdot-bound at the thesis's matrices: −z1ᵀW1z1 + z1ᵀW̃z2 − z2ᵀW2z2 ≤
+/// −λ_min(W1)‖z1‖² + ‖W̃‖‖z1‖‖z2‖ − λ_min(W2)‖z2‖² (weakened: the ‖W̃‖ term dropped).
+fn vdot_bound<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
+    let (a, b, r, w) = (x[0], x[1], x[2], x[3]);
+    let (w1, wt, w2) = w_matrices(c, x[4], x[5]);
+    let two = T::cst(2.0);
+    let lhs = -(w1[0] * a * a + two * w1[1] * a * b + w1[2] * b * b)
+        + (a * (wt[0] * r + wt[1] * w) + b * (wt[2] * r + wt[3] * w))
+        - (w2[0] * r * r + two * w2[1] * r * w + w2[2] * w * w);
+    let n1 = (a.sqr() + b.sqr()).sqrt();
+    let n2 = (r.sqr() + w.sqr()).sqrt();
+    let cross = if WEAK {
+        T::cst(0.0)
+    } else {
+        operator_norm2(wt[0], wt[1], wt[2], wt[3]) * n1 * n2
+    };
+    let rhs = -(lambda_min2(w1[0], w1[1], w1[2]) * n1.sqr()) + cross
+        - lambda_min2(w2[0], w2[1], w2[2]) * n2.sqr();
+    (lhs, rhs)
+}
+
+/// The (c1, c2) intervals (6.8)–(6.10) with the printed W2, as a region (empty c2 interval: none).
+fn vdot_region(c: &Consts) -> Vec<Vec<(f64, f64)>> {
+    let an = &c.analysis;
+    match (an.c1_interval(), an.c2_interval(crate::W2Variant::Printed)) {
+        (Ok(i1), Ok(i2)) => faces(&[(0.0, i1.upper), (i2.lower, i2.upper)]),
+        _ => Vec::new(),
+    }
+}
+
+/// (6.57) lower side in the reduced variables: ½z1ᵀM11z1 + ½z2ᵀM21z2 ≤ V (weakened: the ½ on the
+/// z1 term dropped).
+fn v657_lower<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
+    let (ep, v, er, w, c1, c2) = (x[0], x[1], x[2], x[3], x[4], x[5]);
+    let (h, two) = (T::cst(0.5), T::cst(2.0));
+    let q1 = T::cst(c.kp) * ep.sqr() - two * c1 * ep * v + T::cst(c.m) * v.sqr();
+    let q2 = T::cst(c.kr) * er.sqr() - two * c2 * er * w + T::cst(c.j_min) * w.sqr();
+    let f1 = if WEAK { T::cst(1.0) } else { h };
+    (f1 * q1 + h * q2, v_reduced(c, x))
+}
+
+macro_rules! form {
+    ($label:expr, $statement:expr, $names:expr, $strict:expr, $region:expr, $f:ident, $w:expr) => {
+        ScalarForm {
+            label: $label,
+            statement: $statement,
+            names: $names,
+            strict: $strict,
+            affine: if $names.len() == 10 { V_AFFINE } else { &[] },
+            realize: if $names.len() == 10 {
+                Some(realize_v)
+            } else {
+                None
+            },
+            region: $region,
+            sides_f64: $f::<f64, $w>,
+            sides_iv: $f::<inari::Interval, $w>,
+        }
+    };
+}
+
+const REDUCED: &str = " Reduced: s1 = cos(e_p, v), s2 = cos(e_R, omega) in [-1, 1], j in [lmin(J), lmax(J)], Psi = phi |e_R|^2 with phi in [1/2, 1/(2 - psi)] (|e_R|^2 = Psi(2 - Psi), Psi <= psi); homogeneous of degree 2 in (z1, z2), proved on the faces max z_i = 1 of the unit cube; c1 in [0, sqrt(m kp)], c2 in [0, sqrt(lmin(J) kR)].";
+
+/// A certified claim: the thesis's form, its weakened copy, and what the weakened copy changes.
+#[derive(Clone, Copy)]
+pub struct CertifiedClaim {
+    pub form: ScalarForm,
+    pub weakened: ScalarForm,
+    pub weakening: &'static str,
+}
+
+/// Every scalar claim with a certified form, in thesis order.
+pub fn certified_claims() -> Vec<CertifiedClaim> {
+    vec![
+        CertifiedClaim {
+            form: form!(
+                "Sec 6.5 v-upper-bound",
+                "V <= lmax(M12)|z1|^2 + lmax(M22)|z2|^2.",
+                V_NAMES,
+                false,
+                v_region,
+                v_upper,
+                false
+            ),
+            weakened: form!(
+                "Sec 6.5 v-upper-bound",
+                "weakened: V <= lmax(M12)|z1|^2",
+                V_NAMES,
+                false,
+                v_region,
+                v_upper,
+                true
+            ),
+            weakening: "lmax(M22)|z2|^2 dropped",
+        },
+        CertifiedClaim {
+            form: form!(
+                "Sec 6.5 v-lower-bound",
+                "lmin(M11)|z1|^2 + lmin(M21)|z2|^2 <= V (as printed).",
+                V_NAMES,
+                false,
+                v_region,
+                v_lower,
+                false
+            ),
+            weakened: form!(
+                "Sec 6.5 v-lower-bound",
+                "control: 0.1 (lmin(M11)|z1|^2 + lmin(M21)|z2|^2) <= V (inside the 1/2 of (6.57)), c1, c2 <= 1/2 of their (E.1), (E.3) ends",
+                V_NAMES,
+                false,
+                v_region_inner,
+                v_lower,
+                true
+            ),
+            weakening: "lhs scaled by 0.1 (the control must be proved, the printed form refuted)",
+        },
+        CertifiedClaim {
+            form: form!(
+                "(6.57)",
+                "lower side: 1/2 z1'M11 z1 + 1/2 z2'M21 z2 <= V.",
+                V_NAMES,
+                false,
+                v_region,
+                v657_lower,
+                false
+            ),
+            weakened: form!(
+                "(6.57)",
+                "weakened: z1'M11 z1 + 1/2 z2'M21 z2 <= V",
+                V_NAMES,
+                false,
+                v_region,
+                v657_lower,
+                true
+            ),
+            weakening: "1/2 dropped on the z1 term",
+        },
+        CertifiedClaim {
+            form: form!(
+                "Sec 6.5 vdot-bound",
+                "-z1'W1z1 + z1'W~z2 - z2'W2z2 <= -lmin(W1)|z1|^2 + |W~||z1||z2| - lmin(W2)|z2|^2 at the thesis's W1, W~, W2 (printed), (c1, c2) over (6.8)-(6.10); homogeneous, on the faces max z_i = 1.",
+                &["|e_p|", "|v|", "|e_R|", "|omega|", "c1", "c2"],
+                false,
+                vdot_region,
+                vdot_bound,
+                false
+            ),
+            weakened: form!(
+                "Sec 6.5 vdot-bound",
+                "weakened: |W~||z1||z2| dropped",
+                &["|e_p|", "|v|", "|e_R|", "|omega|", "c1", "c2"],
+                false,
+                vdot_region,
+                vdot_bound,
+                true
+            ),
+            weakening: "|W~||z1||z2| dropped",
+        },
+        CertifiedClaim {
+            form: form!(
+                "App E sqrt-comparison",
+                "sqrt(lmin(J) kR) < sqrt(lmax(J) kR 2/(2 - psi)) for every kR > 0 (both sides scale as sqrt(kR): kR in [1, 4] covers all).",
+                &["kR"],
+                true,
+                kr_region,
+                sqrt_comparison,
+                false
+            ),
+            weakened: form!(
+                "App E sqrt-comparison",
+                "weakened: sqrt(lmin(J) kR) < sqrt(lmin(J) kR (2 - psi)/2)",
+                &["kR"],
+                true,
+                kr_region,
+                sqrt_comparison,
+                true
+            ),
+            weakening: "rhs replaced by sqrt(lmin(J) kR (2 - psi)/2)",
+        },
+    ]
+}
+
+/// The reduction note appended to the evidence of the V-bound claims.
+pub fn reduction_note(label: &str) -> Option<&'static str> {
+    matches!(
+        label,
+        "Sec 6.5 v-upper-bound" | "Sec 6.5 v-lower-bound" | "(6.57)"
+    )
+    .then_some(REDUCED)
+}
+
+/// The claim with this label.
+pub fn certified_claim(label: &str) -> Option<CertifiedClaim> {
+    certified_claims()
+        .into_iter()
+        .find(|c| c.form.label == label)
+}
+
+/// One claim's certificate and its negative control.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ClaimCertificate {
+    pub proof: super::prover::Proof,
+    pub control: super::prover::Proof,
+    pub weakening: &'static str,
+    pub reduction: Option<&'static str>,
+}
+
+/// Runs the prover on a claim and on its weakened copy.
+pub fn certify(
+    claim: &CertifiedClaim,
+    an: &crate::Analysis,
+    budget: super::prover::Budget,
+) -> ClaimCertificate {
+    let c = Consts::from_analysis(an);
+    ClaimCertificate {
+        proof: super::prover::prove(&claim.form, &c, budget),
+        control: super::prover::prove(&claim.weakened, &c, budget),
+        weakening: claim.weakening,
+        reduction: reduction_note(claim.form.label),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::prover::{Budget, ProofOutcome, prove};
+    use super::super::scalar::span;
+    use super::*;
+    use crate::test_support::thesis_analysis;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn budget() -> Budget {
+        Budget {
+            max_boxes: 60_000,
+            max_depth: 40,
+        }
+    }
+
+    #[test]
+    #[ignore = "prints every certificate"]
+    fn print_certificates() {
+        let an = thesis_analysis();
+        for cl in certified_claims() {
+            let cert = certify(&cl, &an, Budget::default());
+            println!(
+                "{} => {:?}\n   control => {:?}",
+                cl.form.label, cert.proof.outcome, cert.control.outcome
+            );
+        }
+    }
+
+    #[test]
+    fn upper_bound_is_proved_and_its_weakening_refuted() {
+        let an = thesis_analysis();
+        let cert = certify(
+            &certified_claim("Sec 6.5 v-upper-bound").unwrap(),
+            &an,
+            budget(),
+        );
+        assert!(cert.proof.proved(), "{:?}", cert.proof.outcome);
+        assert!(cert.control.refuted(), "{:?}", cert.control.outcome);
+    }
+
+    #[test]
+    fn printed_lower_bound_is_refuted_and_the_half_form_proved() {
+        let an = thesis_analysis();
+        let cert = certify(
+            &certified_claim("Sec 6.5 v-lower-bound").unwrap(),
+            &an,
+            budget(),
+        );
+        let ProofOutcome::Refuted { slack_upper, .. } = cert.proof.outcome else {
+            panic!("{:?}", cert.proof.outcome)
+        };
+        assert!(slack_upper < 0.0);
+        assert!(cert.control.proved(), "{:?}", cert.control.outcome);
+    }
+
+    #[test]
+    fn sqrt_comparison_is_proved_and_its_weakening_refuted() {
+        let an = thesis_analysis();
+        let cert = certify(
+            &certified_claim("App E sqrt-comparison").unwrap(),
+            &an,
+            budget(),
+        );
+        assert!(cert.proof.proved(), "{:?}", cert.proof.outcome);
+        assert!(cert.control.refuted(), "{:?}", cert.control.outcome);
+    }
+
+    /// Every weakened form is refuted (a prover that always says "proved" fails here).
+    #[test]
+    fn every_weakened_form_that_must_fail_is_refuted() {
+        let an = thesis_analysis();
+        let c = Consts::from_analysis(&an);
+        for cl in certified_claims() {
+            if cl.form.label == "Sec 6.5 v-lower-bound" {
+                continue; // its control is a corrected form that must prove
+            }
+            let p = prove(&cl.weakened, &c, budget());
+            assert!(p.refuted(), "{}: {:?}", cl.form.label, p.outcome);
+        }
+    }
+
+    /// Soundness of the interval scalar: at random points of random sub-boxes of each region,
+    /// the f64 evaluation of both sides lies in the interval evaluation over the box.
+    #[test]
+    fn interval_evaluation_encloses_f64_evaluations() {
+        let an = thesis_analysis();
+        let c = Consts::from_analysis(&an);
+        let mut rng = ChaCha8Rng::seed_from_u64(14);
+        for cl in certified_claims() {
+            for form in [cl.form, cl.weakened] {
+                for b in (form.region)(&c) {
+                    for _ in 0..20 {
+                        let sub: Vec<(f64, f64)> = b
+                            .iter()
+                            .map(|&(lo, hi)| {
+                                let (u, v) = (rng.random::<f64>(), rng.random::<f64>());
+                                let (a, z) = (lo + (hi - lo) * u.min(v), lo + (hi - lo) * u.max(v));
+                                (a, z)
+                            })
+                            .collect();
+                        let iv: Vec<_> = sub.iter().map(|&(lo, hi)| span(lo, hi)).collect();
+                        let (li, ri) = (form.sides_iv)(&c, &iv);
+                        for _ in 0..10 {
+                            let x: Vec<f64> = sub
+                                .iter()
+                                .map(|&(lo, hi)| lo + (hi - lo) * rng.random::<f64>())
+                                .collect();
+                            let (lf, rf) = (form.sides_f64)(&c, &x);
+                            assert!(
+                                li.contains(lf) && ri.contains(rf),
+                                "{} at {x:?}",
+                                form.label
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The declared multi-affine variables really are: along each, the midpoint value is the
+    /// mean of the endpoint values (random points, f64).
+    #[test]
+    fn declared_affine_variables_are_affine() {
+        let an = thesis_analysis();
+        let c = Consts::from_analysis(&an);
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for cl in certified_claims() {
+            for form in [cl.form, cl.weakened] {
+                for b in (form.region)(&c) {
+                    for _ in 0..20 {
+                        let x: Vec<f64> = b
+                            .iter()
+                            .map(|&(lo, hi)| lo + (hi - lo) * rng.random::<f64>())
+                            .collect();
+                        for &i in form.affine {
+                            let at = |t: f64| {
+                                let mut y = x.clone();
+                                y[i] = t;
+                                let (l, r) = (form.sides_f64)(&c, &y);
+                                r - l
+                            };
+                            let (lo, hi) = b[i];
+                            let mid = at(0.5 * (lo + hi));
+                            assert!(
+                                (mid - 0.5 * (at(lo) + at(hi))).abs() < 1e-12 * (1.0 + mid.abs())
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The generic W matrices agree with `quantities` (conformance of the second transcription).
+    #[test]
+    fn generic_w_matrices_match_quantities() {
+        let an = thesis_analysis();
+        let c = Consts::from_analysis(&an);
+        let (c1, c2) = (0.2, 0.2);
+        let (w1, wt, w2) = w_matrices::<f64>(&c, c1, c2);
+        let (a1, at, a2) = (
+            an.w1(c1),
+            an.w_tilde(c1, c2),
+            an.w2(c2, crate::W2Variant::Printed),
+        );
+        let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 * (1.0 + y.abs());
+        assert!(close(w1[0], a1[(0, 0)]) && close(w1[1], a1[(0, 1)]) && close(w1[2], a1[(1, 1)]));
+        assert!(
+            close(wt[0], at[(0, 0)])
+                && close(wt[1], at[(0, 1)])
+                && close(wt[2], at[(1, 0)])
+                && close(wt[3], at[(1, 1)])
+        );
+        assert!(close(w2[0], a2[(0, 0)]) && close(w2[1], a2[(0, 1)]) && close(w2[2], a2[(1, 1)]));
+    }
+}

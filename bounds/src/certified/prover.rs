@@ -1,0 +1,267 @@
+//! Interval branch-and-bound for a scalar claim lhs ≤ rhs (or lhs < rhs) on a union of boxes.
+//!
+//! A box is proved when the interval enclosure of rhs − lhs is ≥ 0 (> 0 for a strict claim).
+//! Otherwise its midpoint is evaluated in f64; if that violates the claim, the violation is
+//! confirmed by an interval evaluation at the point (rhs − lhs certainly < 0) and the point is a
+//! certified counterexample. Otherwise the box is split along its widest variable (relative to the
+//! region). A box still undecided at the depth cap, or past the box budget, makes the result
+//! inconclusive — never verified.
+
+use inari::Interval;
+use serde::Serialize;
+
+use super::scalar::{point, span};
+
+/// The constants a scalar form reads (plant, gains, parameters), in the thesis's symbols.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Consts {
+    pub m: f64,
+    pub g: f64,
+    pub kp: f64,
+    pub kv: f64,
+    pub kr: f64,
+    pub kw: f64,
+    pub j_min: f64,
+    pub j_max: f64,
+    pub gamma: f64,
+    pub psi: f64,
+    pub delta: f64,
+    pub omega_max: f64,
+    pub ep_max: f64,
+    /// The analysis these were read from (for regions defined by its intervals).
+    #[serde(skip)]
+    pub analysis: crate::Analysis,
+}
+
+impl Consts {
+    pub fn from_analysis(an: &crate::Analysis) -> Self {
+        let (p, k, a) = (an.plant, an.gains, an.params);
+        Consts {
+            m: p.mass,
+            g: p.gravity,
+            kp: k.kp,
+            kv: k.kv,
+            kr: k.kr,
+            kw: k.kw,
+            j_min: p.j_min,
+            j_max: p.j_max,
+            gamma: p.gamma,
+            psi: a.psi,
+            delta: a.delta,
+            omega_max: a.omega_max,
+            ep_max: a.ep_max,
+            analysis: *an,
+        }
+    }
+}
+
+/// A claim's scalar form, written once (generic) and instantiated for f64 and intervals.
+#[derive(Clone, Copy)]
+pub struct ScalarForm {
+    /// The registry label.
+    pub label: &'static str,
+    /// What is proved, in words (including the reduction from the thesis's statement).
+    pub statement: &'static str,
+    pub names: &'static [&'static str],
+    /// lhs < rhs instead of lhs ≤ rhs.
+    pub strict: bool,
+    /// Variables in which rhs − lhs is multi-affine (for every value of the others): its range
+    /// over a box is the hull of its ranges with those variables at their endpoints, so they are
+    /// evaluated at the 2^k vertices instead of as intervals (no dependency blow-up, no split).
+    pub affine: &'static [usize],
+    /// For a relaxed form: maps a counterexample of the relaxation to an enclosure of a point the
+    /// thesis's own variables can take (a refutation must be realisable; a proof need not be).
+    pub realize: Option<fn(&Consts, &[f64]) -> Vec<Interval>>,
+    /// The region: a union of boxes, one (lo, hi) per variable.
+    pub region: fn(&Consts) -> Vec<Vec<(f64, f64)>>,
+    pub sides_f64: fn(&Consts, &[f64]) -> (f64, f64),
+    pub sides_iv: fn(&Consts, &[Interval]) -> (Interval, Interval),
+}
+
+/// Box budget and depth cap.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Budget {
+    pub max_boxes: usize,
+    pub max_depth: u32,
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Budget {
+            max_boxes: 200_000,
+            max_depth: 60,
+        }
+    }
+}
+
+/// The prover's verdict.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "result", rename_all = "snake_case")]
+pub enum ProofOutcome {
+    /// Every box proved.
+    Proved {
+        boxes: usize,
+        max_depth: u32,
+        /// The smallest certified lower bound of rhs − lhs over the proved boxes.
+        min_slack: f64,
+    },
+    /// A point where rhs − lhs is certainly negative.
+    Refuted {
+        point: Vec<f64>,
+        /// Certified upper bound of rhs − lhs at the point (< 0).
+        slack_upper: f64,
+        lhs: f64,
+        rhs: f64,
+        boxes: usize,
+    },
+    /// Budget or depth cap reached with boxes undecided.
+    Inconclusive {
+        boxes: usize,
+        max_depth: u32,
+        undecided: usize,
+        /// One undecided box.
+        example_box: Vec<(f64, f64)>,
+        /// Its slack enclosure.
+        example_slack: (f64, f64),
+    },
+}
+
+/// A proof report: the form, the region, the outcome.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Proof {
+    pub label: &'static str,
+    pub statement: &'static str,
+    pub variables: Vec<&'static str>,
+    pub region: Vec<Vec<(f64, f64)>>,
+    pub budget: Budget,
+    pub outcome: ProofOutcome,
+}
+
+impl Proof {
+    pub fn proved(&self) -> bool {
+        matches!(self.outcome, ProofOutcome::Proved { .. })
+    }
+    pub fn refuted(&self) -> bool {
+        matches!(self.outcome, ProofOutcome::Refuted { .. })
+    }
+}
+
+fn slack_iv(form: &ScalarForm, c: &Consts, b: &[(f64, f64)]) -> Interval {
+    let mut x: Vec<Interval> = b.iter().map(|&(lo, hi)| span(lo, hi)).collect();
+    let k = form.affine.len();
+    let mut hull = Interval::EMPTY;
+    for corner in 0..(1usize << k) {
+        for (bit, &i) in form.affine.iter().enumerate() {
+            x[i] = point(if corner >> bit & 1 == 0 {
+                b[i].0
+            } else {
+                b[i].1
+            });
+        }
+        let (l, r) = (form.sides_iv)(c, &x);
+        let s = r - l;
+        if s.is_empty() {
+            return Interval::EMPTY;
+        }
+        hull = hull.convex_hull(s);
+    }
+    hull
+}
+
+fn decided(form: &ScalarForm, s: Interval) -> bool {
+    !s.is_empty()
+        && if form.strict {
+            s.inf() > 0.0
+        } else {
+            s.inf() >= 0.0
+        }
+}
+
+/// Runs the branch-and-bound.
+pub fn prove(form: &ScalarForm, c: &Consts, budget: Budget) -> Proof {
+    let region = (form.region)(c);
+    let outcome = run(form, c, &region, budget);
+    Proof {
+        label: form.label,
+        statement: form.statement,
+        variables: form.names.to_vec(),
+        region,
+        budget,
+        outcome,
+    }
+}
+
+fn run(form: &ScalarForm, c: &Consts, region: &[Vec<(f64, f64)>], budget: Budget) -> ProofOutcome {
+    let mut stack: Vec<(Vec<(f64, f64)>, u32, usize)> = region
+        .iter()
+        .enumerate()
+        .map(|(k, b)| (b.clone(), 0, k))
+        .collect();
+    stack.reverse();
+    let (mut boxes, mut depth_seen, mut min_slack) = (0usize, 0u32, f64::INFINITY);
+    let mut undecided: Vec<(Vec<(f64, f64)>, Interval)> = Vec::new();
+    while let Some((b, depth, root)) = stack.pop() {
+        boxes += 1;
+        depth_seen = depth_seen.max(depth);
+        let s = slack_iv(form, c, &b);
+        if decided(form, s) {
+            min_slack = min_slack.min(s.inf());
+            continue;
+        }
+        let mid: Vec<f64> = b.iter().map(|&(lo, hi)| 0.5 * (lo + hi)).collect();
+        let (lf, rf) = (form.sides_f64)(c, &mid);
+        let violated_f64 = if form.strict { rf <= lf } else { rf < lf };
+        if violated_f64 || !(lf.is_finite() && rf.is_finite()) {
+            let xp: Vec<Interval> = match form.realize {
+                Some(f) => f(c, &mid),
+                None => mid.iter().map(|&x| point(x)).collect(),
+            };
+            let (li, ri) = (form.sides_iv)(c, &xp);
+            let sp = ri - li;
+            if !sp.is_empty() && sp.sup() < 0.0 {
+                return ProofOutcome::Refuted {
+                    point: xp.iter().map(|x| x.mid()).collect(),
+                    slack_upper: sp.sup(),
+                    lhs: li.mid(),
+                    rhs: ri.mid(),
+                    boxes,
+                };
+            }
+        }
+        if depth >= budget.max_depth || boxes + stack.len() >= budget.max_boxes {
+            undecided.push((b, s));
+            continue;
+        }
+        let full = &region[root];
+        let k = (0..b.len())
+            .filter(|i| !form.affine.contains(i))
+            .max_by(|&i, &j| {
+                let wi = (b[i].1 - b[i].0) / (full[i].1 - full[i].0).max(f64::MIN_POSITIVE);
+                let wj = (b[j].1 - b[j].0) / (full[j].1 - full[j].0).max(f64::MIN_POSITIVE);
+                wi.total_cmp(&wj)
+            })
+            .expect("non-empty box");
+        let m = 0.5 * (b[k].0 + b[k].1);
+        let (mut lo, mut hi) = (b.clone(), b);
+        lo[k].1 = m;
+        hi[k].0 = m;
+        stack.push((hi, depth + 1, root));
+        stack.push((lo, depth + 1, root));
+    }
+    if undecided.is_empty() {
+        ProofOutcome::Proved {
+            boxes,
+            max_depth: depth_seen,
+            min_slack,
+        }
+    } else {
+        let (b, s) = undecided[0].clone();
+        ProofOutcome::Inconclusive {
+            boxes,
+            max_depth: depth_seen,
+            undecided: undecided.len(),
+            example_box: b,
+            example_slack: (s.inf(), s.sup()),
+        }
+    }
+}
