@@ -7,6 +7,7 @@
 pub mod actuation;
 pub mod admissibility;
 pub mod attitude;
+pub mod certified;
 pub mod controller;
 pub mod dynamics;
 pub mod flow;

@@ -2,7 +2,9 @@
 
 use super::kind::*;
 use super::{Claim, c};
-use crate::checks::{attitude as att, pending as p, printed_controller as pc, skew};
+use crate::checks::{
+    attitude as att, certified as cert, pending as p, printed_controller as pc, skew,
+};
 
 pub(super) fn claims() -> Vec<Claim> {
     vec![
@@ -440,7 +442,7 @@ pub(super) fn claims() -> Vec<Claim> {
             INEQ,
             "App. E",
             "sqrt(λ_min(J)k_R) < sqrt(λ_max(J)k_R · 2/(2 − ψ)) for every admissible k_R, so (E.4) is implied by (E.3).",
-            pc::sqrt_comparison,
+            cert::sqrt_comparison,
         ),
     ]
 }

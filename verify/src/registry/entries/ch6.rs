@@ -3,7 +3,8 @@
 use super::kind::*;
 use super::{Claim, c};
 use crate::checks::{
-    lyapunov_algebra as la, misalignment as mis, pending as p, printed_controller as pc,
+    certified as cert, lyapunov_algebra as la, misalignment as mis, pending as p,
+    printed_controller as pc,
 };
 
 pub(super) fn claims() -> Vec<Claim> {
@@ -539,14 +540,14 @@ pub(super) fn claims() -> Vec<Claim> {
             INEQ,
             "6.5",
             "λ_min(M11)‖z1‖² + λ_min(M21)‖z2‖² ≤ V.",
-            la::v_lower_bound,
+            cert::v_lower_bound,
         ),
         c(
             "Sec 6.5 v-upper-bound",
             INEQ,
             "6.5",
             "V ≤ λ_max(M12)‖z1‖² + λ_max(M22)‖z2‖².",
-            la::v_upper_bound,
+            cert::v_upper_bound,
         ),
         c(
             "Sec 6.5 vdot-bound",
