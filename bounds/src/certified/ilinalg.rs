@@ -82,9 +82,9 @@ pub fn prove_pd(m: &IMat) -> PdProof {
     for j in 0..n {
         let mut d = s.at(j, j);
         for k in 0..j {
-            d = d - l[j * n + k].sqr();
+            d -= l[j * n + k].sqr();
         }
-        if d.is_empty() || !(d.inf() > 0.0) {
+        if d.is_empty() || d.inf().is_nan() || d.inf() <= 0.0 {
             return PdProof {
                 proved: false,
                 min_pivot_lower: d.inf().min(min_pivot),
@@ -97,7 +97,7 @@ pub fn prove_pd(m: &IMat) -> PdProof {
         for i in j + 1..n {
             let mut t = s.at(i, j);
             for k in 0..j {
-                t = t - l[i * n + k] * l[j * n + k];
+                t -= l[i * n + k] * l[j * n + k];
             }
             l[i * n + j] = t / ljj;
         }

@@ -55,6 +55,11 @@ impl Consts {
     }
 }
 
+/// One box: (lo, hi) per variable.
+pub type Boxes = Vec<Vec<(f64, f64)>>;
+/// Maps a relaxed counterexample to a realisable point (enclosure).
+pub type Realize = fn(&Consts, &[f64]) -> Vec<Interval>;
+
 /// A claim's scalar form, written once (generic) and instantiated for f64 and intervals.
 #[derive(Clone, Copy)]
 pub struct ScalarForm {
@@ -71,9 +76,9 @@ pub struct ScalarForm {
     pub affine: &'static [usize],
     /// For a relaxed form: maps a counterexample of the relaxation to an enclosure of a point the
     /// thesis's own variables can take (a refutation must be realisable; a proof need not be).
-    pub realize: Option<fn(&Consts, &[f64]) -> Vec<Interval>>,
+    pub realize: Option<Realize>,
     /// The region: a union of boxes, one (lo, hi) per variable.
-    pub region: fn(&Consts) -> Vec<Vec<(f64, f64)>>,
+    pub region: fn(&Consts) -> Boxes,
     pub sides_f64: fn(&Consts, &[f64]) -> (f64, f64),
     pub sides_iv: fn(&Consts, &[Interval]) -> (Interval, Interval),
 }
@@ -192,6 +197,7 @@ pub fn prove(form: &ScalarForm, c: &Consts, budget: Budget) -> Proof {
 }
 
 fn run(form: &ScalarForm, c: &Consts, region: &[Vec<(f64, f64)>], budget: Budget) -> ProofOutcome {
+    #[allow(clippy::type_complexity)]
     let mut stack: Vec<(Vec<(f64, f64)>, u32, usize)> = region
         .iter()
         .enumerate()

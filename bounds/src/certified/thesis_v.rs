@@ -252,17 +252,17 @@ pub fn farkas_sup(lmi: &HoverLmi, b: &AdmissibleBox, dirs: &[Direction]) -> f64 
         let n = lmi.vdot_enc(&p);
         let mut s = point(0.0);
         for d in dirs {
-            if !(d.weight >= 0.0) || d.u.len() != 12 {
+            if d.weight.is_nan() || d.weight < 0.0 || d.u.len() != 12 {
                 return f64::INFINITY;
             }
             let m = if d.matrix == "P_V" { &p } else { &n };
             let mut q = point(0.0);
             for i in 0..12 {
                 for j in 0..12 {
-                    q = q + point(d.u[i]) * m.at(i, j) * point(d.u[j]);
+                    q += point(d.u[i]) * m.at(i, j) * point(d.u[j]);
                 }
             }
-            s = s + point(d.weight) * q;
+            s += point(d.weight) * q;
         }
         if s.is_empty() {
             return f64::INFINITY;
@@ -375,10 +375,10 @@ pub fn decide(lmi: &HoverLmi, b: &AdmissibleBox) -> LmiVerdict {
     // The intervals (6.8)–(6.10) are open: a feasible point is sought strictly inside them;
     // infeasibility is certified on the closed box (a stronger statement).
     let (best, t) = search(lmi, &interior(b));
-    if t > 0.0 {
-        if let Some(f) = certify_point(lmi, best.0, best.1, best.2) {
-            return LmiVerdict::Feasible(f);
-        }
+    if t > 0.0
+        && let Some(f) = certify_point(lmi, best.0, best.1, best.2)
+    {
+        return LmiVerdict::Feasible(f);
     }
     let mut dirs = candidates(lmi, b, best);
     farkas_weights(lmi, b, &mut dirs);
