@@ -149,6 +149,19 @@ impl HoverLmi {
         (lmi, l.spectral_abscissa())
     }
 
+    /// Swaps in a rigorous enclosure of A (same state order (e_p, v, ξ, ω), exponential chart).
+    /// For i14a's `model::chart::ChartLoop::jacobian_at_hover()` (Cayley chart η): convert by the
+    /// similarity A_ξ = T A_η T⁻¹, T = diag(I, I, (dξ/dη)(0) I, I), in interval arithmetic, before
+    /// passing it here. Returns `None` if the enclosure does not contain the f64 Jacobian (a
+    /// mismatch of charts or orders, which must not certify anything).
+    pub fn with_jacobian_enclosure(mut self, a_enc: IMat) -> Option<Self> {
+        let contains = (0..12).all(|i| (0..12).all(|j| a_enc.at(i, j).contains(self.a[(i, j)])));
+        (a_enc.n == 12 && contains).then(|| {
+            self.a_enc = a_enc;
+            self
+        })
+    }
+
     /// t(y) = min(λ_min(P_V), λ_min(−(AᵀP_V + P_V A))) in f64, and the two matrices.
     fn margin(&self, y: [f64; 3]) -> (f64, M12, M12) {
         let p = p_of(&self.h, y);
