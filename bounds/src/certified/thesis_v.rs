@@ -533,6 +533,43 @@ mod tests {
         assert!(!decide(&bad, &b).is_feasible());
     }
 
+    /// Independent of the quadratic-form algebra: V̇ = ∇V·f along the model's own closed-loop field
+    /// at a small state εu, by a central difference of V along f. At κ = 1 the top eigenvector of
+    /// AᵀP + PA gives V̇ > 0; at the certified κ-free point V̇ < 0 along random directions.
+    #[test]
+    fn vdot_along_the_closed_loop_field_agrees_in_sign() {
+        use super::super::hover_quadratic::v_value;
+        use model::linearization::error_field;
+        let c = HoverController::thesis();
+        let r = Reference::hover_at(Vector3::zeros());
+        let req = linearize(&c, &r).equilibrium_attitude;
+        let (lmi, b) = thesis();
+        let vdot = |x: &SVector<f64, 12>, y: (f64, f64, f64)| {
+            let f = error_field(&c, &r, &req, x);
+            let h = 1e-7;
+            (v_value(&c, &r, &req, &(x + f * h), y) - v_value(&c, &r, &req, &(x - f * h), y))
+                / (2.0 * h)
+        };
+        let (c1, c2) = (0.5 * (b.c1.0 + b.c1.1), 0.5 * (b.c2.0 + b.c2.1));
+        let (_, _, n) = lmi.margin(y_of(c1, c2, 1.0));
+        let e = n.symmetric_eigen();
+        let k = (0..12)
+            .min_by(|&i, &j| e.eigenvalues[i].total_cmp(&e.eigenvalues[j]))
+            .unwrap();
+        assert!(e.eigenvalues[k] < 0.0);
+        let x = e.eigenvectors.column(k).into_owned() * 1e-3;
+        assert!(vdot(&x, (c1, c2, 1.0)) > 0.0);
+        let LmiVerdict::Feasible(f) = decide(&lmi, &b) else {
+            panic!()
+        };
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(5);
+        for _ in 0..50 {
+            let u = SVector::<f64, 12>::from_fn(|_, _| rand::Rng::random::<f64>(&mut rng) - 0.5);
+            let x = u.normalize() * 1e-3;
+            assert!(vdot(&x, (f.c1, f.c2, f.kappa)) < 0.0);
+        }
+    }
+
     #[test]
     #[ignore = "prints the thesis numbers (a few seconds)"]
     fn print_thesis_verdict() {
