@@ -3,6 +3,7 @@
 
 pub mod checks;
 pub mod cmd;
+pub mod judge;
 pub mod labels;
 pub mod registry;
 pub mod report;

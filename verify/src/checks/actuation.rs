@@ -21,7 +21,7 @@ use super::geometry::{Orientation, random_platform, random_platform_with};
 use super::identity_on_samples;
 use super::rank::{rank, rank_relative_to};
 use super::sample::{dmat_json, rotation_by, unit_vector, vec_json};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 // ---------------------------------------------------------------------------------------------
 // Independent linear algebra
@@ -1010,7 +1010,7 @@ pub fn eq_4_6_on(ctx: &AuditContext, p: &Platform) -> Outcome {
             )
         },
     );
-    if equivalence.verdict != crate::registry::Verdict::Verified {
+    if equivalence.verdict != crate::judge::Verdict::Verified {
         return equivalence;
     }
     let a = Allocation::new(p);
@@ -1701,7 +1701,7 @@ pub fn hexarotor_failure_robust(ctx: &AuditContext) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(120)

@@ -18,7 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use serde_json::{Value, json};
 
 use super::lyapunov_matrices::{Sym, audited_analysis, m2_json, w1_printed, w2_printed};
-use crate::registry::{AuditContext, Outcome, Verdict};
+use crate::judge::{AuditContext, Outcome, Verdict};
 
 const BROAD: &str = "half broad random (plant, gains, params), half the audited ones; c1, c2 on both sides of (E.1)/(E.3), half the c2 near the (6.41) c2 interval";
 
@@ -655,18 +655,52 @@ pub fn eq_6_11(ctx: &AuditContext) -> Outcome {
     if q.verdict != Verdict::Verified {
         return q;
     }
-    let mut evidence = json!({ "definition": def.evidence, "sec65_equivalence": q.evidence });
-    if let Some(an) = base {
-        evidence["audited_gains"] = json!(W2Variant::ALL.iter().map(|&v| {
-            let t = bounds::tuning::tune(&an, v, Criterion::Final, false, 9);
-            json!({ "variant": format!("{v:?}"), "best": t, "obstruction": an.obstruction(v, Criterion::Final, false) })
-        }).collect::<Vec<_>>());
+    let conformance = json!({ "definition": def.evidence, "sec65_equivalence": q.evidence,
+        "what": "our code of (6.11) agrees with a hand expansion and with the Sec. 6.5 Q-matrix reading: a conformance test, not a claim of the thesis" });
+    eq_6_11_for_gains(ctx, base, conformance)
+}
+
+/// (6.11) judged for the audited gains (verdict rule 6): is there an admissible (c1, c2) — inside
+/// (6.8) and the (6.9)–(6.10) interval of the printed W2 (6.41) — with ‖W̃‖² < 4λ_min(W1)λ_min(W2)?
+/// A witness (re-evaluated at the tuned (c1, c2)) → verified; the bounds obstruction certificate
+/// (good_upper ≤ bad_lower over the whole box) → violated; neither → not_checked with what was tried.
+pub(crate) fn eq_6_11_for_gains(
+    ctx: &AuditContext,
+    base: Option<bounds::Analysis>,
+    conformance: Value,
+) -> Outcome {
+    let Some(an) = base else {
+        return Outcome::not_checked("(6.11) for the audited gains needs γ (6.26), which this platform lacks");
+    };
+    let v = W2Variant::Printed;
+    let tuned = bounds::tuning::tune(&an, v, Criterion::Final, false, 9);
+    let obstruction = an.obstruction(v, Criterion::Final, false);
+    let all = json!(W2Variant::ALL.iter().map(|&w| {
+        json!({ "variant": format!("{w:?}"), "best": bounds::tuning::tune(&an, w, Criterion::Final, false, 9), "obstruction": an.obstruction(w, Criterion::Final, false) })
+    }).collect::<Vec<_>>());
+    let gains = json!({ "kp": ctx.gains.kp, "kv": ctx.gains.kv, "kR": ctx.gains.kr, "kw": ctx.gains.kw });
+    let evidence = json!({ "gains": gains, "w2": "printed (6.41)", "best_tuning": tuned, "obstruction": obstruction,
+        "all_w2_statements": all, "conformance": conformance, "root_of": ["(6.1)", "(7.6)", "Sec 7.2 gains-sufficient"] });
+    if let Some(t) = tuned.filter(|t| t.holds) {
+        let f = an.final_condition(t.c1, t.c2, v);
+        if f.holds && f.margin > 0.0 {
+            return Outcome::verified(
+                format!("(6.11) holds for the audited gains at the witness (c1, c2) = ({:.6}, {:.6}): margin 4λ_min(W1)λ_min(W2) − ‖W̃‖² = {:.4e} > 0", t.c1, t.c2, f.margin),
+                evidence,
+            );
+        }
     }
-    Outcome::verified(
-        format!("{}; {}", def.summary, q.summary),
-        evidence,
-    )
-    .annotate("whether (c1, c2) satisfying (6.11) exist for the gains (7.6) is audited under (7.6) and Sec 7.2 gains-sufficient")
+    match obstruction {
+        Some(o) if o.impossible => Outcome::violated(
+            format!("(6.11) fails for the audited gains at every admissible (c1, c2): over the whole (6.8)×(6.9)–(6.10) box 4λ_min(W1)λ_min(W2) ≤ {:.4e} ≤ {:.4e} ≤ ‖W̃‖² (bounds obstruction certificate); the same root as (7.6) and Sec 7.2 gains-sufficient", o.good_upper, o.bad_lower),
+            evidence.clone(),
+            json!({ "gains": evidence["gains"], "certificate": o }),
+        ),
+        _ => Outcome::not_checked(format!(
+            "(6.11) for the audited gains: no admissible (c1, c2) found by the tuner (grid 9, Nelder–Mead; best margin {}) and no impossibility certificate",
+            tuned.map_or("none".to_string(), |t| format!("{:.4e}", t.objective))
+        )),
+    }
 }
 
 /// Sec. 6.5: (6.8)–(6.10) ⇒ M11, M12, M21, M22, W1, W2 ≻ 0. `interval` gives the c2 interval
@@ -1323,12 +1357,22 @@ mod tests {
             ("(6.8)", eq_6_8),
             ("(6.9)", eq_6_9),
             ("(6.10)", eq_6_10),
-            ("(6.11)", eq_6_11),
         ] {
             let o = f(&c);
             assert_eq!(o.verdict, Verdict::Verified, "{id}: {}", o.summary);
         }
         assert_eq!(pd_conditions(&c).verdict, Verdict::HoldsOnSamples);
+    }
+
+    #[test]
+    fn eq_6_11_is_judged_for_the_audited_gains_not_by_its_coding() {
+        // Verdict rule 6: the two codings agree (conformance), yet the verdict is the condition's
+        // for the gains (7.6) — a certified failure, so not `verified`.
+        let c = ctx();
+        let o = eq_6_11(&c);
+        assert_eq!(o.verdict, Verdict::Violated, "{}", o.summary);
+        assert!(o.evidence["obstruction"]["impossible"].as_bool().unwrap());
+        assert!(o.evidence["conformance"].is_object());
     }
 
     #[test]

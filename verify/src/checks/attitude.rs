@@ -13,7 +13,7 @@ use serde_json::json;
 use super::sample::{mat_json, rotation, rotation_by, vec_json, vector};
 use super::skew::{skew_printed as s, vee_printed as vee};
 use super::{identity_on_samples, inequality_on_samples, rel};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 const PAIRS: &str = "R, R_d Haar-uniform on SO(3) (one in ten with angle(R_dᵀR) within 1e-3 of π), ω, ω_d ~ N(0, I3)";
 
@@ -291,7 +291,7 @@ fn axis_angle(rng: &mut ChaCha8Rng) -> (Vector3<f64>, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(300)

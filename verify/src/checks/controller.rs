@@ -17,7 +17,7 @@ use model::{Allocation, Gains, HoverController, HoverDirection, Platform, Rotor,
 
 use super::sample::{mat_json, rotation, spd, unit_vector, vec_json, vector};
 use super::{identity_on_samples, rel};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 // ---------------------------------------------------------------------------------------------
 // Shared rigs and samplers (also used by the dynamics and manoeuvre checks)
@@ -755,7 +755,7 @@ pub fn remark_2_with(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(200)

@@ -26,7 +26,7 @@ use super::controller::{
 };
 use super::sample::{mat_json, vec_json};
 use super::{identity_on_samples, rel};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 // ---------------------------------------------------------------------------------------------
 // Open loop (2.1)–(2.22)
@@ -278,7 +278,7 @@ pub fn def_4_1(ctx: &AuditContext) -> Outcome {
             "(4.1), called equivalent": "equilibrium conditions only (v = 0, F1u = mgRᵀe3, ω = 0, F2u = 0); stability comes from the feedback of Ch. 5",
         },
     });
-    if eq.verdict != crate::registry::Verdict::Verified {
+    if eq.verdict != crate::judge::Verdict::Verified {
         return Outcome::violated(
             "the hover input (4.7) is not an equilibrium of the plant".to_string(),
             evidence.clone(),
@@ -582,7 +582,7 @@ fn premises_json(ctx: &AuditContext) -> Value {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(200)

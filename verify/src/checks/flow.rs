@@ -26,7 +26,7 @@ use serde_json::{Value, json};
 
 use super::rel;
 use super::sample::{in_ball, mat_json, unit_vector, vec_json, vector};
-use crate::registry::{AuditContext, Outcome, Verdict};
+use crate::judge::{AuditContext, Outcome, Verdict};
 
 /// The fuzz campaign setup for the audited platform, gains and parameters.
 pub(crate) fn setup_for(ctx: &AuditContext) -> Result<Setup, String> {

@@ -18,7 +18,7 @@ use serde_json::{Value, json};
 
 use super::sample::{dmat_json, unit_vector, vec_json, vector};
 use super::{identity_on_samples, rel};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 // ---------------------------------------------------------------------------------------------
 // Samplers
@@ -1298,8 +1298,8 @@ pub fn eq_7_3_on(platform: &Platform) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::checks::sample::normal;
-    use crate::registry::Verdict;
+    use crate::judge::sample::normal;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(150)

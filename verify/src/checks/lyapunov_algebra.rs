@@ -15,7 +15,7 @@ use super::attitude::{attitude_error, c_matrix, psi};
 use super::sample::{angle_for_psi, mat_json, rotation, rotation_up_to, spd, vec_json, vector};
 use super::skew::skew_printed as s;
 use super::{identity_on_samples, inequality_on_samples, rel};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 /// One point of the error state with the constants the bounds use.
 struct Point {
@@ -528,7 +528,7 @@ pub fn v_lower_bound_with(ctx: &AuditContext, factor: f64) -> Outcome {
             json!({ "sampled": { "verdict": sampled.verdict, "summary": sampled.summary, "evidence": sampled.evidence } }),
             constructed,
         )
-    } else if sampled.verdict == crate::registry::Verdict::Violated {
+    } else if sampled.verdict == crate::judge::Verdict::Violated {
         Outcome {
             summary: format!("sampled: {}", sampled.summary),
             ..sampled
@@ -634,7 +634,7 @@ pub fn vdot_quadratic_form_with(ctx: &AuditContext, four: f64) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(400)

@@ -18,7 +18,7 @@ use serde_json::{Value, json};
 use super::attitude::{attitude_error, psi};
 use super::sample::{angle_for_psi, rotation, rotation_up_to, vector};
 use super::{identity_on_samples, rel};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 /// Every symbol of Sec. 6.3–6.4 at one point, with the multipliers c1, c2.
 #[derive(Clone, Copy, Debug)]
@@ -301,7 +301,7 @@ pub fn eq_6_41(ctx: &AuditContext) -> Outcome {
 /// (6.42): W21, and that z1ᵀW21z2 is exactly the four cross terms of (6.37).
 pub fn eq_6_42(ctx: &AuditContext) -> Outcome {
     let def = matrix_definition(ctx, "(6.42)", |an, s| an.w21(s.c2), w21_printed);
-    if def.verdict != crate::registry::Verdict::Verified {
+    if def.verdict != crate::judge::Verdict::Verified {
         return def;
     }
     let base = audited_analysis(ctx).ok();
@@ -315,7 +315,7 @@ pub fn eq_6_42(ctx: &AuditContext) -> Outcome {
             json!({ "point": s.json(), "z1": [z1[0], z1[1]], "z2": [z2[0], z2[1]] }),
         )
     });
-    if cross.verdict != crate::registry::Verdict::Verified {
+    if cross.verdict != crate::judge::Verdict::Verified {
         return cross;
     }
     Outcome::verified(
@@ -626,35 +626,6 @@ pub(crate) const REGROUP_6_40: Regrouping = Regrouping {
     },
 };
 
-/// The fuzz budget for one registry check: ctx.budget random samples, a small adversarial phase.
-pub(crate) fn fuzz_budget(ctx: &AuditContext) -> fuzz::Budget {
-    fuzz::Budget {
-        samples: ctx.budget.max(1),
-        seconds: None,
-        local_starts: 2,
-        local_iters: 60,
-        progress: false,
-    }
-}
-
-/// The fuzz setup for the audited platform, gains and parameters.
-pub(crate) fn fuzz_setup(ctx: &AuditContext) -> Result<fuzz::Setup, String> {
-    if ctx.thesis_platform && ctx.params == AnalysisParams::thesis_reproduction() {
-        return fuzz::Setup::thesis().map_err(|e| e.to_string());
-    }
-    fuzz::Setup::new(
-        &ctx.platform,
-        &ctx.gains,
-        ctx.params,
-        fuzz::DEFAULT_V_MAX,
-        fuzz::setup::ParamsProvenance {
-            source: "audit context".into(),
-            assumed: vec![],
-        },
-    )
-    .map_err(|e| e.to_string())
-}
-
 /// A regrouping step (identity at random points) combined with the fuzzer's verdict on the
 /// inequality over 𝒟.
 pub(crate) fn regrouped_inequality(ctx: &AuditContext, step: &Regrouping) -> Outcome {
@@ -673,61 +644,21 @@ pub(crate) fn regrouped_inequality(ctx: &AuditContext, step: &Regrouping) -> Out
             at,
         );
     }
-    let setup = match fuzz_setup(ctx) {
-        Ok(s) => s,
-        Err(e) => {
-            return Outcome::not_checked(format!(
-                "regrouping verified at {n} points, but the inequality over 𝒟 could not be sampled: {e}"
-            ));
-        }
-    };
-    let report = match fuzz::check_claim(step.fuzz_id, &setup, &fuzz_budget(ctx), ctx.seed) {
-        Ok(r) => r.without_timing(),
-        Err(e) => {
-            return Outcome::not_checked(format!(
-                "regrouping verified at {n} points; fuzz campaign failed: {e}"
-            ));
-        }
-    };
-    let fuzz_ev = json!({
-        "sampler": report.sampler, "samples": report.samples_tried,
-        "adversarial_evaluations": report.adversarial_evaluations,
-        "violations": report.violations, "violations_under_premises": report.violations_under_premises,
-        "premises": report.premises, "worst_ratio": report.worst_ratio, "c1": setup.c1, "c2": setup.c2,
-        "seed": ctx.seed,
-    });
-    let evidence = json!({ "regrouping": regroup, "inequality_over_D": fuzz_ev });
-    match &report.verdict {
-        fuzz::Verdict::HoldsOnSamples {
-            samples,
-            adversarial_evaluations,
-            ..
-        } => Outcome::holds_on_samples(
-            format!(
-                "regrouping verified at {n} points (tol {:e}); the inequality holds at {samples} fuzz samples of 𝒟 (+{adversarial_evaluations} adversarial) with c1 = {:.4}, c2 = {:.4}",
-                ctx.tolerance, setup.c1, setup.c2
-            ),
+    // The inequality over 𝒟 is the fuzz claim of the same label (the one sampler of the chain).
+    let ineq = crate::judge::fuzzed::sampled(ctx, step.fuzz_id);
+    let evidence = json!({ "regrouping": regroup, "inequality_over_D": ineq.evidence });
+    let summary = format!(
+        "regrouping verified at {n} points (tol {:e}); the inequality over 𝒟: {}",
+        ctx.tolerance, ineq.summary
+    );
+    match ineq.verdict {
+        crate::judge::Verdict::HoldsOnSamples => Outcome::holds_on_samples(summary, evidence),
+        crate::judge::Verdict::Violated => Outcome::violated(
+            summary,
             evidence,
+            ineq.counterexample.unwrap_or(Value::Null),
         ),
-        fuzz::Verdict::Violated {
-            under_premises,
-            broken_premises,
-            first_failing_step,
-        } => Outcome::violated(
-            format!(
-                "regrouping verified at {n} points, but the inequality fails in 𝒟 at {} of {} fuzz samples ({}; first failing step {})",
-                report.violations,
-                report.samples_tried,
-                if *under_premises {
-                    "with every premise of the step met".to_string()
-                } else {
-                    format!("where {} fails", broken_premises.join(", "))
-                },
-                first_failing_step.as_deref().unwrap_or("none"),
-            ),
-            evidence,
-            serde_json::to_value(&report.counterexample).unwrap_or(Value::Null),
-        ),
+        _ => Outcome::not_checked(summary),
     }
 }
 
@@ -1018,7 +949,7 @@ pub(crate) fn check_6_1(an: &Analysis) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(200)

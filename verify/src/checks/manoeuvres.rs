@@ -19,7 +19,7 @@ use model::{Platform, State};
 use super::controller::{Rig, outside_class, random_reference, reference_json, state_json};
 use super::sample::mat_json;
 use super::{identity_on_samples, rel};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 /// The three manoeuvres: their summaries, their last logged instants, and the Sec. 7.3 evidence.
 pub struct Manoeuvres {
@@ -166,7 +166,7 @@ pub fn objective(ctx: &AuditContext, which: Objective) -> Outcome {
     let mut evidence = json!({
         "objective_point_is_equilibrium": { "verdict": eq.verdict.as_str(), "summary": eq.summary, "evidence": eq.evidence },
     });
-    if eq.verdict != crate::registry::Verdict::Verified {
+    if eq.verdict != crate::judge::Verdict::Verified {
         return Outcome::violated(
             format!(
                 "the objective's target is not a closed-loop equilibrium: {}",
@@ -661,7 +661,7 @@ pub fn rotors_off_7_3_3(ctx: &AuditContext) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(100)

@@ -15,7 +15,7 @@ use super::sample::{
     angle_for_psi, dmat_json, mat_json, normal, rotation, rotation_up_to, unit_vector, vec_json,
 };
 use super::{identity_on_samples, inequality_on_samples, rel};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 /// The misalignment direction term (d⋆ᵀR_dᵀR d⋆) R d⋆ − R_d d⋆ of (5.20) and (6.27).
 pub fn misalignment(r: &Matrix3<f64>, rd: &Matrix3<f64>, d: &Vector3<f64>) -> Vector3<f64> {
@@ -277,7 +277,7 @@ fn half_turn(rng: &mut ChaCha8Rng) -> Matrix3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(300)

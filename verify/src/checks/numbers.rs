@@ -6,7 +6,7 @@ use serde_json::json;
 
 use super::attitude::psi;
 use super::sample::mat_json;
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 /// Table 7.1 as printed, and the numbers Sec. 7.2's text gives for the same platform.
 mod printed {
@@ -156,7 +156,7 @@ pub fn psi0(ctx: &AuditContext) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     #[test]
     fn verdicts() {

@@ -1,7 +1,7 @@
 //! Checks that need machinery other engineers are building. Each returns `not_checked` with
 //! "check pending: needs <crate>::<what>"; replace the entry's `check` with the real function.
 
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 /// Needs the model's geometry: F1, F2 from (2.3)–(2.18).
 pub fn model_geometry(_: &AuditContext) -> Outcome {

@@ -16,7 +16,7 @@ use super::sample::{
 };
 use super::skew::skew_printed as s;
 use super::{identity_on_samples, inequality_on_samples, rel};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 /// R_b exactly as printed: r = d⋆ × e3 (not normalised), θ_min = min(θ, π − θ), θ = acos⟨d⋆, e3⟩.
 pub fn rb_printed(d: &Vector3<f64>) -> Matrix3<f64> {
@@ -314,9 +314,11 @@ pub fn fr_min_premise(ctx: &AuditContext) -> Outcome {
     let f = f_r(ctx, &ep, &v).norm();
     let evidence = json!({ "region": "𝒟 of (6.12): ‖e_p‖ < e_p^max, Ψ < 1, ‖ω‖ < ω^max (v unconstrained)", "e_p_max": ctx.params.ep_max, "mg": mg });
     if f < mg {
-        Outcome::violated(
+        // Verdict rule 3: an explicit assumption ("assuming ‖f_r‖ ≥ mg") is not violated by a
+        // state that breaks it; the finding is that nothing discharges it on 𝒟.
+        Outcome::undischarged(
             format!(
-                "not implied by 𝒟: at e_p = (0, 0, {:.3}), v = 0 (in 𝒟), ‖f_r‖ = {f:.4} < mg = {mg:.4}; (D.11) and (6.36) rest on it",
+                "explicit assumption of App. D, undischarged: Prop 6.1 does not state it and 𝒟 does not imply it — at e_p = (0, 0, {:.3}), v = 0 (in 𝒟), ‖f_r‖ = {f:.4} < mg = {mg:.4}; (D.11), (6.36), (6.37), (6.40) rest on it",
                 ep.z
             ),
             evidence,
@@ -340,9 +342,10 @@ pub fn heading_premise(ctx: &AuditContext) -> Outcome {
     let proj = r1.dot(&f.normalize()).abs();
     let evidence = json!({ "delta": delta, "heading": vec_json(&r1), "region": "𝒟 of (6.12) places no bound on v" });
     if proj > delta {
-        Outcome::violated(
+        // Verdict rule 3, as for the ‖f_r‖ ≥ mg premise.
+        Outcome::undischarged(
             format!(
-                "not implied by 𝒟: e_p = 0, R = R_d, ω = 0, v = ({:.3}, 0, 0) is in 𝒟 and gives |r̂1ᵀf̂_r| = {proj:.4} > δ = {delta}",
+                "explicit assumption of App. D, undischarged: Prop 6.1 does not state it and 𝒟 does not imply it — e_p = 0, R = R_d, ω = 0, v = ({:.3}, 0, 0) is in 𝒟 and gives |r̂1ᵀf̂_r| = {proj:.4} > δ = {delta}; (D.8), (D.9), (D.11), (6.36) rest on it",
                 v.x
             ),
             evidence,
@@ -526,7 +529,7 @@ pub fn projection_namely_psi(ctx: &AuditContext) -> Outcome {
     let r = Rotation3::from_axis_angle(&Unit::new_normalize(d), 2.0).into_inner();
     let p = psi(&r, &Matrix3::identity());
     let proj = (r * d).dot(&d);
-    if implication.verdict == crate::registry::Verdict::Violated {
+    if implication.verdict == crate::judge::Verdict::Violated {
         return implication;
     }
     Outcome::violated(
@@ -675,7 +678,7 @@ pub fn psi0_within_design(ctx: &AuditContext) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(300)
@@ -716,7 +719,11 @@ mod tests {
         for (n, f) in [
             ("frmin", fr_min_premise as fn(&AuditContext) -> Outcome),
             ("heading", heading_premise),
-            ("iff", spurious_iff_tau_zero),
+        ] {
+            assert_eq!(f(&c).verdict, Verdict::Undischarged, "{n}: {}", f(&c).summary);
+        }
+        for (n, f) in [
+            ("iff", spurious_iff_tau_zero as fn(&AuditContext) -> Outcome),
             ("namely", projection_namely_psi),
             ("proj", heading_projection_vs_delta),
             ("psi0", psi0_within_design),

@@ -7,7 +7,7 @@ use serde_json::json;
 
 use super::identity_on_samples;
 use super::sample::{dmat_json, normal, rotation, vec_json, vector};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 /// Numerical rank: singular values above `tol` × `scale`.
 pub fn rank_relative_to(m: &DMatrix<f64>, scale: f64, tol: f64) -> usize {
@@ -395,7 +395,7 @@ pub fn columns_nonzero(ctx: &AuditContext) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     #[test]
     fn verdicts_and_negative_control() {

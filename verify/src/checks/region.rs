@@ -9,9 +9,7 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use fuzz::engine::{Budget, run_claim};
 use fuzz::point::Point;
-use fuzz::report::{ClaimReport, Verdict as FuzzVerdict};
 use fuzz::sampler::{Domain, ErrorState, Mode, haar_angle, sample};
 use fuzz::setup::Setup;
 use model::controller::attitude_error_function;
@@ -25,105 +23,15 @@ use serde_json::{Value, json};
 use super::flow::{setup_for, setup_or_return, state_json};
 use super::inequality_on_samples;
 use super::sample::{in_ball, unit_vector};
-use crate::registry::{AuditContext, Outcome, Verdict};
+use crate::judge::{AuditContext, Outcome, Verdict};
 
 // ---- the falsification engine ---------------------------------------------------------------
 
-/// The engine's budget for one audit check: `ctx.budget` random samples, a small adversarial phase.
-fn budget(ctx: &AuditContext) -> Budget {
-    Budget {
-        samples: ctx.budget.max(1),
-        seconds: None,
-        local_starts: 2,
-        local_iters: 60,
-        progress: false,
-    }
-}
-
-/// Runs fuzz claim `id` (or its weakened copy, the negative control) and turns the report into an
-/// outcome. A violation only where a premise that 𝒟 does not imply fails is still `violated` (the
-/// claim is made on 𝒟), with the count of samples meeting the premises and holding in the evidence.
+/// Runs fuzz claim `id` (or its weakened copy, the negative control) through the audit's one
+/// sampler of the proof chain ([`crate::judge::fuzzed`]: growing budget, adversarial search, the
+/// verdict rules of docs/audit-json.md).
 pub fn fuzz_claim(ctx: &AuditContext, id: &str, weakened: bool) -> Outcome {
-    let setup = setup_or_return!(ctx);
-    let Some(claim) = fuzz::claim(id) else {
-        return Outcome::not_checked(format!("fuzz has no claim {id}"));
-    };
-    match run_claim(claim, &setup, &budget(ctx), ctx.seed, weakened) {
-        Ok(report) => from_report(report.without_timing()),
-        Err(e) => Outcome::not_checked(format!("fuzz engine error: {e}")),
-    }
-}
-
-fn from_report(r: ClaimReport) -> Outcome {
-    let under = r.assumptions_met.all_premises;
-    let cx = r
-        .counterexample
-        .as_ref()
-        .and_then(|c| serde_json::to_value(c).ok());
-    let mut evidence = json!({
-        "engine": "fuzz::engine::run_claim (random samples in boundary/uniform/premise-conditioned modes + Nelder-Mead from the worst points, shrinking)",
-        "sampler": r.sampler, "samples": r.samples_tried, "adversarial_evaluations": r.adversarial_evaluations,
-        "premises_not_implied_by_D": r.premises, "samples_meeting_all_premises": under,
-        "violations": r.violations, "violations_meeting_all_premises": r.violations_under_premises,
-        "worst_ratio": r.worst_ratio, "worst_ratio_meeting_premises": r.worst_ratio_under_premises,
-        "setup": r.setup, "budget": r.budget, "weakened": r.weakened, "weakening": r.weakening,
-    });
-    match &r.verdict {
-        FuzzVerdict::HoldsOnSamples {
-            samples,
-            adversarial_evaluations,
-            sampler,
-            ..
-        } => Outcome::holds_on_samples(
-            format!(
-                "holds on {samples} samples + {adversarial_evaluations} adversarial evaluations ({sampler}); worst ratio {:.3e}",
-                r.worst_ratio
-            ),
-            evidence,
-        ),
-        FuzzVerdict::Violated {
-            under_premises: true,
-            first_failing_step,
-            ..
-        } => Outcome::violated(
-            format!(
-                "violated while meeting every premise the proof states ({} of {} samples); first failing step {}",
-                r.violations,
-                r.samples_tried,
-                first_failing_step.as_deref().unwrap_or("none")
-            ),
-            evidence,
-            cx.unwrap_or(Value::Null),
-        ),
-        FuzzVerdict::Violated {
-            under_premises: false,
-            broken_premises,
-            first_failing_step,
-        } => {
-            let holds_under = r.violations_under_premises == 0
-                && r.worst_ratio_under_premises.is_none_or(|w| w <= 1e-9);
-            evidence["holds_under_premises_on_samples"] =
-                json!(if holds_under { under } else { 0 });
-            Outcome::violated(
-                format!(
-                    "violated inside D ({} of {} samples) only where a premise D does not imply fails ({}; first failing step {}); {}",
-                    r.violations,
-                    r.samples_tried,
-                    broken_premises.join(" & "),
-                    first_failing_step.as_deref().unwrap_or("none"),
-                    if holds_under {
-                        format!(
-                            "under the premises it holds on {under} samples (no violation meeting all premises)"
-                        )
-                    } else {
-                        "it also fails under the premises".to_string()
-                    }
-                ),
-                evidence,
-                cx.unwrap_or(Value::Null),
-            )
-        }
-    }
+    crate::judge::fuzzed::sampled_with(ctx, id, weakened)
 }
 
 /// (D.9): ‖ω_d‖ ≤ (1 + δ/(1 − δ²)) ‖ḟ̂_r‖ (premise |r̂1ᵀf̂_r| ≤ δ).
@@ -454,9 +362,12 @@ fn premise_along_solutions(
     };
     let (v, t) = peak(&bad.run, watched);
     let _ = ctx;
-    Outcome::violated(
+    // Verdict rule 3: an explicit assumption is not violated by a state that breaks it. The thesis
+    // assumes it along solutions and never derives it from the initial conditions, so the finding
+    // is that the assumption is undischarged, with the solution that breaks the would-be discharge.
+    Outcome::undischarged(
         format!(
-            "assumed, not implied: from '{}' in {region} the solution reaches {v:.6} > {bound:.6} at t = {t:.4} s ({} of {} simulated solutions leave the bound)",
+            "explicit assumption, undischarged: the thesis assumes it along solutions and never derives it; from '{}' in {region} the solution reaches {v:.6} > {bound:.6} at t = {t:.4} s ({} of {} simulated solutions leave the bound)",
             bad.name,
             done.iter()
                 .filter(|t| exceeds(peak(&t.run, watched).0))
@@ -861,32 +772,37 @@ pub fn eq_6_14(ctx: &AuditContext) -> Outcome {
         "left_D_by": runs.iter().filter_map(|(_, r)| r.left_d.map(|(w, t)| json!({ "bound": w, "t": t }))).collect::<Vec<_>>(),
     });
     match runs.iter().find(|(_, r)| r.left_d.is_some()) {
-        Some((x, r)) => Outcome::violated(
+        // (6.14) defines the region of attraction: what it promises is convergence. Leaving 𝒟 on
+        // the way breaks the discharge of the assumptions ‖ω‖ ≤ ω^max and (6.50) along solutions —
+        // one finding, counted at those entries (undischarged), not again here.
+        Some((x, r)) if converged == runs.len() => Outcome::holds_on_samples(
             format!(
-                "solutions from D_a converge ({converged} of {}) but {} of {} leave D (first: {} at t = {:.3} s), so D_a is not a set whose solutions remain in D",
+                "all {} simulated solutions from D_a converge (what a region of attraction promises); {} of them leave D on the way (first: {} at t = {:.3} s), the undischarged assumption counted at Sec 6.3.1 omega-max-premise and (6.50)",
                 runs.len(),
                 runs.len() - stayed,
-                runs.len(),
                 r.left_d.map(|l| l.0).unwrap_or(""),
                 r.left_d.map(|l| l.1).unwrap_or(0.0)
             ),
-            evidence,
-            json!({ "initial_error_state": x, "initial_state": state_json(&x.to_state(&setup)), "run": r.json() }),
+            {
+                let mut e = evidence;
+                e["first_leaving_D"] = json!({ "initial_error_state": x, "initial_state": state_json(&x.to_state(&setup)), "run": r.json() });
+                e
+            },
         ),
-        None if converged == runs.len() => Outcome::holds_on_samples(
-            format!(
-                "all {} simulated solutions from D_a stay in D and converge",
-                runs.len()
-            ),
-            evidence,
-        ),
-        None => Outcome::violated(
+        Some(_) | None if converged < runs.len() => Outcome::violated(
             format!(
                 "{} of {} solutions from D_a did not converge within {t_end:.1} s",
                 runs.len() - converged,
                 runs.len()
             ),
             evidence.clone(),
+            evidence,
+        ),
+        _ => Outcome::holds_on_samples(
+            format!(
+                "all {} simulated solutions from D_a stay in D and converge",
+                runs.len()
+            ),
             evidence,
         ),
     }
@@ -901,13 +817,16 @@ mod tests {
     }
 
     #[test]
-    fn app_d_bounds_break_only_where_premises_fail() {
+    fn app_d_bounds_hold_under_their_stated_premises() {
+        // Verdict rule 1: judged under the premises App. D states; violations where a stated
+        // premise fails are recorded, not a violation. Negative control: the weakened copy fails
+        // while meeting every premise.
         let c = ctx();
         for id in ["(D.9)", "(D.11)", "(6.36)"] {
             let o = fuzz_claim(&c, id, false);
-            assert_eq!(o.verdict, Verdict::Violated, "{id}: {}", o.summary);
+            assert_eq!(o.verdict, Verdict::HoldsOnSamples, "{id}: {}", o.summary);
             assert!(
-                o.summary.contains("only where a premise"),
+                o.summary.contains("premises the thesis states") || o.evidence.get("outside_the_premises").is_none(),
                 "{id}: {}",
                 o.summary
             );
@@ -953,7 +872,11 @@ mod tests {
             ("omega", omega_max_premise(&c)),
             ("ep", ep_max_premise(&c)),
         ] {
-            assert_eq!(o.verdict, Verdict::Violated, "{name}: {}", o.summary);
+            // Verdict rule 3: an explicit assumption broken along a solution is undischarged,
+            // never violated.
+            assert_eq!(o.verdict, Verdict::Undischarged, "{name}: {}", o.summary);
+            assert_ne!(o.verdict, Verdict::Violated);
+            assert!(o.counterexample.is_some(), "{name}: the breaking solution");
         }
         // The same checks come out holding for bounds far beyond the peaks.
         assert_eq!(eq_6_7_with(&c, 3.0).verdict, Verdict::HoldsOnSamples);
@@ -980,7 +903,8 @@ mod tests {
     fn region_of_attraction_leaves_d() {
         let c = ctx();
         let o = eq_6_14(&c);
-        assert_eq!(o.verdict, Verdict::Violated, "{}", o.summary);
+        assert_eq!(o.verdict, Verdict::HoldsOnSamples, "{}", o.summary);
+        assert!(o.summary.contains("leave D"), "{}", o.summary);
     }
 
     #[test]

@@ -9,7 +9,7 @@ use serde_json::json;
 
 use super::sample::{mat_json, matrix, rotation, vec_json, vector};
 use super::{identity_on_samples, rel};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 const VECTORS: &str = "v, w ~ N(0, I3)";
 const VECTOR_MATRIX: &str = "v ~ N(0, I3), A with i.i.d. N(0,1) entries";
@@ -189,7 +189,7 @@ pub fn a8_with(ctx: &AuditContext, lhs: impl Fn(&Vector3<f64>) -> Vector3<f64>) 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(200)

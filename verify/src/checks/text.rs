@@ -2,7 +2,7 @@
 
 use serde_json::json;
 
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 fn text(ctx: &AuditContext) -> Result<&str, Outcome> {
     ctx.thesis_text
@@ -88,7 +88,7 @@ pub fn uc_undefined(ctx: &AuditContext) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     #[test]
     fn verdicts_on_the_thesis_and_on_a_text_that_states_g() {

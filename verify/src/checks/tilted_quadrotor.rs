@@ -10,7 +10,7 @@ use serde_json::json;
 use super::identity_on_samples;
 use super::rank::{rank, rank_relative_to};
 use super::sample::dmat_json;
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 /// (3.12) as printed, for c_f and α.
 pub fn f1_printed(cf: f64, alpha: f64) -> DMatrix<f64> {
@@ -288,7 +288,7 @@ fn balanced(rng: &mut ChaCha8Rng) -> (DMatrix<f64>, DMatrix<f64>, Vector3<f64>) 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     #[test]
     fn printed_sec_3_2_claims_hold() {

@@ -4,16 +4,16 @@
 //! The registry is the audit's table of contents. Its order is the thesis's order (chapters, then
 //! appendices), and a report lists claims in exactly this order.
 
-mod context;
 mod entries;
-mod outcome;
 
 use std::fmt;
 
 use serde::{Serialize, Serializer};
 
-pub use context::{AnalysisParams, AuditContext, DEFAULT_BUDGET, DEFAULT_SEED, DEFAULT_TOLERANCE};
-pub use outcome::{Outcome, Verdict};
+pub use crate::judge::{
+    AnalysisParams, AuditContext, CheckFn, DEFAULT_BUDGET, DEFAULT_SEED, DEFAULT_TOLERANCE, Outcome,
+    Verdict,
+};
 
 /// A claim's identifier, exactly the thesis label: "(6.28)", "(D.6)", "Prop 6.1", "Def 3.1",
 /// "Table 3.1", "Remark 4", "Theorem B.1"; an unnumbered claim is "Sec <number> <slug>".
@@ -80,10 +80,6 @@ impl ClaimKind {
         }
     }
 }
-
-/// A check: runs against the audit context and returns the computed outcome. Never panics on
-/// any valid context; a check that cannot run says so with [`Outcome::not_checked`].
-pub type CheckFn = fn(&AuditContext) -> Outcome;
 
 /// One registry entry.
 #[derive(Clone)]

@@ -327,7 +327,7 @@ pub(super) fn claims() -> Vec<Claim> {
             INEQ,
             "App. D",
             "‖I + (r̂1ᵀw3/‖w3 × r̂1‖²) w3 r̂1ᵀ‖₂ ≤ 1 + δ/(1 − δ²).",
-            pc::d8,
+            crate::checks::proof_chain::d8,
         ),
         c(
             "(D.9)",

@@ -17,18 +17,27 @@ pub enum Verdict {
     Inconsistent,
     /// Needs a value the thesis does not give; the evidence says which and what was assumed.
     Unstated,
+    /// An explicit assumption of the thesis ("assume …", "we impose …") that the thesis does not
+    /// discharge, with a solution from the stated region that breaks it. Not a refutation of the
+    /// assumption (an assumption cannot be false); a gap in every proof that uses it.
+    Undischarged,
+    /// Our code agrees with the printed formula (a transcription test): kept as a test of the
+    /// implementation, counted apart, and never a verified claim of the thesis.
+    Conformance,
     /// Not checked, with the reason.
     NotChecked,
 }
 
 impl Verdict {
     /// Every verdict, in report order.
-    pub const ALL: [Verdict; 6] = [
+    pub const ALL: [Verdict; 8] = [
         Verdict::Verified,
         Verdict::HoldsOnSamples,
         Verdict::Violated,
         Verdict::Inconsistent,
         Verdict::Unstated,
+        Verdict::Undischarged,
+        Verdict::Conformance,
         Verdict::NotChecked,
     ];
 
@@ -40,6 +49,8 @@ impl Verdict {
             Verdict::Violated => "violated",
             Verdict::Inconsistent => "inconsistent",
             Verdict::Unstated => "unstated",
+            Verdict::Undischarged => "undischarged",
+            Verdict::Conformance => "conformance",
             Verdict::NotChecked => "not_checked",
         }
     }
@@ -107,6 +118,37 @@ impl Outcome {
             evidence,
             counterexample: None,
         }
+    }
+
+    /// `undischarged`: an explicit assumption the thesis does not discharge; the evidence says where
+    /// the thesis uses it and the solution that breaks it.
+    pub fn undischarged(summary: impl Into<String>, evidence: Value, breaking: Value) -> Self {
+        Outcome {
+            verdict: Verdict::Undischarged,
+            summary: summary.into(),
+            evidence,
+            counterexample: Some(breaking),
+        }
+    }
+
+    /// `conformance`: our code agrees with the printed formula (a test of the implementation).
+    pub fn conformance(summary: impl Into<String>, evidence: Value) -> Self {
+        Outcome {
+            verdict: Verdict::Conformance,
+            summary: summary.into(),
+            evidence,
+            counterexample: None,
+        }
+    }
+
+    /// The same outcome as conformance: a `verified` agreement of two codings of one printed formula
+    /// says nothing about the thesis (verdict rule 4); other verdicts pass through unchanged.
+    pub fn as_conformance(mut self) -> Self {
+        if self.verdict == Verdict::Verified {
+            self.verdict = Verdict::Conformance;
+            self.summary = format!("conformance only (our code = the printed formula): {}", self.summary);
+        }
+        self
     }
 
     /// `not_checked`, with the reason as the summary.

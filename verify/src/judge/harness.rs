@@ -1,0 +1,121 @@
+//! The sampling harnesses: a sampled residual or a sampled pair (lhs, rhs) turned into an honest
+//! verdict (an identity to tolerance at every point evaluated is `verified`; a sampled inequality is
+//! at most `holds_on_samples`).
+
+use rand_chacha::ChaCha8Rng;
+use serde_json::{Value, json};
+
+use crate::judge::{AuditContext, Outcome};
+
+/// Checks an identity `residual == 0` at `ctx.budget` seeded samples.
+///
+/// `sample` returns the residual, already relative (|lhs − rhs| / max(1, |lhs|, |rhs|)), and the
+/// point as JSON. All residuals ≤ `ctx.tolerance` → `verified` with the count and the worst
+/// residual; otherwise `violated` with the worst point.
+pub fn identity_on_samples(
+    ctx: &AuditContext,
+    salt: &str,
+    sampler: &str,
+    mut sample: impl FnMut(&mut ChaCha8Rng) -> (f64, Value),
+) -> Outcome {
+    let mut rng = ctx.rng(salt);
+    let n = ctx.budget.max(1);
+    let mut worst = (f64::NEG_INFINITY, Value::Null);
+    for _ in 0..n {
+        let (r, p) = sample(&mut rng);
+        let r = if r.is_nan() { f64::INFINITY } else { r };
+        if r > worst.0 {
+            worst = (r, p);
+        }
+    }
+    let evidence = json!({
+        "samples": n, "sampler": sampler, "tolerance": ctx.tolerance,
+        "max_relative_residual": worst.0, "seed": ctx.seed,
+    });
+    if worst.0 <= ctx.tolerance {
+        Outcome::verified(
+            format!(
+                "holds to relative tolerance {:e} at all {n} points ({sampler}); worst residual {:.1e}",
+                ctx.tolerance, worst.0
+            ),
+            evidence,
+        )
+    } else {
+        Outcome::violated(
+            format!(
+                "fails: relative residual {:.3e} > tolerance {:e} ({sampler})",
+                worst.0, ctx.tolerance
+            ),
+            evidence,
+            worst.1,
+        )
+    }
+}
+
+/// Checks an inequality `lhs <= rhs` at `ctx.budget` seeded samples.
+///
+/// A sample violates when lhs − rhs > tolerance · max(1, |lhs|, |rhs|) (rounding is not a
+/// counterexample). No violation → `holds_on_samples` with N, the sampler and the smallest
+/// slack; otherwise `violated` with the worst point (largest excess).
+pub fn inequality_on_samples(
+    ctx: &AuditContext,
+    salt: &str,
+    sampler: &str,
+    mut sample: impl FnMut(&mut ChaCha8Rng) -> (f64, f64, Value),
+) -> Outcome {
+    let mut rng = ctx.rng(salt);
+    let n = ctx.budget.max(1);
+    let mut worst = (f64::NEG_INFINITY, Value::Null);
+    let mut violations = 0usize;
+    let mut min_slack = f64::INFINITY;
+    for _ in 0..n {
+        let (lhs, rhs, p) = sample(&mut rng);
+        let scale = 1f64.max(lhs.abs()).max(rhs.abs());
+        let excess = if lhs.is_nan() || rhs.is_nan() {
+            f64::INFINITY
+        } else {
+            (lhs - rhs) / scale
+        };
+        min_slack = min_slack.min(-excess);
+        if excess > ctx.tolerance {
+            violations += 1;
+        }
+        if excess > worst.0 {
+            worst = (excess, json!({ "point": p, "lhs": lhs, "rhs": rhs }));
+        }
+    }
+    let evidence = json!({
+        "samples": n, "sampler": sampler, "tolerance": ctx.tolerance, "violations": violations,
+        "min_relative_slack": min_slack, "seed": ctx.seed,
+    });
+    if violations == 0 {
+        Outcome::holds_on_samples(
+            format!(
+                "holds at all {n} samples ({sampler}); smallest relative slack {min_slack:.3e}"
+            ),
+            evidence,
+        )
+    } else {
+        Outcome::violated(
+            format!(
+                "fails at {violations} of {n} samples ({sampler}); worst relative excess {:.3e}",
+                worst.0
+            ),
+            evidence,
+            worst.1,
+        )
+    }
+}
+
+/// Relative residual of two matrices or vectors given as slices: ‖a − b‖ / max(1, ‖a‖, ‖b‖).
+pub fn rel(a: &[f64], b: &[f64]) -> f64 {
+    let d: f64 = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let na: f64 = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let nb: f64 = b.iter().map(|x| x * x).sum::<f64>().sqrt();
+    d / 1f64.max(na).max(nb)
+}
