@@ -863,10 +863,15 @@ fn c_c4(_k: &K, p: &Point, w: bool) -> Value {
     Value::le(p.c_norm, half_if(w)).term("Psi", p.flow.terms.psi)
 }
 
+/// Sec. 6.1: 𝒟_a ⊂ 𝒟. (6.14) defines 𝒟_a = {x ∈ 𝒟 : ‖e_p(0)‖ < e_p^max, ‖e_R(0)‖ < e_R^max, …},
+/// so a state with Ψ ≥ 1 (outside L1, hence outside 𝒟) is not in 𝒟_a and the claim is vacuous
+/// there; inside L1 the e_R condition gives (6.50) Ψ < ψ (‖e_R‖² = Ψ(2 − Ψ) is increasing on
+/// [0, 1]). The weakened copy drops "x ∈ 𝒟" (R anywhere on SO(3)), the reading that fails.
 fn c_da_subset_d(k: &K, p: &Point, w: bool) -> Value {
     let psi = p.flow.terms.psi;
-    Value::le(psi, half_if(w))
-        .step(Step::le("(6.50)", psi, k.psi))
+    let in_d = psi < 1.0;
+    let lhs = if in_d || w { psi } else { 0.0 };
+    Value::le(lhs, k.psi)
         .term("Psi", psi)
         .term("|e_R|", p.z2[0])
         .term("e_R^max", k.e)
@@ -1153,14 +1158,14 @@ pub static CLAIMS: &[Claim] = &[
     },
     Claim {
         id: "Sec 6.1 D-a-subset-D",
-        statement: "the conditions of (6.14) (|e_R(0)| < e_R^max instead of Psi <= psi) define a subset of D: Psi < 1",
+        statement: "D_a = {x in D : |e_p| < ep_max, |e_R| < e_R^max, |w| < w_max} (6.14) lies in D under (6.50): inside L1 the e_R condition gives Psi <= psi",
         domain: Domain::RegionAConditions,
         premises: NONE,
-        weakening: "bound 1 halved",
+        weakening: "drops 'x in D' (R anywhere on SO(3) with |e_R| < e_R^max)",
         eval: c_da_subset_d,
     },
     Claim {
-        id: "Ch 6 footnote 1",
+        id: "Sec 6.1 footnote-equilibrium",
         statement: "X vanishes when e_R = 0: |X| <= |f_r||e_R| on all of SO(3)",
         domain: Domain::WholeAttitude,
         premises: NONE,

@@ -81,10 +81,11 @@ fn two_runs_give_byte_identical_json() {
 fn outcomes_are_honest() {
     for c in default_audit().claims {
         match c.verdict {
-            Verdict::Violated => assert!(
+            Verdict::Violated | Verdict::Undischarged => assert!(
                 c.counterexample.is_some(),
-                "{}: violated without a counterexample",
-                c.id
+                "{}: {} without a counterexample (or breaking solution)",
+                c.id,
+                c.verdict.as_str()
             ),
             _ => assert!(
                 c.counterexample.is_none(),
