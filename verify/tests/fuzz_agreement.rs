@@ -15,7 +15,11 @@ fn agrees(audit: Verdict, campaign: Verdict) -> bool {
 fn every_fuzz_claim_is_a_registry_entry() {
     let ids: Vec<String> = registry().into_iter().map(|c| c.id.0).collect();
     for c in fuzz::CLAIMS {
-        assert!(ids.iter().any(|i| i == c.id), "fuzz claim {} has no registry entry", c.id);
+        assert!(
+            ids.iter().any(|i| i == c.id),
+            "fuzz claim {} has no registry entry",
+            c.id
+        );
     }
 }
 
@@ -35,9 +39,19 @@ fn the_default_fuzz_campaign_and_the_audit_agree_claim_for_claim() {
         let report = fuzz::engine::run_claim(c, &setup, &budget, 1, false).unwrap();
         let campaign = verdict_of(&report);
         let audit = find(c.id).unwrap().run(&ctx).verdict;
-        println!("{:40} audit {:18} fuzz {}", c.id, audit.as_str(), campaign.as_str());
+        println!(
+            "{:40} audit {:18} fuzz {}",
+            c.id,
+            audit.as_str(),
+            campaign.as_str()
+        );
         if !agrees(audit, campaign) {
-            disagreements.push(format!("{}: audit {} vs fuzz {}", c.id, audit.as_str(), campaign.as_str()));
+            disagreements.push(format!(
+                "{}: audit {} vs fuzz {}",
+                c.id,
+                audit.as_str(),
+                campaign.as_str()
+            ));
         }
     }
     assert!(disagreements.is_empty(), "{disagreements:#?}");
@@ -53,17 +67,35 @@ fn the_default_audit_verdicts_are_those_of_a_100x_run() {
     let mut changed = Vec::new();
     for (id, check) in verify::checks::proof_chain::COVERED {
         let (a, b) = (check(&small), check(&big));
-        println!("{id:30} default {:18} 100x {}", a.verdict.as_str(), b.verdict.as_str());
+        println!(
+            "{id:30} default {:18} 100x {}",
+            a.verdict.as_str(),
+            b.verdict.as_str()
+        );
         if a.verdict != b.verdict {
-            changed.push(format!("{id}: {} at 1x, {} at 100x", a.verdict.as_str(), b.verdict.as_str()));
+            changed.push(format!(
+                "{id}: {} at 1x, {} at 100x",
+                a.verdict.as_str(),
+                b.verdict.as_str()
+            ));
         }
     }
-    for id in ["(6.27)", "(6.28)", "(6.36)", "(6.37)", "(6.40)", "(D.9)", "(D.11)"] {
+    for id in [
+        "(6.27)", "(6.28)", "(6.36)", "(6.37)", "(6.40)", "(D.9)", "(D.11)",
+    ] {
         let c = find(id).unwrap();
         let (a, b) = (c.run(&small), c.run(&big));
-        println!("{id:30} default {:18} 100x {}", a.verdict.as_str(), b.verdict.as_str());
+        println!(
+            "{id:30} default {:18} 100x {}",
+            a.verdict.as_str(),
+            b.verdict.as_str()
+        );
         if a.verdict != b.verdict {
-            changed.push(format!("{id}: {} at 1x, {} at 100x", a.verdict.as_str(), b.verdict.as_str()));
+            changed.push(format!(
+                "{id}: {} at 1x, {} at 100x",
+                a.verdict.as_str(),
+                b.verdict.as_str()
+            ));
         }
     }
     assert!(changed.is_empty(), "{changed:#?}");

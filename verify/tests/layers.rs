@@ -11,7 +11,12 @@ use petgraph::graphmap::DiGraphMap;
 /// The top-level module a source file belongs to: `src/checks/flow.rs` → "checks".
 fn module_of(src: &Path, file: &Path) -> String {
     let rel = file.strip_prefix(src).unwrap();
-    let first = rel.components().next().unwrap().as_os_str().to_string_lossy();
+    let first = rel
+        .components()
+        .next()
+        .unwrap()
+        .as_os_str()
+        .to_string_lossy();
     first.trim_end_matches(".rs").to_string()
 }
 
@@ -37,7 +42,9 @@ fn used_modules(text: &str) -> BTreeSet<String> {
         if i > 0 && body.as_bytes()[i - 1] == b'$' {
             continue;
         }
-        if i > 0 && (body.as_bytes()[i - 1].is_ascii_alphanumeric() || body.as_bytes()[i - 1] == b'_') {
+        if i > 0
+            && (body.as_bytes()[i - 1].is_ascii_alphanumeric() || body.as_bytes()[i - 1] == b'_')
+        {
             continue;
         }
         let name: String = body[i + 7..]
@@ -73,7 +80,10 @@ fn verify_sources() -> Vec<(String, String)> {
     sources(&src, &mut files);
     files
         .iter()
-        .filter(|f| f.file_name().is_some_and(|n| n != "main.rs" && n != "lib.rs"))
+        .filter(|f| {
+            f.file_name()
+                .is_some_and(|n| n != "main.rs" && n != "lib.rs")
+        })
         .map(|f| (module_of(&src, f), std::fs::read_to_string(f).unwrap()))
         .collect()
 }
@@ -85,11 +95,17 @@ fn verify_has_no_module_cycle_and_judge_is_the_bottom_layer() {
     assert!(
         !is_cyclic_directed(&g),
         "module cycle in verify: {:?}",
-        g.all_edges().map(|(a, b, _)| format!("{a} -> {b}")).collect::<Vec<_>>()
+        g.all_edges()
+            .map(|(a, b, _)| format!("{a} -> {b}"))
+            .collect::<Vec<_>>()
     );
     let order = toposort(&g, None).unwrap();
     println!("layers (top first): {order:?}");
-    let out = |m: &str| g.neighbors(m).collect::<BTreeSet<_>>();
+    let out = |m: &'static str| {
+        g.neighbors(m)
+            .map(str::to_string)
+            .collect::<BTreeSet<String>>()
+    };
     for m in out("judge") {
         assert_eq!(m, "labels", "judge may use only labels, uses {m}");
     }
@@ -104,7 +120,10 @@ fn verify_has_no_module_cycle_and_judge_is_the_bottom_layer() {
 fn negative_control_a_synthetic_cycle_is_detected() {
     let files = vec![
         ("judge".to_string(), "use crate::checks::x;".to_string()),
-        ("checks".to_string(), "use crate::judge::Outcome;".to_string()),
+        (
+            "checks".to_string(),
+            "use crate::judge::Outcome;".to_string(),
+        ),
         ("registry".to_string(), "use crate::checks::y;".to_string()),
     ];
     let g = module_graph(&files);
@@ -112,7 +131,10 @@ fn negative_control_a_synthetic_cycle_is_detected() {
     // And the same files without the back edge are acyclic.
     let files = vec![
         ("judge".to_string(), "// crate-free".to_string()),
-        ("checks".to_string(), "use crate::judge::Outcome;".to_string()),
+        (
+            "checks".to_string(),
+            "use crate::judge::Outcome;".to_string(),
+        ),
         ("registry".to_string(), "use crate::checks::y;".to_string()),
     ];
     assert!(!is_cyclic_directed(&module_graph(&files)));

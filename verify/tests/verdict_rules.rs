@@ -8,7 +8,9 @@ fn ctx() -> AuditContext {
 }
 
 fn run(id: &str) -> Outcome {
-    find(id).unwrap_or_else(|| panic!("no entry {id}")).run(&ctx())
+    find(id)
+        .unwrap_or_else(|| panic!("no entry {id}"))
+        .run(&ctx())
 }
 
 /// Rule 2: an existential claim is violated only by a proof of impossibility; a failed search is
@@ -19,10 +21,20 @@ fn an_existential_claim_with_a_failed_search_is_not_violated() {
     assert_ne!(o.verdict, Verdict::Violated, "{}", o.summary);
     assert!(matches!(o.verdict, Verdict::Verified | Verdict::NotChecked));
     if o.verdict == Verdict::Verified {
-        assert!(o.evidence["witness"].is_object(), "a verified existential claim names its witness");
+        assert!(
+            o.evidence["witness"].is_object(),
+            "a verified existential claim names its witness"
+        );
     }
     // Negative control: the search record of the cited families alone finds nothing.
-    assert!(o.evidence["cited_families"]["designs"].as_array().unwrap().iter().all(|d| d["single_failures_survived"] != 6 || d["design"].as_str().unwrap().starts_with('B')));
+    assert!(
+        o.evidence["cited_families"]["designs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|d| d["single_failures_survived"] != 6
+                || d["design"].as_str().unwrap().starts_with('B'))
+    );
 }
 
 /// Rule 3: an explicit assumption broken along a solution is `undischarged`, never `violated`.
@@ -37,7 +49,10 @@ fn an_explicit_assumption_broken_by_a_sample_is_not_violated() {
     ] {
         let o = run(id);
         assert_eq!(o.verdict, Verdict::Undischarged, "{id}: {}", o.summary);
-        assert!(o.counterexample.is_some(), "{id}: the breaking state is reported");
+        assert!(
+            o.counterexample.is_some(),
+            "{id}: the breaking state is reported"
+        );
     }
     // Negative control: a bound no solution reaches is not flagged at all.
     let o = verify::checks::region::omega_max_premise_with(&ctx(), 1e3);
@@ -51,10 +66,21 @@ fn a_sampled_inequality_cannot_be_verified() {
     for (id, check) in verify::checks::proof_chain::COVERED.iter().take(4) {
         let o = check(&ctx());
         assert_ne!(o.verdict, Verdict::Verified, "{id}");
-        assert!(o.evidence["samples"].as_u64().unwrap() > 0, "{id}: N reported");
-        assert!(o.evidence["region_sampled"]["v_cap"].is_string(), "{id}: the cap on v is said");
+        assert!(
+            o.evidence["samples"].as_u64().unwrap() > 0,
+            "{id}: N reported"
+        );
+        assert!(
+            o.evidence["region_sampled"]["v_cap"].is_string(),
+            "{id}: the cap on v is said"
+        );
         let weak = verify::judge::fuzzed::sampled_with(&ctx(), id, true);
-        assert_eq!(weak.verdict, Verdict::Violated, "{id} weakened: {}", weak.summary);
+        assert_eq!(
+            weak.verdict,
+            Verdict::Violated,
+            "{id} weakened: {}",
+            weak.summary
+        );
     }
 }
 
@@ -64,7 +90,10 @@ fn a_sampled_inequality_cannot_be_verified() {
 fn a_bound_whose_premise_is_stated_is_judged_under_it() {
     let o = run("(6.36)");
     assert_eq!(o.verdict, Verdict::HoldsOnSamples, "{}", o.summary);
-    assert_eq!(run("App D fr-min-mg-premise").verdict, Verdict::Undischarged);
+    assert_eq!(
+        run("App D fr-min-mg-premise").verdict,
+        Verdict::Undischarged
+    );
     // Negative control: the weakened (6.36) fails even under the premises.
     let weak = verify::judge::fuzzed::sampled_with(&ctx(), "(6.36)", true);
     assert_eq!(weak.verdict, Verdict::Violated, "{}", weak.summary);

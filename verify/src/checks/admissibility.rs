@@ -670,7 +670,9 @@ pub(crate) fn eq_6_11_for_gains(
     conformance: Value,
 ) -> Outcome {
     let Some(an) = base else {
-        return Outcome::not_checked("(6.11) for the audited gains needs γ (6.26), which this platform lacks");
+        return Outcome::not_checked(
+            "(6.11) for the audited gains needs γ (6.26), which this platform lacks",
+        );
     };
     let v = W2Variant::Printed;
     let tuned = bounds::tuning::tune(&an, v, Criterion::Final, false, 9);
@@ -678,21 +680,28 @@ pub(crate) fn eq_6_11_for_gains(
     let all = json!(W2Variant::ALL.iter().map(|&w| {
         json!({ "variant": format!("{w:?}"), "best": bounds::tuning::tune(&an, w, Criterion::Final, false, 9), "obstruction": an.obstruction(w, Criterion::Final, false) })
     }).collect::<Vec<_>>());
-    let gains = json!({ "kp": ctx.gains.kp, "kv": ctx.gains.kv, "kR": ctx.gains.kr, "kw": ctx.gains.kw });
+    let gains =
+        json!({ "kp": ctx.gains.kp, "kv": ctx.gains.kv, "kR": ctx.gains.kr, "kw": ctx.gains.kw });
     let evidence = json!({ "gains": gains, "w2": "printed (6.41)", "best_tuning": tuned, "obstruction": obstruction,
         "all_w2_statements": all, "conformance": conformance, "root_of": ["(6.1)", "(7.6)", "Sec 7.2 gains-sufficient"] });
     if let Some(t) = tuned.filter(|t| t.holds) {
         let f = an.final_condition(t.c1, t.c2, v);
         if f.holds && f.margin > 0.0 {
             return Outcome::verified(
-                format!("(6.11) holds for the audited gains at the witness (c1, c2) = ({:.6}, {:.6}): margin 4λ_min(W1)λ_min(W2) − ‖W̃‖² = {:.4e} > 0", t.c1, t.c2, f.margin),
+                format!(
+                    "(6.11) holds for the audited gains at the witness (c1, c2) = ({:.6}, {:.6}): margin 4λ_min(W1)λ_min(W2) − ‖W̃‖² = {:.4e} > 0",
+                    t.c1, t.c2, f.margin
+                ),
                 evidence,
             );
         }
     }
     match obstruction {
         Some(o) if o.impossible => Outcome::violated(
-            format!("(6.11) fails for the audited gains at every admissible (c1, c2): over the whole (6.8)×(6.9)–(6.10) box 4λ_min(W1)λ_min(W2) ≤ {:.4e} ≤ {:.4e} ≤ ‖W̃‖² (bounds obstruction certificate); the same root as (7.6) and Sec 7.2 gains-sufficient", o.good_upper, o.bad_lower),
+            format!(
+                "(6.11) fails for the audited gains at every admissible (c1, c2): over the whole (6.8)×(6.9)–(6.10) box 4λ_min(W1)λ_min(W2) ≤ {:.4e} ≤ {:.4e} ≤ ‖W̃‖² (bounds obstruction certificate); the same root as (7.6) and Sec 7.2 gains-sufficient",
+                o.good_upper, o.bad_lower
+            ),
             evidence.clone(),
             json!({ "gains": evidence["gains"], "certificate": o }),
         ),

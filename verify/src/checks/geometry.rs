@@ -1298,8 +1298,8 @@ pub fn eq_7_3_on(platform: &Platform) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::judge::sample::normal;
     use crate::judge::Verdict;
+    use crate::judge::sample::normal;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(150)

@@ -11,9 +11,8 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::{Value, json};
 
-use super::attitude::{attitude_error, c_matrix, psi};
-use super::sample::{angle_for_psi, mat_json, rotation, rotation_up_to, spd, vec_json, vector};
-use super::skew::skew_printed as s;
+use super::attitude::{attitude_error, psi};
+use super::sample::{angle_for_psi, mat_json, rotation, rotation_up_to, vec_json, vector};
 use super::{identity_on_samples, inequality_on_samples, rel};
 use crate::judge::{AuditContext, Outcome};
 
@@ -77,19 +76,8 @@ fn v2(ctx: &AuditContext, p: &Point) -> f64 {
 fn m11(ctx: &AuditContext, c1: f64) -> Matrix2<f64> {
     Matrix2::new(ctx.gains.kp, -c1, -c1, ctx.platform.mass)
 }
-fn m12(ctx: &AuditContext, c1: f64) -> Matrix2<f64> {
-    Matrix2::new(ctx.gains.kp, c1, c1, ctx.platform.mass)
-}
 fn m21(ctx: &AuditContext, c2: f64) -> Matrix2<f64> {
     Matrix2::new(ctx.gains.kr, -c2, -c2, ctx.inertia_extremes().0)
-}
-fn m22(ctx: &AuditContext, c2: f64) -> Matrix2<f64> {
-    Matrix2::new(
-        2.0 * ctx.gains.kr / (2.0 - ctx.params.psi),
-        c2,
-        c2,
-        ctx.inertia_extremes().1,
-    )
 }
 
 fn quad(m: &Matrix2<f64>, z: &Vector2<f64>) -> f64 {
@@ -101,175 +89,7 @@ fn eig2(m: &Matrix2<f64>) -> (f64, f64) {
     (e.min(), e.max())
 }
 
-/// Two-sided bound lo ≤ x ≤ hi as one sample for [`inequality_on_samples`]: max(lo − x, x − hi) ≤ 0.
-fn two_sided(lo: f64, x: f64, hi: f64) -> (f64, f64) {
-    ((lo - x).max(x - hi), 0.0)
-}
-
 const STATE: &str = "e_p, v, ω ~ N(0, I3); R_d Haar, Ψ(R, R_d) ≤ ψ; c1 ~ U[0, sqrt(m k_p)), c2 ~ U[0, sqrt(λ_min(J) k_R))";
-
-/// (6.23): −c1 (k_v/m) e_pᵀ v ≤ c1 (k_v/m) ‖e_p‖‖v‖.
-pub fn eq_6_23(ctx: &AuditContext) -> Outcome {
-    let k = ctx.gains.kv / ctx.platform.mass;
-    inequality_on_samples(ctx, "(6.23)", STATE, |rng| {
-        let p = Point::draw(ctx, rng, ctx.params.psi);
-        (
-            -p.c1 * k * p.ep.dot(&p.v),
-            p.c1 * k * p.ep.norm() * p.v.norm(),
-            p.json(),
-        )
-    })
-}
-
-/// (6.24): ‖(c1/m) e_p + v‖ ≤ (c1/m)‖e_p‖ + ‖v‖.
-pub fn eq_6_24(ctx: &AuditContext) -> Outcome {
-    let m = ctx.platform.mass;
-    inequality_on_samples(ctx, "(6.24)", STATE, |rng| {
-        let p = Point::draw(ctx, rng, ctx.params.psi);
-        (
-            (p.ep * (p.c1 / m) + p.v).norm(),
-            p.c1 / m * p.ep.norm() + p.v.norm(),
-            p.json(),
-        )
-    })
-}
-
-/// (6.25): ‖S(ω)J − k_ω I‖ ≤ λ_max(J) ω^max + k_ω for ‖ω‖ ≤ ω^max (platform J and random SPD J).
-pub fn eq_6_25(ctx: &AuditContext) -> Outcome {
-    eq_6_25_with(ctx, |j| nalgebra::SymmetricEigen::new(*j).eigenvalues.max())
-}
-
-/// (6.25) with the eigenvalue used in the bound supplied.
-pub fn eq_6_25_with(ctx: &AuditContext, lambda: impl Fn(&Matrix3<f64>) -> f64) -> Outcome {
-    let (wmax, kw) = (ctx.params.omega_max, ctx.gains.kw);
-    let sampler = "ω uniform in the ball ‖ω‖ ≤ ω^max (and on its boundary); J the platform's (even draws) or random SPD scaled by 10^U(−3,3)";
-    inequality_on_samples(ctx, "(6.25)", sampler, |rng| {
-        // The scale spread matters: with J ≫ k_ω or J ≪ ‖ω‖ the bound is near its triangle-inequality tight
-        // end, and a left side with a wrong product (S(ω) + J for S(ω) J) exceeds it.
-        let j = if rng.random::<bool>() {
-            ctx.platform.inertia
-        } else {
-            spd(rng) * 10f64.powf(6.0 * rng.random::<f64>() - 3.0)
-        };
-        let w = if rng.random_range(0..4) == 0 {
-            super::sample::unit_vector(rng) * wmax
-        } else {
-            super::sample::in_ball(rng, wmax)
-        };
-        let lhs = (s(&w) * j - Matrix3::identity() * kw)
-            .singular_values()
-            .max();
-        (
-            lhs,
-            lambda(&j) * wmax + kw,
-            json!({ "omega": vec_json(&w), "J": mat_json(&j) }),
-        )
-    })
-}
-
-/// (6.31): c2 ωᵀ Cᵀ(R_dᵀR) ω ≤ c2 ‖ω‖², by (C.4).
-pub fn eq_6_31(ctx: &AuditContext) -> Outcome {
-    inequality_on_samples(
-        ctx,
-        "(6.31)",
-        "R, R_d Haar (Ψ up to 2), ω ~ N(0, I3), c2 as in the module docs",
-        |rng| {
-            let p = Point::draw(ctx, rng, 2.0);
-            let c = c_matrix(&p.r, &p.rd);
-            (
-                p.c2 * p.w.dot(&(c.transpose() * p.w)),
-                p.c2 * p.w.norm_squared(),
-                p.json(),
-            )
-        },
-    )
-}
-
-/// (6.32): −c2 k_R e_Rᵀ J⁻¹ e_R ≤ −(c2 k_R / λ_max(J)) ‖e_R‖².
-pub fn eq_6_32(ctx: &AuditContext) -> Outcome {
-    eq_6_32_with(ctx, |j| nalgebra::SymmetricEigen::new(*j).eigenvalues.max())
-}
-
-/// (6.32) with the eigenvalue supplied (the negative control passes λ_min).
-pub fn eq_6_32_with(ctx: &AuditContext, lambda: impl Fn(&Matrix3<f64>) -> f64) -> Outcome {
-    inequality_on_samples(
-        ctx,
-        "(6.32)",
-        "e_R ~ N(0, I3); J the platform's or random SPD",
-        |rng| {
-            let j = if rng.random::<bool>() {
-                ctx.platform.inertia
-            } else {
-                spd(rng)
-            };
-            let e = vector(rng, 1.0);
-            let jinv = j.try_inverse().unwrap_or_else(Matrix3::zeros);
-            let k = ctx.gains.kr;
-            (
-                -k * e.dot(&(jinv * e)),
-                -k / lambda(&j) * e.norm_squared(),
-                json!({ "e_R": vec_json(&e), "J": mat_json(&j) }),
-            )
-        },
-    )
-}
-
-/// (6.33): −c2 k_ω e_Rᵀ J⁻¹ ω ≤ (c2 k_ω / λ_min(J)) ‖e_R‖‖ω‖.
-pub fn eq_6_33(ctx: &AuditContext) -> Outcome {
-    inequality_on_samples(
-        ctx,
-        "(6.33)",
-        "e_R, ω ~ N(0, I3); J the platform's or random SPD",
-        |rng| {
-            let j = if rng.random::<bool>() {
-                ctx.platform.inertia
-            } else {
-                spd(rng)
-            };
-            let (e, w) = (vector(rng, 1.0), vector(rng, 1.0));
-            let jinv = j.try_inverse().unwrap_or_else(Matrix3::zeros);
-            let lmin = nalgebra::SymmetricEigen::new(j).eigenvalues.min();
-            let k = ctx.gains.kw;
-            (
-                -k * e.dot(&(jinv * w)),
-                k / lmin * e.norm() * w.norm(),
-                json!({ "e_R": vec_json(&e), "omega": vec_json(&w), "J": mat_json(&j) }),
-            )
-        },
-    )
-}
-
-/// (6.34): −c2 ωᵀ C(R_dᵀR) RᵀR_d ω_d ≤ c2 ‖ω‖‖ω_d‖.
-pub fn eq_6_34(ctx: &AuditContext) -> Outcome {
-    inequality_on_samples(
-        ctx,
-        "(6.34)",
-        "R, R_d Haar, ω, ω_d ~ N(0, I3), c2 as in the module docs",
-        |rng| {
-            let p = Point::draw(ctx, rng, 2.0);
-            let wd = vector(rng, 1.0);
-            let lhs = -p.c2
-                * p.w
-                    .dot(&(c_matrix(&p.r, &p.rd) * p.r.transpose() * p.rd * wd));
-            (lhs, p.c2 * p.w.norm() * wd.norm(), p.json())
-        },
-    )
-}
-
-/// (6.35): −k_R e_Rᵀ RᵀR_d ω_d ≤ k_R ‖e_R‖‖ω_d‖.
-pub fn eq_6_35(ctx: &AuditContext) -> Outcome {
-    inequality_on_samples(ctx, "(6.35)", "R, R_d Haar, ω_d ~ N(0, I3)", |rng| {
-        let p = Point::draw(ctx, rng, 2.0);
-        let wd = vector(rng, 1.0);
-        let e = attitude_error(&p.r, &p.rd);
-        let k = ctx.gains.kr;
-        (
-            -k * e.dot(&(p.r.transpose() * p.rd * wd)),
-            k * e.norm() * wd.norm(),
-            p.json(),
-        )
-    })
-}
 
 /// (6.43): summing (6.28) and (6.40) gives −z1ᵀW1z1 + z1ᵀ(W12 + W21)z2 − z2ᵀW2z2 (the combining step
 /// on random 2×2 matrices; the two bounds themselves are separate claims).
@@ -299,138 +119,6 @@ pub fn eq_6_43(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// (6.44): ½ z1ᵀ M11 z1 ≤ V1 ≤ ½ z1ᵀ M12 z1.
-pub fn eq_6_44(ctx: &AuditContext) -> Outcome {
-    inequality_on_samples(ctx, "(6.44)", STATE, |rng| {
-        let p = Point::draw(ctx, rng, ctx.params.psi);
-        let z1 = p.z1();
-        let (a, b) = two_sided(
-            0.5 * quad(&m11(ctx, p.c1), &z1),
-            v1(ctx, &p),
-            0.5 * quad(&m12(ctx, p.c1), &z1),
-        );
-        (a, b, p.json())
-    })
-}
-
-/// (6.47): ½ λ_min(J)‖ω‖² ≤ ½ ωᵀJω ≤ ½ λ_max(J)‖ω‖².
-pub fn eq_6_47(ctx: &AuditContext) -> Outcome {
-    eq_6_47_with(ctx, false)
-}
-
-/// (6.47); `swapped` exchanges λ_min and λ_max (the negative control).
-pub fn eq_6_47_with(ctx: &AuditContext, swapped: bool) -> Outcome {
-    inequality_on_samples(
-        ctx,
-        "(6.47)",
-        "ω ~ N(0, I3); J the platform's or random SPD",
-        |rng| {
-            let j = if rng.random::<bool>() {
-                ctx.platform.inertia
-            } else {
-                spd(rng)
-            };
-            let w = vector(rng, 1.0);
-            let e = nalgebra::SymmetricEigen::new(j).eigenvalues;
-            let (lo, hi) = if swapped {
-                (e.max(), e.min())
-            } else {
-                (e.min(), e.max())
-            };
-            let n2 = w.norm_squared();
-            let (a, b) = two_sided(0.5 * lo * n2, 0.5 * w.dot(&(j * w)), 0.5 * hi * n2);
-            (a, b, json!({ "omega": vec_json(&w), "J": mat_json(&j) }))
-        },
-    )
-}
-
-/// (6.48): −c2‖e_R‖‖ω‖ ≤ c2 e_Rᵀω ≤ c2‖e_R‖‖ω‖.
-pub fn eq_6_48(ctx: &AuditContext) -> Outcome {
-    inequality_on_samples(ctx, "(6.48)", STATE, |rng| {
-        let p = Point::draw(ctx, rng, 2.0);
-        let e = attitude_error(&p.r, &p.rd);
-        let b = p.c2 * e.norm() * p.w.norm();
-        let (x, y) = two_sided(-b, p.c2 * e.dot(&p.w), b);
-        (x, y, p.json())
-    })
-}
-
-/// (6.49): ½‖e_R‖² ≤ Ψ(R, R_d) on all of SO(3).
-pub fn eq_6_49(ctx: &AuditContext) -> Outcome {
-    eq_6_49_with(ctx, 0.5)
-}
-
-/// (6.49) with the factor supplied (the negative control drops the ½).
-pub fn eq_6_49_with(ctx: &AuditContext, factor: f64) -> Outcome {
-    inequality_on_samples(
-        ctx,
-        "(6.49)",
-        "R_d Haar, R_dᵀR by an angle in [0, π]",
-        |rng| {
-            let p = Point::draw(ctx, rng, 2.0);
-            (
-                factor * attitude_error(&p.r, &p.rd).norm_squared(),
-                psi(&p.r, &p.rd),
-                p.json(),
-            )
-        },
-    )
-}
-
-/// (6.51): Ψ ≤ ‖e_R‖² / (2 − ψ) wherever Ψ ≤ ψ.
-pub fn eq_6_51(ctx: &AuditContext) -> Outcome {
-    eq_6_51_on(ctx, ctx.params.psi)
-}
-
-/// (6.51) sampled on {Ψ ≤ psi_region} with the bound's ψ from the context (the negative control
-/// samples beyond ψ).
-pub fn eq_6_51_on(ctx: &AuditContext, psi_region: f64) -> Outcome {
-    let sampler = format!(
-        "R_d Haar, Ψ(R, R_d) ≤ {psi_region} (bound uses ψ = {})",
-        ctx.params.psi
-    );
-    inequality_on_samples(ctx, "(6.51)", &sampler, |rng| {
-        let p = Point::draw(ctx, rng, psi_region);
-        (
-            psi(&p.r, &p.rd),
-            attitude_error(&p.r, &p.rd).norm_squared() / (2.0 - ctx.params.psi),
-            p.json(),
-        )
-    })
-}
-
-/// (6.52): ½‖e_R‖² ≤ Ψ ≤ ‖e_R‖²/(2 − ψ) wherever Ψ ≤ ψ.
-pub fn eq_6_52(ctx: &AuditContext) -> Outcome {
-    let sampler = format!("R_d Haar, Ψ(R, R_d) ≤ ψ = {}", ctx.params.psi);
-    inequality_on_samples(ctx, "(6.52)", &sampler, |rng| {
-        let p = Point::draw(ctx, rng, ctx.params.psi);
-        let e2 = attitude_error(&p.r, &p.rd).norm_squared();
-        let (a, b) = two_sided(0.5 * e2, psi(&p.r, &p.rd), e2 / (2.0 - ctx.params.psi));
-        (a, b, p.json())
-    })
-}
-
-/// (6.53): ‖e_R‖ = sqrt(Ψ(2 − Ψ)) ≤ sqrt(ψ(2 − ψ)) =: e_R^max wherever Ψ ≤ ψ.
-pub fn eq_6_53(ctx: &AuditContext) -> Outcome {
-    eq_6_53_with(ctx, ctx.er_max())
-}
-
-/// (6.53) against the bound supplied.
-pub fn eq_6_53_with(ctx: &AuditContext, er_max: f64) -> Outcome {
-    let sampler = format!(
-        "R_d Haar, Ψ(R, R_d) ≤ ψ = {} (one in ten exactly at Ψ = ψ)",
-        ctx.params.psi
-    );
-    inequality_on_samples(ctx, "(6.53)", &sampler, |rng| {
-        let p = Point::draw(ctx, rng, ctx.params.psi);
-        let e = attitude_error(&p.r, &p.rd).norm();
-        let ps = psi(&p.r, &p.rd);
-        // Both the equality and the bound: the residual of the equality is added to the lhs.
-        let eq_residual = (e - (ps * (2.0 - ps)).max(0.0).sqrt()).abs();
-        (e + eq_residual, er_max, p.json())
-    })
-}
-
 /// Remark 4: e_R^max = sqrt(ψ(2 − ψ)) is attained (at Ψ = ψ), so it is the maximum of ‖e_R‖ on {Ψ ≤ ψ}.
 pub fn remark_4(ctx: &AuditContext) -> Outcome {
     let er_max = ctx.er_max();
@@ -452,32 +140,6 @@ pub fn remark_4(ctx: &AuditContext) -> Outcome {
             )
         },
     )
-}
-
-/// (6.54): ½ z2ᵀ M21 z2 ≤ V2 ≤ ½ z2ᵀ M22 z2 wherever Ψ ≤ ψ.
-pub fn eq_6_54(ctx: &AuditContext) -> Outcome {
-    inequality_on_samples(ctx, "(6.54)", STATE, |rng| {
-        let p = Point::draw(ctx, rng, ctx.params.psi);
-        let z2 = p.z2();
-        let (a, b) = two_sided(
-            0.5 * quad(&m21(ctx, p.c2), &z2),
-            v2(ctx, &p),
-            0.5 * quad(&m22(ctx, p.c2), &z2),
-        );
-        (a, b, p.json())
-    })
-}
-
-/// (6.57): ½z1ᵀM11z1 + ½z2ᵀM21z2 ≤ V ≤ ½z1ᵀM12z1 + ½z2ᵀM22z2 wherever Ψ ≤ ψ.
-pub fn eq_6_57(ctx: &AuditContext) -> Outcome {
-    inequality_on_samples(ctx, "(6.57)", STATE, |rng| {
-        let p = Point::draw(ctx, rng, ctx.params.psi);
-        let (z1, z2) = (p.z1(), p.z2());
-        let lo = 0.5 * quad(&m11(ctx, p.c1), &z1) + 0.5 * quad(&m21(ctx, p.c2), &z2);
-        let hi = 0.5 * quad(&m12(ctx, p.c1), &z1) + 0.5 * quad(&m22(ctx, p.c2), &z2);
-        let (a, b) = two_sided(lo, v1(ctx, &p) + v2(ctx, &p), hi);
-        (a, b, p.json())
-    })
 }
 
 /// Sec. 6.5: λ_min(M11)‖z1‖² + λ_min(M21)‖z2‖² ≤ V (the ½ of (6.57) is dropped).
@@ -542,22 +204,6 @@ pub fn v_lower_bound_with(ctx: &AuditContext, factor: f64) -> Outcome {
             sampled.evidence,
         )
     }
-}
-
-/// Sec. 6.5: V ≤ λ_max(M12)‖z1‖² + λ_max(M22)‖z2‖² (true, with a factor 2 to spare).
-pub fn v_upper_bound(ctx: &AuditContext) -> Outcome {
-    v_upper_bound_with(ctx, |m| eig2(m).1)
-}
-
-/// The Sec. 6.5 upper bound with the eigenvalue supplied (the negative control passes λ_min).
-pub fn v_upper_bound_with(ctx: &AuditContext, lambda: impl Fn(&Matrix2<f64>) -> f64) -> Outcome {
-    inequality_on_samples(ctx, "Sec 6.5 v-upper-bound", STATE, |rng| {
-        let p = Point::draw(ctx, rng, ctx.params.psi);
-        let (z1, z2) = (p.z1(), p.z2());
-        let upper = lambda(&m12(ctx, p.c1)) * z1.norm_squared()
-            + lambda(&m22(ctx, p.c2)) * z2.norm_squared();
-        (v1(ctx, &p) + v2(ctx, &p), upper, p.json())
-    })
 }
 
 fn random_sym(rng: &mut ChaCha8Rng) -> Matrix2<f64> {
@@ -643,27 +289,8 @@ mod tests {
     #[test]
     fn true_bounds_hold() {
         let c = ctx();
-        for (name, f) in [
-            ("6.23", eq_6_23 as fn(&AuditContext) -> Outcome),
-            ("6.24", eq_6_24),
-            ("6.25", eq_6_25),
-            ("6.31", eq_6_31),
-            ("6.32", eq_6_32),
-            ("6.33", eq_6_33),
-            ("6.34", eq_6_34),
-            ("6.35", eq_6_35),
-            ("6.44", eq_6_44),
-            ("6.47", eq_6_47),
-            ("6.48", eq_6_48),
-            ("6.49", eq_6_49),
-            ("6.51", eq_6_51),
-            ("6.52", eq_6_52),
-            ("6.53", eq_6_53),
-            ("6.54", eq_6_54),
-            ("6.57", eq_6_57),
-            ("upper", v_upper_bound),
-            ("vdot", vdot_bound),
-        ] {
+        // (6.23)–(6.57) and Sec 6.5 v-upper-bound are the fuzz claims' (checks::proof_chain).
+        for (name, f) in [("vdot", vdot_bound)] {
             let o = f(&c);
             assert_eq!(o.verdict, Verdict::HoldsOnSamples, "{name}: {}", o.summary);
         }
@@ -689,21 +316,6 @@ mod tests {
     fn negative_controls_are_flagged() {
         let c = ctx();
         let wrong = [
-            (
-                "6.25",
-                eq_6_25_with(&c, |j| {
-                    nalgebra::SymmetricEigen::new(*j).eigenvalues.min() * 0.5
-                }),
-            ),
-            (
-                "6.32",
-                eq_6_32_with(&c, |j| nalgebra::SymmetricEigen::new(*j).eigenvalues.min()),
-            ),
-            ("6.47", eq_6_47_with(&c, true)),
-            ("6.49", eq_6_49_with(&c, 1.0)),
-            ("6.51", eq_6_51_on(&c, 0.9)),
-            ("6.53", eq_6_53_with(&c, 0.9 * c.er_max())),
-            ("upper", v_upper_bound_with(&c, |m| eig2(m).0 * 0.5)),
             ("vdot", vdot_bound_with(&c, |m| eig2(m).1)),
             ("quad", vdot_quadratic_form_with(&c, 1.0)),
         ];

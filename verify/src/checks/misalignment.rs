@@ -5,15 +5,13 @@
 
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
-use nalgebra::{DMatrix, Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::json;
 
 use super::attitude::{attitude_error, psi};
-use super::sample::{
-    angle_for_psi, dmat_json, mat_json, normal, rotation, rotation_up_to, unit_vector, vec_json,
-};
+use super::sample::{angle_for_psi, mat_json, rotation, rotation_up_to, unit_vector, vec_json};
 use super::{identity_on_samples, inequality_on_samples, rel};
 use crate::judge::{AuditContext, Outcome};
 
@@ -225,49 +223,6 @@ pub fn p_perp_norm(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// A random 3×n matrix with N(0, 1) entries, scaled so singular values spread over decades.
-fn random_3xn(rng: &mut ChaCha8Rng, n: usize) -> DMatrix<f64> {
-    let scale = 10f64.powf(2.0 * rng.random::<f64>() - 1.0);
-    DMatrix::from_fn(3, n, |_, _| normal(rng) * scale)
-}
-
-/// (6.26): ‖P⋆⊥ R F1 F2†‖ ≤ ‖P⋆⊥‖‖R‖‖F1‖‖F2†‖ = σ_max(F1)/σ_min(F2) =: γ, for any F1, F2 with rank F2 = 3.
-pub fn eq_6_26(ctx: &AuditContext) -> Outcome {
-    eq_6_26_with(ctx, |f1, f2| {
-        f1.singular_values().max() / f2.singular_values().min()
-    })
-}
-
-/// (6.26) with γ supplied.
-pub fn eq_6_26_with(
-    ctx: &AuditContext,
-    gamma: impl Fn(&DMatrix<f64>, &DMatrix<f64>) -> f64,
-) -> Outcome {
-    inequality_on_samples(
-        ctx,
-        "(6.26)",
-        "n uniform in 4..=8, F1, F2 3×n with N(0,1)·10^U(−1,1) entries, R Haar, d⋆ uniform on S²",
-        |rng| {
-            let n = rng.random_range(4..=8);
-            let (f1, f2) = (random_3xn(rng, n), random_3xn(rng, n));
-            let (r, d) = (rotation(rng).into_inner(), unit_vector(rng));
-            let fc = r * d;
-            let p_perp = DMatrix::from_fn(3, 3, |i, j| f64::from(u8::from(i == j)) - fc[i] * fc[j]);
-            let r_dyn = DMatrix::from_fn(3, 3, |i, j| r[(i, j)]);
-            let pinv = f2
-                .clone()
-                .pseudo_inverse(1e-12)
-                .unwrap_or_else(|_| DMatrix::zeros(n, 3));
-            let lhs = (p_perp * r_dyn * &f1 * pinv).singular_values().max();
-            (
-                lhs,
-                gamma(&f1, &f2),
-                json!({ "F1": dmat_json(&f1), "F2": dmat_json(&f2), "R": mat_json(&r), "d_star": vec_json(&d) }),
-            )
-        },
-    )
-}
-
 /// A half turn about a random axis (used by the tests).
 #[cfg(test)]
 fn half_turn(rng: &mut ChaCha8Rng) -> Matrix3<f64> {
@@ -290,7 +245,6 @@ mod tests {
         assert_eq!(triple_product(&c).verdict, Verdict::Verified);
         assert_eq!(p_perp_norm(&c).verdict, Verdict::Verified);
         assert_eq!(norm_le_er(&c).verdict, Verdict::HoldsOnSamples);
-        assert_eq!(eq_6_26(&c).verdict, Verdict::HoldsOnSamples);
         let eq = norm_equals_er(&c);
         assert_eq!(eq.verdict, Verdict::Violated);
         assert_eq!(eq.evidence["first_equality_norm_is_sin_beta"], true);
@@ -327,9 +281,5 @@ mod tests {
             Verdict::Violated,
             "beyond Ψ = 1 the bound must fail"
         );
-        let wrong = eq_6_26_with(&c, |f1, f2| {
-            f1.singular_values().min() / f2.singular_values().max()
-        });
-        assert_eq!(wrong.verdict, Verdict::Violated);
     }
 }

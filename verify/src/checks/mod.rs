@@ -9,6 +9,7 @@ pub mod actuation;
 pub mod admissibility;
 pub mod attitude;
 pub mod controller;
+pub mod coverage;
 pub mod dynamics;
 pub mod flow;
 pub mod geometry;

@@ -369,38 +369,6 @@ pub fn d4(ctx: &AuditContext) -> Outcome {
     })
 }
 
-/// (D.8): ‖I + (r̂1ᵀw3/‖w3 × r̂1‖²) w3 r̂1ᵀ‖₂ ≤ 1 + δ/(1 − δ²) whenever |r̂1ᵀw3| ≤ δ.
-pub fn d8(ctx: &AuditContext) -> Outcome {
-    d8_with(ctx, |d| 1.0 + d / (1.0 - d * d))
-}
-
-/// (D.8) with the bound supplied (the negative control drops the δ term).
-pub fn d8_with(ctx: &AuditContext, bound: impl Fn(f64) -> f64) -> Outcome {
-    let delta = ctx.params.delta;
-    let sampler =
-        format!("r̂1 uniform on S², w3 on S² with |r̂1ᵀw3| ≤ δ = {delta} (one in five at the edge)");
-    inequality_on_samples(ctx, "(D.8)", &sampler, |rng| {
-        let r1 = unit_vector(rng);
-        let t = if rng.random_range(0..5) == 0 {
-            delta * if rng.random::<bool>() { 1.0 } else { -1.0 }
-        } else {
-            delta * (2.0 * rng.random::<f64>() - 1.0)
-        };
-        let perp = {
-            let u = unit_vector(rng);
-            (u - r1 * r1.dot(&u)).normalize()
-        };
-        let w3 = r1 * t + perp * (1.0 - t * t).sqrt();
-        let k = r1.dot(&w3) / w3.cross(&r1).norm_squared();
-        let m = Matrix3::identity() + w3 * r1.transpose() * k;
-        (
-            m.singular_values().max(),
-            bound(delta),
-            json!({ "r1": vec_json(&r1), "w3": vec_json(&w3) }),
-        )
-    })
-}
-
 /// (D.10): d/dt (f/‖f‖) = (I − f̂f̂ᵀ) ḟ / ‖f‖, checked with forward-mode dual numbers.
 pub fn d10(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
@@ -705,7 +673,6 @@ mod tests {
         assert_eq!(eq_6_20(&c).verdict, Verdict::Inconsistent);
         for (n, f) in [
             ("fr", fr_norm_bound as fn(&AuditContext) -> Outcome),
-            ("D.8", d8),
             ("v1", v1_after_emax),
             ("sqrt", sqrt_comparison),
         ] {
@@ -720,7 +687,12 @@ mod tests {
             ("frmin", fr_min_premise as fn(&AuditContext) -> Outcome),
             ("heading", heading_premise),
         ] {
-            assert_eq!(f(&c).verdict, Verdict::Undischarged, "{n}: {}", f(&c).summary);
+            assert_eq!(
+                f(&c).verdict,
+                Verdict::Undischarged,
+                "{n}: {}",
+                f(&c).summary
+            );
         }
         for (n, f) in [
             ("iff", spurious_iff_tau_zero as fn(&AuditContext) -> Outcome),
@@ -769,7 +741,6 @@ mod tests {
     #[test]
     fn negative_controls_are_flagged() {
         let c = ctx();
-        assert_eq!(d8_with(&c, |_| 1.0).verdict, Verdict::Violated);
         let mut big_psi = c.clone();
         big_psi.params.psi = 0.99;
         assert_eq!(

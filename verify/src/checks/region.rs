@@ -826,7 +826,8 @@ mod tests {
             let o = fuzz_claim(&c, id, false);
             assert_eq!(o.verdict, Verdict::HoldsOnSamples, "{id}: {}", o.summary);
             assert!(
-                o.summary.contains("premises the thesis states") || o.evidence.get("outside_the_premises").is_none(),
+                o.summary.contains("premises the thesis states")
+                    || o.evidence.get("outside_the_premises").is_none(),
                 "{id}: {}",
                 o.summary
             );

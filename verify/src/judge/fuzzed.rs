@@ -178,7 +178,12 @@ pub fn outcome(setup: &Setup, r: &ClaimReport, tried: &[(usize, Verdict)]) -> Ou
     let n = r.samples_tried;
     let adv = r.adversarial_evaluations;
     match (&r.verdict, verdict_of(r)) {
-        (FuzzVerdict::Violated { first_failing_step, .. }, Verdict::Violated) => Outcome::violated(
+        (
+            FuzzVerdict::Violated {
+                first_failing_step, ..
+            },
+            Verdict::Violated,
+        ) => Outcome::violated(
             format!(
                 "violated while meeting every premise the thesis states for it ({} of {n} samples + {adv} adversarial evaluations); first failing step {}",
                 r.violations,
@@ -190,7 +195,12 @@ pub fn outcome(setup: &Setup, r: &ClaimReport, tried: &[(usize, Verdict)]) -> Ou
                 .and_then(|c| serde_json::to_value(c).ok())
                 .unwrap_or(Value::Null),
         ),
-        (FuzzVerdict::Violated { broken_premises, .. }, Verdict::HoldsOnSamples) => {
+        (
+            FuzzVerdict::Violated {
+                broken_premises, ..
+            },
+            Verdict::HoldsOnSamples,
+        ) => {
             let mut evidence = evidence;
             evidence["outside_the_premises"] = json!({
                 "violations": r.violations, "broken_premises": broken_premises,

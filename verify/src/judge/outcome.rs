@@ -146,7 +146,10 @@ impl Outcome {
     pub fn as_conformance(mut self) -> Self {
         if self.verdict == Verdict::Verified {
             self.verdict = Verdict::Conformance;
-            self.summary = format!("conformance only (our code = the printed formula): {}", self.summary);
+            self.summary = format!(
+                "conformance only (our code = the printed formula): {}",
+                self.summary
+            );
         }
         self
     }

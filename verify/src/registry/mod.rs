@@ -11,8 +11,8 @@ use std::fmt;
 use serde::{Serialize, Serializer};
 
 pub use crate::judge::{
-    AnalysisParams, AuditContext, CheckFn, DEFAULT_BUDGET, DEFAULT_SEED, DEFAULT_TOLERANCE, Outcome,
-    Verdict,
+    AnalysisParams, AuditContext, CheckFn, DEFAULT_BUDGET, DEFAULT_SEED, DEFAULT_TOLERANCE,
+    Outcome, Verdict,
 };
 
 /// A claim's identifier, exactly the thesis label: "(6.28)", "(D.6)", "Prop 6.1", "Def 3.1",

@@ -99,6 +99,13 @@ pub(super) fn claims() -> Vec<Claim> {
             crate::checks::controller::eq_4_7,
         ),
         c(
+            "Sec 4.2 hover-input-line",
+            IDENT,
+            "4.2",
+            "u = δ b̂ 'imposes a geometric constraint, defining a line in the input space along which u must lie to maintain hovering' (stated for every GTM).",
+            crate::checks::coverage::hover_input_line,
+        ),
+        c(
             "(4.8)",
             COND,
             "4.1",

@@ -456,7 +456,13 @@ pub(super) fn claims() -> Vec<Claim> {
             "−c2‖e_R‖‖ω‖ ≤ c2e_Rᵀω ≤ c2‖e_R‖‖ω‖.",
             crate::checks::proof_chain::eq_6_48,
         ),
-        c("(6.49)", INEQ, "6.4.2", "½‖e_R‖² ≤ Ψ(R, R_d).", crate::checks::proof_chain::eq_6_49),
+        c(
+            "(6.49)",
+            INEQ,
+            "6.4.2",
+            "½‖e_R‖² ≤ Ψ(R, R_d).",
+            crate::checks::proof_chain::eq_6_49,
+        ),
         c(
             "(6.50)",
             COND,
