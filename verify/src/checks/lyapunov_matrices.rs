@@ -279,23 +279,27 @@ pub(crate) fn m2_json(m: &Matrix2<f64>) -> Value {
 
 /// (6.29): W1.
 pub fn eq_6_29(ctx: &AuditContext) -> Outcome {
-    matrix_definition(ctx, "(6.29)", |an, s| an.w1(s.c1), w1_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(ctx, "(6.29)", |an, s| an.w1(s.c1), w1_printed)).as_conformance()
 }
 
 /// (6.30): W12 (Prop. 6.1 writes β + k_ω for λ_max(J)ω^max + k_ω: the same matrix by (6.39)).
 pub fn eq_6_30(ctx: &AuditContext) -> Outcome {
-    matrix_definition(ctx, "(6.30)", |an, s| an.w12(s.c1), w12_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(ctx, "(6.30)", |an, s| an.w12(s.c1), w12_printed)).as_conformance()
 }
 
 /// (6.41): W2 as printed (λ_max(J) in entry (0,0), σ as printed).
 pub fn eq_6_41(ctx: &AuditContext) -> Outcome {
-    matrix_definition(
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(
         ctx,
         "(6.41)",
         |an, s| an.w2(s.c2, W2Variant::Printed),
         w2_printed,
     )
-    .annotate("the bounds code computes (6.41) exactly as printed; that the printed σ_{R,ω} does not follow from (6.37) is audited under Sec 6.3.2 sigma-consistency, and Prop. 6.1's different W2[0,0] under Prop 6.1 W2-statement")
+    .annotate("the bounds code computes (6.41) exactly as printed; that the printed σ_{R,ω} does not follow from (6.37) is audited under Sec 6.3.2 sigma-consistency, and Prop. 6.1's different W2[0,0] under Prop 6.1 W2-statement"))
+    .as_conformance()
 }
 
 /// (6.42): W21, and that z1ᵀW21z2 is exactly the four cross terms of (6.37).
@@ -329,22 +333,26 @@ pub fn eq_6_42(ctx: &AuditContext) -> Outcome {
 
 /// (6.45): M11.
 pub fn eq_6_45(ctx: &AuditContext) -> Outcome {
-    matrix_definition(ctx, "(6.45)", |an, s| an.m11(s.c1), m11_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(ctx, "(6.45)", |an, s| an.m11(s.c1), m11_printed)).as_conformance()
 }
 
 /// (6.46): M12 (identical in Prop. 6.1).
 pub fn eq_6_46(ctx: &AuditContext) -> Outcome {
-    matrix_definition(ctx, "(6.46)", |an, s| an.m12(s.c1), m12_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(ctx, "(6.46)", |an, s| an.m12(s.c1), m12_printed)).as_conformance()
 }
 
 /// (6.55): M21.
 pub fn eq_6_55(ctx: &AuditContext) -> Outcome {
-    matrix_definition(ctx, "(6.55)", |an, s| an.m21(s.c2), m21_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(ctx, "(6.55)", |an, s| an.m21(s.c2), m21_printed)).as_conformance()
 }
 
 /// (6.56): M22 (identical in Prop. 6.1, where the text calls the pair "M12 and M21" but prints M12, M22).
 pub fn eq_6_56(ctx: &AuditContext) -> Outcome {
-    matrix_definition(ctx, "(6.56)", |an, s| an.m22(s.c2), m22_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(ctx, "(6.56)", |an, s| an.m22(s.c2), m22_printed)).as_conformance()
 }
 
 /// A scalar the `bounds` crate computes and the printed formula.
@@ -367,14 +375,17 @@ fn scalar_definition(
 
 /// (6.38): α = (1 + δ/(1 − δ²))/(m² g).
 pub fn eq_6_38(ctx: &AuditContext) -> Outcome {
-    scalar_definition(ctx, "(6.38)", Analysis::alpha, |s| {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (scalar_definition(ctx, "(6.38)", Analysis::alpha, |s| {
         (1.0 + s.delta / (1.0 - s.delta * s.delta)) / (s.m * s.m * s.g)
-    })
+    }))
+    .as_conformance()
 }
 
 /// (6.39): β = λ_max(J) ω^max.
 pub fn eq_6_39(ctx: &AuditContext) -> Outcome {
-    scalar_definition(ctx, "(6.39)", Analysis::beta, |s| s.jmax * s.wmax)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (scalar_definition(ctx, "(6.39)", Analysis::beta, |s| s.jmax * s.wmax)).as_conformance()
 }
 
 // ---- V (6.15)–(6.17) ---------------------------------------------------------------------------
@@ -956,25 +967,32 @@ mod tests {
     }
 
     #[test]
-    fn definitions_are_verified() {
+    fn definitions_are_verified_or_conformance() {
         let c = ctx();
         for (id, f) in [
             ("(6.15)", eq_6_15 as fn(&AuditContext) -> Outcome),
             ("(6.16)", eq_6_16),
             ("(6.17)", eq_6_17),
-            ("(6.29)", eq_6_29),
+            ("(6.42)", eq_6_42),
+        ] {
+            let o = f(&c);
+            assert_eq!(o.verdict, Verdict::Verified, "{id}: {}", o.summary);
+        }
+        // Pure transcriptions: conformance, never counted as verified (their negative controls are
+        // in wrong_printed_matrix_is_flagged).
+        for (id, f) in [
+            ("(6.29)", eq_6_29 as fn(&AuditContext) -> Outcome),
             ("(6.30)", eq_6_30),
             ("(6.38)", eq_6_38),
             ("(6.39)", eq_6_39),
             ("(6.41)", eq_6_41),
-            ("(6.42)", eq_6_42),
             ("(6.45)", eq_6_45),
             ("(6.46)", eq_6_46),
             ("(6.55)", eq_6_55),
             ("(6.56)", eq_6_56),
         ] {
             let o = f(&c);
-            assert_eq!(o.verdict, Verdict::Verified, "{id}: {}", o.summary);
+            assert_eq!(o.verdict, Verdict::Conformance, "{id}: {}", o.summary);
         }
     }
 
