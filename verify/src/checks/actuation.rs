@@ -1646,8 +1646,10 @@ fn witness_search() -> (Option<(Platform, (usize, usize, f64, bool))>, usize) {
     let spins: [[i8; 6]; 2] = [[1, -1, 1, -1, 1, -1], [1, 1, -1, -1, 1, -1]];
     let mut tried = 0;
     for k in spins {
-        for about_tangent in [false, true] {
-            for alpha in [10.0, 20.0, 30.0] {
+        // Inward/outward (about the tangent) before sideways tilts, the middle size first: the
+        // order only decides how soon a witness is met, and every design tried is counted.
+        for about_tangent in [true, false] {
+            for alpha in [20.0, 10.0, 30.0] {
                 for signs in 0u32..64 {
                     let mut tilt = [(0.0, 0.0); 6];
                     for (i, t) in tilt.iter_mut().enumerate() {

@@ -767,7 +767,7 @@ pub fn eq_6_14(ctx: &AuditContext) -> Outcome {
         .count();
     let stayed = runs.iter().filter(|(_, r)| r.left_d.is_none()).count();
     let evidence = json!({
-        "solutions": runs.len(), "sampler": Domain::Region.describe(), "t_end": t_end, "h": 5e-3,
+        "solutions": runs.len(), "samples": runs.len(), "sampler": Domain::Region.describe(), "t_end": t_end, "h": 5e-3,
         "linearization_slowest_rate": rate, "converged_V_end_below_1e-3_V0": converged, "stayed_in_D": stayed,
         "left_D_by": runs.iter().filter_map(|(_, r)| r.left_d.map(|(w, t)| json!({ "bound": w, "t": t }))).collect::<Vec<_>>(),
     });
