@@ -5,6 +5,7 @@ pub mod bottom_line;
 pub mod checker;
 pub mod checks;
 pub mod cmd;
+pub mod judge;
 pub mod labels;
 pub mod proof_graph;
 pub mod registry;

@@ -18,7 +18,7 @@ use serde_json::{Value, json};
 use super::attitude::{attitude_error, psi};
 use super::sample::{angle_for_psi, rotation, rotation_up_to, vector};
 use super::{identity_on_samples, rel};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 /// Every symbol of Sec. 6.3–6.4 at one point, with the multipliers c1, c2.
 #[derive(Clone, Copy, Debug)]
@@ -279,29 +279,33 @@ pub(crate) fn m2_json(m: &Matrix2<f64>) -> Value {
 
 /// (6.29): W1.
 pub fn eq_6_29(ctx: &AuditContext) -> Outcome {
-    matrix_definition(ctx, "(6.29)", |an, s| an.w1(s.c1), w1_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(ctx, "(6.29)", |an, s| an.w1(s.c1), w1_printed)).as_conformance()
 }
 
 /// (6.30): W12 (Prop. 6.1 writes β + k_ω for λ_max(J)ω^max + k_ω: the same matrix by (6.39)).
 pub fn eq_6_30(ctx: &AuditContext) -> Outcome {
-    matrix_definition(ctx, "(6.30)", |an, s| an.w12(s.c1), w12_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(ctx, "(6.30)", |an, s| an.w12(s.c1), w12_printed)).as_conformance()
 }
 
 /// (6.41): W2 as printed (λ_max(J) in entry (0,0), σ as printed).
 pub fn eq_6_41(ctx: &AuditContext) -> Outcome {
-    matrix_definition(
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(
         ctx,
         "(6.41)",
         |an, s| an.w2(s.c2, W2Variant::Printed),
         w2_printed,
     )
-    .annotate("the bounds code computes (6.41) exactly as printed; that the printed σ_{R,ω} does not follow from (6.37) is audited under Sec 6.3.2 sigma-consistency, and Prop. 6.1's different W2[0,0] under Prop 6.1 W2-statement")
+    .annotate("the bounds code computes (6.41) exactly as printed; that the printed σ_{R,ω} does not follow from (6.37) is audited under Sec 6.3.2 sigma-consistency, and Prop. 6.1's different W2[0,0] under Prop 6.1 W2-statement"))
+    .as_conformance()
 }
 
 /// (6.42): W21, and that z1ᵀW21z2 is exactly the four cross terms of (6.37).
 pub fn eq_6_42(ctx: &AuditContext) -> Outcome {
     let def = matrix_definition(ctx, "(6.42)", |an, s| an.w21(s.c2), w21_printed);
-    if def.verdict != crate::registry::Verdict::Verified {
+    if def.verdict != crate::judge::Verdict::Verified {
         return def;
     }
     let base = audited_analysis(ctx).ok();
@@ -315,7 +319,7 @@ pub fn eq_6_42(ctx: &AuditContext) -> Outcome {
             json!({ "point": s.json(), "z1": [z1[0], z1[1]], "z2": [z2[0], z2[1]] }),
         )
     });
-    if cross.verdict != crate::registry::Verdict::Verified {
+    if cross.verdict != crate::judge::Verdict::Verified {
         return cross;
     }
     Outcome::verified(
@@ -329,22 +333,26 @@ pub fn eq_6_42(ctx: &AuditContext) -> Outcome {
 
 /// (6.45): M11.
 pub fn eq_6_45(ctx: &AuditContext) -> Outcome {
-    matrix_definition(ctx, "(6.45)", |an, s| an.m11(s.c1), m11_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(ctx, "(6.45)", |an, s| an.m11(s.c1), m11_printed)).as_conformance()
 }
 
 /// (6.46): M12 (identical in Prop. 6.1).
 pub fn eq_6_46(ctx: &AuditContext) -> Outcome {
-    matrix_definition(ctx, "(6.46)", |an, s| an.m12(s.c1), m12_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(ctx, "(6.46)", |an, s| an.m12(s.c1), m12_printed)).as_conformance()
 }
 
 /// (6.55): M21.
 pub fn eq_6_55(ctx: &AuditContext) -> Outcome {
-    matrix_definition(ctx, "(6.55)", |an, s| an.m21(s.c2), m21_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(ctx, "(6.55)", |an, s| an.m21(s.c2), m21_printed)).as_conformance()
 }
 
 /// (6.56): M22 (identical in Prop. 6.1, where the text calls the pair "M12 and M21" but prints M12, M22).
 pub fn eq_6_56(ctx: &AuditContext) -> Outcome {
-    matrix_definition(ctx, "(6.56)", |an, s| an.m22(s.c2), m22_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (matrix_definition(ctx, "(6.56)", |an, s| an.m22(s.c2), m22_printed)).as_conformance()
 }
 
 /// A scalar the `bounds` crate computes and the printed formula.
@@ -367,14 +375,17 @@ fn scalar_definition(
 
 /// (6.38): α = (1 + δ/(1 − δ²))/(m² g).
 pub fn eq_6_38(ctx: &AuditContext) -> Outcome {
-    scalar_definition(ctx, "(6.38)", Analysis::alpha, |s| {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (scalar_definition(ctx, "(6.38)", Analysis::alpha, |s| {
         (1.0 + s.delta / (1.0 - s.delta * s.delta)) / (s.m * s.m * s.g)
-    })
+    }))
+    .as_conformance()
 }
 
 /// (6.39): β = λ_max(J) ω^max.
 pub fn eq_6_39(ctx: &AuditContext) -> Outcome {
-    scalar_definition(ctx, "(6.39)", Analysis::beta, |s| s.jmax * s.wmax)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    (scalar_definition(ctx, "(6.39)", Analysis::beta, |s| s.jmax * s.wmax)).as_conformance()
 }
 
 // ---- V (6.15)–(6.17) ---------------------------------------------------------------------------
@@ -626,35 +637,6 @@ pub(crate) const REGROUP_6_40: Regrouping = Regrouping {
     },
 };
 
-/// The fuzz budget for one registry check: ctx.budget random samples, a small adversarial phase.
-pub(crate) fn fuzz_budget(ctx: &AuditContext) -> fuzz::Budget {
-    fuzz::Budget {
-        samples: ctx.budget.max(1),
-        seconds: None,
-        local_starts: 2,
-        local_iters: 60,
-        progress: false,
-    }
-}
-
-/// The fuzz setup for the audited platform, gains and parameters.
-pub(crate) fn fuzz_setup(ctx: &AuditContext) -> Result<fuzz::Setup, String> {
-    if ctx.thesis_platform && ctx.params == AnalysisParams::thesis_reproduction() {
-        return fuzz::Setup::thesis().map_err(|e| e.to_string());
-    }
-    fuzz::Setup::new(
-        &ctx.platform,
-        &ctx.gains,
-        ctx.params,
-        fuzz::DEFAULT_V_MAX,
-        fuzz::setup::ParamsProvenance {
-            source: "audit context".into(),
-            assumed: vec![],
-        },
-    )
-    .map_err(|e| e.to_string())
-}
-
 /// A regrouping step (identity at random points) combined with the fuzzer's verdict on the
 /// inequality over 𝒟.
 pub(crate) fn regrouped_inequality(ctx: &AuditContext, step: &Regrouping) -> Outcome {
@@ -673,61 +655,21 @@ pub(crate) fn regrouped_inequality(ctx: &AuditContext, step: &Regrouping) -> Out
             at,
         );
     }
-    let setup = match fuzz_setup(ctx) {
-        Ok(s) => s,
-        Err(e) => {
-            return Outcome::not_checked(format!(
-                "regrouping verified at {n} points, but the inequality over 𝒟 could not be sampled: {e}"
-            ));
-        }
-    };
-    let report = match fuzz::check_claim(step.fuzz_id, &setup, &fuzz_budget(ctx), ctx.seed) {
-        Ok(r) => r.without_timing(),
-        Err(e) => {
-            return Outcome::not_checked(format!(
-                "regrouping verified at {n} points; fuzz campaign failed: {e}"
-            ));
-        }
-    };
-    let fuzz_ev = json!({
-        "sampler": report.sampler, "samples": report.samples_tried,
-        "adversarial_evaluations": report.adversarial_evaluations,
-        "violations": report.violations, "violations_under_premises": report.violations_under_premises,
-        "premises": report.premises, "worst_ratio": report.worst_ratio, "c1": setup.c1, "c2": setup.c2,
-        "seed": ctx.seed,
-    });
-    let evidence = json!({ "regrouping": regroup, "inequality_over_D": fuzz_ev });
-    match &report.verdict {
-        fuzz::Verdict::HoldsOnSamples {
-            samples,
-            adversarial_evaluations,
-            ..
-        } => Outcome::holds_on_samples(
-            format!(
-                "regrouping verified at {n} points (tol {:e}); the inequality holds at {samples} fuzz samples of 𝒟 (+{adversarial_evaluations} adversarial) with c1 = {:.4}, c2 = {:.4}",
-                ctx.tolerance, setup.c1, setup.c2
-            ),
+    // The inequality over 𝒟 is the fuzz claim of the same label (the one sampler of the chain).
+    let ineq = crate::judge::fuzzed::sampled(ctx, step.fuzz_id);
+    let evidence = json!({ "regrouping": regroup, "inequality_over_D": ineq.evidence });
+    let summary = format!(
+        "regrouping verified at {n} points (tol {:e}); the inequality over 𝒟: {}",
+        ctx.tolerance, ineq.summary
+    );
+    match ineq.verdict {
+        crate::judge::Verdict::HoldsOnSamples => Outcome::holds_on_samples(summary, evidence),
+        crate::judge::Verdict::Violated => Outcome::violated(
+            summary,
             evidence,
+            ineq.counterexample.unwrap_or(Value::Null),
         ),
-        fuzz::Verdict::Violated {
-            under_premises,
-            broken_premises,
-            first_failing_step,
-        } => Outcome::violated(
-            format!(
-                "regrouping verified at {n} points, but the inequality fails in 𝒟 at {} of {} fuzz samples ({}; first failing step {})",
-                report.violations,
-                report.samples_tried,
-                if *under_premises {
-                    "with every premise of the step met".to_string()
-                } else {
-                    format!("where {} fails", broken_premises.join(", "))
-                },
-                first_failing_step.as_deref().unwrap_or("none"),
-            ),
-            evidence,
-            serde_json::to_value(&report.counterexample).unwrap_or(Value::Null),
-        ),
+        _ => Outcome::not_checked(summary),
     }
 }
 
@@ -1018,32 +960,39 @@ pub(crate) fn check_6_1(an: &Analysis) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(200)
     }
 
     #[test]
-    fn definitions_are_verified() {
+    fn definitions_are_verified_or_conformance() {
         let c = ctx();
         for (id, f) in [
             ("(6.15)", eq_6_15 as fn(&AuditContext) -> Outcome),
             ("(6.16)", eq_6_16),
             ("(6.17)", eq_6_17),
-            ("(6.29)", eq_6_29),
+            ("(6.42)", eq_6_42),
+        ] {
+            let o = f(&c);
+            assert_eq!(o.verdict, Verdict::Verified, "{id}: {}", o.summary);
+        }
+        // Pure transcriptions: conformance, never counted as verified (their negative controls are
+        // in wrong_printed_matrix_is_flagged).
+        for (id, f) in [
+            ("(6.29)", eq_6_29 as fn(&AuditContext) -> Outcome),
             ("(6.30)", eq_6_30),
             ("(6.38)", eq_6_38),
             ("(6.39)", eq_6_39),
             ("(6.41)", eq_6_41),
-            ("(6.42)", eq_6_42),
             ("(6.45)", eq_6_45),
             ("(6.46)", eq_6_46),
             ("(6.55)", eq_6_55),
             ("(6.56)", eq_6_56),
         ] {
             let o = f(&c);
-            assert_eq!(o.verdict, Verdict::Verified, "{id}: {}", o.summary);
+            assert_eq!(o.verdict, Verdict::Conformance, "{id}: {}", o.summary);
         }
     }
 

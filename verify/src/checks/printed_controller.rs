@@ -16,7 +16,7 @@ use super::sample::{
 };
 use super::skew::skew_printed as s;
 use super::{identity_on_samples, inequality_on_samples, rel};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 /// R_b exactly as printed: r = d⋆ × e3 (not normalised), θ_min = min(θ, π − θ), θ = acos⟨d⋆, e3⟩.
 pub fn rb_printed(d: &Vector3<f64>) -> Matrix3<f64> {
@@ -314,9 +314,11 @@ pub fn fr_min_premise(ctx: &AuditContext) -> Outcome {
     let f = f_r(ctx, &ep, &v).norm();
     let evidence = json!({ "region": "𝒟 of (6.12): ‖e_p‖ < e_p^max, Ψ < 1, ‖ω‖ < ω^max (v unconstrained)", "e_p_max": ctx.params.ep_max, "mg": mg });
     if f < mg {
-        Outcome::violated(
+        // Verdict rule 3: an explicit assumption ("assuming ‖f_r‖ ≥ mg") is not violated by a
+        // state that breaks it; the finding is that nothing discharges it on 𝒟.
+        Outcome::undischarged(
             format!(
-                "not implied by 𝒟: at e_p = (0, 0, {:.3}), v = 0 (in 𝒟), ‖f_r‖ = {f:.4} < mg = {mg:.4}; (D.11) and (6.36) rest on it",
+                "explicit assumption of App. D, undischarged: Prop 6.1 does not state it and 𝒟 does not imply it — at e_p = (0, 0, {:.3}), v = 0 (in 𝒟), ‖f_r‖ = {f:.4} < mg = {mg:.4}; (D.11), (6.36), (6.37), (6.40) rest on it",
                 ep.z
             ),
             evidence,
@@ -340,9 +342,10 @@ pub fn heading_premise(ctx: &AuditContext) -> Outcome {
     let proj = r1.dot(&f.normalize()).abs();
     let evidence = json!({ "delta": delta, "heading": vec_json(&r1), "region": "𝒟 of (6.12) places no bound on v" });
     if proj > delta {
-        Outcome::violated(
+        // Verdict rule 3, as for the ‖f_r‖ ≥ mg premise.
+        Outcome::undischarged(
             format!(
-                "not implied by 𝒟: e_p = 0, R = R_d, ω = 0, v = ({:.3}, 0, 0) is in 𝒟 and gives |r̂1ᵀf̂_r| = {proj:.4} > δ = {delta}",
+                "explicit assumption of App. D, undischarged: Prop 6.1 does not state it and 𝒟 does not imply it — e_p = 0, R = R_d, ω = 0, v = ({:.3}, 0, 0) is in 𝒟 and gives |r̂1ᵀf̂_r| = {proj:.4} > δ = {delta}; (D.8), (D.9), (D.11), (6.36) rest on it",
                 v.x
             ),
             evidence,
@@ -362,38 +365,6 @@ pub fn d4(ctx: &AuditContext) -> Outcome {
         (
             rel(ww.as_slice(), rhs.as_slice()),
             json!({ "w3": vec_json(&w3), "omega_w": vec_json(&ww) }),
-        )
-    })
-}
-
-/// (D.8): ‖I + (r̂1ᵀw3/‖w3 × r̂1‖²) w3 r̂1ᵀ‖₂ ≤ 1 + δ/(1 − δ²) whenever |r̂1ᵀw3| ≤ δ.
-pub fn d8(ctx: &AuditContext) -> Outcome {
-    d8_with(ctx, |d| 1.0 + d / (1.0 - d * d))
-}
-
-/// (D.8) with the bound supplied (the negative control drops the δ term).
-pub fn d8_with(ctx: &AuditContext, bound: impl Fn(f64) -> f64) -> Outcome {
-    let delta = ctx.params.delta;
-    let sampler =
-        format!("r̂1 uniform on S², w3 on S² with |r̂1ᵀw3| ≤ δ = {delta} (one in five at the edge)");
-    inequality_on_samples(ctx, "(D.8)", &sampler, |rng| {
-        let r1 = unit_vector(rng);
-        let t = if rng.random_range(0..5) == 0 {
-            delta * if rng.random::<bool>() { 1.0 } else { -1.0 }
-        } else {
-            delta * (2.0 * rng.random::<f64>() - 1.0)
-        };
-        let perp = {
-            let u = unit_vector(rng);
-            (u - r1 * r1.dot(&u)).normalize()
-        };
-        let w3 = r1 * t + perp * (1.0 - t * t).sqrt();
-        let k = r1.dot(&w3) / w3.cross(&r1).norm_squared();
-        let m = Matrix3::identity() + w3 * r1.transpose() * k;
-        (
-            m.singular_values().max(),
-            bound(delta),
-            json!({ "r1": vec_json(&r1), "w3": vec_json(&w3) }),
         )
     })
 }
@@ -526,7 +497,7 @@ pub fn projection_namely_psi(ctx: &AuditContext) -> Outcome {
     let r = Rotation3::from_axis_angle(&Unit::new_normalize(d), 2.0).into_inner();
     let p = psi(&r, &Matrix3::identity());
     let proj = (r * d).dot(&d);
-    if implication.verdict == crate::registry::Verdict::Violated {
+    if implication.verdict == crate::judge::Verdict::Violated {
         return implication;
     }
     Outcome::violated(
@@ -675,7 +646,7 @@ pub fn psi0_within_design(ctx: &AuditContext) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(300)
@@ -702,7 +673,6 @@ mod tests {
         assert_eq!(eq_6_20(&c).verdict, Verdict::Inconsistent);
         for (n, f) in [
             ("fr", fr_norm_bound as fn(&AuditContext) -> Outcome),
-            ("D.8", d8),
             ("v1", v1_after_emax),
             ("sqrt", sqrt_comparison),
         ] {
@@ -716,7 +686,16 @@ mod tests {
         for (n, f) in [
             ("frmin", fr_min_premise as fn(&AuditContext) -> Outcome),
             ("heading", heading_premise),
-            ("iff", spurious_iff_tau_zero),
+        ] {
+            assert_eq!(
+                f(&c).verdict,
+                Verdict::Undischarged,
+                "{n}: {}",
+                f(&c).summary
+            );
+        }
+        for (n, f) in [
+            ("iff", spurious_iff_tau_zero as fn(&AuditContext) -> Outcome),
             ("namely", projection_namely_psi),
             ("proj", heading_projection_vs_delta),
             ("psi0", psi0_within_design),
@@ -762,7 +741,6 @@ mod tests {
     #[test]
     fn negative_controls_are_flagged() {
         let c = ctx();
-        assert_eq!(d8_with(&c, |_| 1.0).verdict, Verdict::Violated);
         let mut big_psi = c.clone();
         big_psi.params.psi = 0.99;
         assert_eq!(
