@@ -446,6 +446,15 @@ pub fn thesis_v_near_hover(
     let plant = PlantConstants::from_platform(platform).ok()?;
     let an = Analysis::new(plant, *gains, *params);
     let (lmi, abscissa) = HoverLmi::new(&controller);
+    // (6.15)–(6.17) near hover: A from the interval-dual closed loop of `model::chart` when it
+    // encloses the f64 Jacobian (same state order and chart), else the pending radius.
+    let (lmi, enclosure) = match rigorous_jacobian(&controller) {
+        Some(a_enc) => match lmi.with_jacobian_enclosure(a_enc) {
+            Some(l) => (l, RIGOROUS_A),
+            None => (HoverLmi::new(&controller).0, PENDING_ALL),
+        },
+        None => (lmi, PENDING_ALL),
+    };
     let free = admissible_box(&an, KAPPA_RANGE);
     let one = AdmissibleBox {
         kappa: (1.0, 1.0),
@@ -456,13 +465,45 @@ pub fn thesis_v_near_hover(
         kappa_one: decide(&lmi, &one),
         admissible: free,
         spectral_abscissa: abscissa,
-        enclosure: "PENDING: f64 Jacobian (dual numbers) and Hessians (hyper-dual) with relative radius 1e-9, not yet i14a's rigorous enclosure",
+        enclosure,
     })
+}
+
+const RIGOROUS_A: &str = "A: rigorous (interval dual numbers over the model's own closed loop, model::chart, Cayley chart η mapped to ξ = 2η by the exact similarity diag(I, I, 2I, I)); the Hessians of V's pieces: f64 (hyper-dual) with relative radius 1e-9 (PENDING a rigorous enclosure)";
+const PENDING_ALL: &str = "PENDING: f64 Jacobian (dual numbers) and Hessians (hyper-dual) with relative radius 1e-9 (the interval enclosure of model::chart was unavailable or did not contain the f64 Jacobian)";
+
+/// The closed-loop Jacobian at hover enclosed by `model::chart::ChartLoop` (Cayley chart
+/// R = R_eq·cay(η), η ≈ ξ/2 to first order) and mapped to the exponential chart ξ of
+/// `model::linearization` by A_ξ = T A_η T⁻¹, T = diag(I, I, 2I, I); scaling by 2 is exact in
+/// binary, so the enclosure stays rigorous.
+fn rigorous_jacobian(controller: &HoverController<f64>) -> Option<IMat> {
+    let reference = Reference::hover_at(Vector3::zeros());
+    let a_eta = model::chart::ChartLoop::new(controller, &reference)
+        .jacobian_at_hover()
+        .ok()?;
+    let t = |i: usize| if (6..9).contains(&i) { 2.0 } else { 1.0 };
+    Some(IMat::from_fn(12, |i, j| {
+        a_eta[i][j] * point(t(i) / t(j))
+    }))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_rigorous_jacobian_encloses_the_f64_one_in_the_same_chart() {
+        let c = HoverController::thesis();
+        let (lmi, _) = HoverLmi::new(&c);
+        let enc = rigorous_jacobian(&c).expect("interval closed loop at hover");
+        assert!(lmi.with_jacobian_enclosure(enc.clone()).is_some());
+        // Negative control: without the chart similarity the enclosure is refused.
+        let reference = Reference::hover_at(Vector3::zeros());
+        let raw = model::chart::ChartLoop::new(&c, &reference).jacobian_at_hover().unwrap();
+        let unmapped = IMat::from_fn(12, |i, j| raw[i][j]);
+        let (lmi, _) = HoverLmi::new(&c);
+        assert!(lmi.with_jacobian_enclosure(unmapped).is_none());
+    }
 
     fn thesis() -> (HoverLmi, AdmissibleBox) {
         let an = Analysis::new(

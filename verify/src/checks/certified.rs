@@ -11,7 +11,7 @@ use serde_json::{Value, json};
 
 use crate::checks::lyapunov_matrices::audited_analysis;
 use crate::checks::{lyapunov_algebra as la, printed_controller as pc};
-use crate::registry::{AuditContext, Outcome};
+use crate::judge::{AuditContext, Outcome};
 
 /// The claims whose variables are the whole state (vectors, R, R_d, ω_d): not reducible to a few
 /// scalars, they stay sampled.
@@ -98,7 +98,7 @@ fn certified(
 
 /// Sec 6.5 v-upper-bound, certified.
 pub fn v_upper_bound(ctx: &AuditContext) -> Outcome {
-    certified(ctx, "Sec 6.5 v-upper-bound", false, la::v_upper_bound)
+    certified(ctx, "Sec 6.5 v-upper-bound", false, crate::checks::proof_chain::v_upper_bound)
 }
 
 /// Sec 6.5 v-lower-bound, certified (the control is the bound with 0.1 in front, which must prove).
@@ -185,7 +185,7 @@ pub fn thesis_v_weighted(ctx: &AuditContext) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::registry::Verdict;
+    use crate::judge::Verdict;
 
     #[test]
     fn certified_verdicts_on_the_thesis_platform() {
