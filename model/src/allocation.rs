@@ -87,18 +87,57 @@ impl Allocation {
     }
 }
 
-/// Singular values in decreasing order.
-pub fn singular_values(m: &DMatrix<f64>) -> Vec<f64> {
+/// The most QR sweeps the SVD may take. nalgebra's `svd` iterates until convergence with no bound;
+/// on entries near 1e160 its squares overflow and it never converges (issue 18: `classify` hung).
+/// Every matrix here is at most 6 × 12: a few dozen sweeps suffice when the iteration converges at all.
+pub const SVD_MAX_ITERATIONS: usize = 10_000;
+
+/// The largest absolute entry, the scale the SVD works at (1 for a zero or non-finite matrix).
+fn entry_scale(m: &DMatrix<f64>) -> f64 {
+    let s = m.amax();
+    if s.is_finite() && s > 0.0 { s } else { 1.0 }
+}
+
+/// The singular values of M, computed on M / max|m_ij| (singular values are homogeneous, and the
+/// scaled matrix has entries in [−1, 1], where the SVD neither overflows nor underflows) with at most
+/// [`SVD_MAX_ITERATIONS`] sweeps; None if it does not converge (or M is not finite).
+pub fn try_singular_values(m: &DMatrix<f64>) -> Option<Vec<f64>> {
     if m.is_empty() {
-        return Vec::new();
+        return Some(Vec::new());
     }
-    let mut s: Vec<f64> = m
-        .clone()
-        .svd(false, false)
-        .singular_values
-        .iter()
-        .copied()
-        .collect();
+    if !m.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let scale = entry_scale(m);
+    let svd = (m / scale).try_svd(false, false, f64::EPSILON, SVD_MAX_ITERATIONS)?;
+    let mut s: Vec<f64> = svd.singular_values.iter().map(|x| x * scale).collect();
+    s.sort_by(|a, b| b.total_cmp(a));
+    Some(s)
+}
+
+/// Singular values in decreasing order. Always finishes: if the bounded SVD does not converge, the
+/// square roots of the eigenvalues of the (scaled) Gram matrix M Mᵀ are used instead — the symmetric
+/// eigensolver of nalgebra is also bounded here.
+pub fn singular_values(m: &DMatrix<f64>) -> Vec<f64> {
+    if let Some(s) = try_singular_values(m) {
+        return s;
+    }
+    let scale = entry_scale(m);
+    let a = m.map(|x| if x.is_finite() { x / scale } else { 0.0 });
+    let (small, gram) = if a.nrows() <= a.ncols() {
+        (a.nrows(), &a * a.transpose())
+    } else {
+        (a.ncols(), a.transpose() * &a)
+    };
+    let eig = nalgebra::SymmetricEigen::try_new(gram, f64::EPSILON, SVD_MAX_ITERATIONS);
+    let mut s: Vec<f64> = match eig {
+        Some(e) => e
+            .eigenvalues
+            .iter()
+            .map(|l| l.max(0.0).sqrt() * scale)
+            .collect(),
+        None => vec![0.0; small],
+    };
     s.sort_by(|a, b| b.total_cmp(a));
     s
 }
@@ -110,13 +149,21 @@ pub fn rank(m: &DMatrix<f64>) -> usize {
     s.iter().filter(|&&x| x > tol).count()
 }
 
-/// Moore–Penrose pseudo-inverse with the scale-aware tolerance.
+/// Moore–Penrose pseudo-inverse with the scale-aware tolerance, computed on M / max|m_ij| with a
+/// bounded SVD ((cM)† = M†/c); the zero matrix (the pseudo-inverse of nothing) if it does not converge.
 pub fn pseudo_inverse(m: &DMatrix<f64>) -> DMatrix<f64> {
-    let s = singular_values(m);
-    let tol = s.first().copied().unwrap_or(0.0) * RANK_RTOL;
-    m.clone()
-        .pseudo_inverse(tol.max(f64::MIN_POSITIVE))
-        .expect("SVD pseudo-inverse with a nonnegative tolerance")
+    let zero = DMatrix::zeros(m.ncols(), m.nrows());
+    if m.is_empty() || !m.iter().all(|x| x.is_finite()) {
+        return zero;
+    }
+    let scale = entry_scale(m);
+    let a = m / scale;
+    let Some(svd) = a.try_svd(true, true, f64::EPSILON, SVD_MAX_ITERATIONS) else {
+        return zero;
+    };
+    let smax = svd.singular_values.max();
+    let tol = (smax * RANK_RTOL).max(f64::MIN_POSITIVE);
+    svd.pseudo_inverse(tol).map_or(zero, |p| p / scale)
 }
 
 /// An orthonormal basis (as columns) of the row space Im(Mᵀ) ⊂ ℝⁿ.
@@ -133,7 +180,13 @@ pub fn range_basis(m: &DMatrix<f64>, r: usize) -> DMatrix<f64> {
     if r == 0 || rows == 0 {
         return DMatrix::zeros(rows, 0);
     }
-    let eig = nalgebra::SymmetricEigen::new(m * m.transpose());
+    // Scaled (the basis does not depend on the scale) and bounded, like the SVD above.
+    let a = m / entry_scale(m);
+    let Some(eig) =
+        nalgebra::SymmetricEigen::try_new(&a * a.transpose(), f64::EPSILON, SVD_MAX_ITERATIONS)
+    else {
+        return DMatrix::zeros(rows, 0);
+    };
     let mut idx: Vec<usize> = (0..rows).collect();
     idx.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
     let mut basis = DMatrix::zeros(rows, r.min(rows));

@@ -18,6 +18,9 @@ pub struct Gains {
     pub kw: f64,
 }
 
+/// The range every gain must lie in (issue 18).
+pub const GAIN_RANGE: (f64, f64) = (1e-9, 1e9);
+
 impl Gains {
     /// The gains chosen in (7.6): k_p = 0.55, k_v = 2.06, k_R = 8.16, k_ω = 0.7.
     pub const THESIS: Gains = Gains {
@@ -46,6 +49,18 @@ impl Gains {
                 return Err(ModelError::invalid(
                     format!("gains.{name}"),
                     "must be finite and > 0",
+                    v,
+                ));
+            }
+            // The scales the analysis and the simulator support (docs/robustness.md): beyond them the
+            // Lyapunov matrices and the control force overflow.
+            let (lo, hi) = GAIN_RANGE;
+            if !(lo..=hi).contains(&v) {
+                return Err(ModelError::invalid(
+                    format!("gains.{name}"),
+                    format!(
+                        "must be in [{lo:e}, {hi:e}] (the scales the model's numerics support)"
+                    ),
                     v,
                 ));
             }

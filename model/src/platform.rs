@@ -13,6 +13,47 @@ use crate::so3::{rot_x, rot_y, rot_z};
 /// The most rotors the allocation-free hot path supports (matrices are padded to this width).
 pub const MAX_ROTORS: usize = 12;
 
+/// The scales the model's f64 numerics are built for (issue 18, docs/robustness.md). Outside them
+/// the products the analysis forms (c_f l, m g, F Fᵀ, u = m g / c_f, ‖J ω‖²…) overflow, underflow to
+/// zero or lose the rank decision, so a value outside is refused naming the field and the range.
+/// They span insects to airships with orders of magnitude to spare.
+pub mod scales {
+    /// m \[kg\].
+    pub const MASS: (f64, f64) = (1e-6, 1e6);
+    /// g \[m/s²\].
+    pub const GRAVITY: (f64, f64) = (1e-3, 1e3);
+    /// The eigenvalues of J \[kg m²\].
+    pub const INERTIA: (f64, f64) = (1e-12, 1e9);
+    /// The arm length l \[m\] of the layout form.
+    pub const ARM_LENGTH: (f64, f64) = (1e-6, 1e4);
+    /// The largest |component| of a rotor position ᴮp_i \[m\] (0 allowed: a central rotor).
+    pub const POSITION_MAX: f64 = 1e4;
+    /// c_f \[N per unit of u = w²\].
+    pub const THRUST_COEFFICIENT: (f64, f64) = (1e-12, 1e6);
+    /// c⁺_τ \[N m per unit of u\].
+    pub const DRAG_COEFFICIENT: (f64, f64) = (1e-15, 1e6);
+    /// The largest |thrust limit| \[N\] (thrust_max may also be absent: unlimited).
+    pub const THRUST_LIMIT_MAX: f64 = 1e9;
+}
+
+/// `field` must lie in `[lo, hi]`.
+pub(crate) fn check_range(
+    field: &str,
+    v: f64,
+    (lo, hi): (f64, f64),
+    unit: &str,
+) -> Result<(), ModelError> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(ModelError::invalid(
+            field,
+            format!("must be in [{lo:e}, {hi:e}] {unit} (the scales the model's numerics support)"),
+            v,
+        ))
+    }
+}
+
 /// One actuation unit: where it is, which way it thrusts, how strongly, and its limits.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -205,7 +246,24 @@ impl Platform {
                 layout.n,
             ));
         }
-        check_positive("layout.arm_length", layout.arm_length)?;
+        check_range(
+            "layout.arm_length",
+            layout.arm_length,
+            scales::ARM_LENGTH,
+            "m",
+        )?;
+        check_range(
+            "layout.thrust_coefficient",
+            layout.thrust_coefficient,
+            scales::THRUST_COEFFICIENT,
+            "N",
+        )?;
+        check_range(
+            "layout.drag_coefficient",
+            layout.drag_coefficient,
+            scales::DRAG_COEFFICIENT,
+            "N m",
+        )?;
         for (f, v) in [
             ("layout.phi_deg", layout.phi_deg),
             ("layout.alpha_deg", layout.alpha_deg),
@@ -367,8 +425,8 @@ impl Platform {
     }
 
     fn validate(&self) -> Result<(), ModelError> {
-        check_positive("mass", self.mass)?;
-        check_positive("gravity", self.gravity)?;
+        check_range("mass", self.mass, scales::MASS, "kg")?;
+        check_range("gravity", self.gravity, scales::GRAVITY, "m/s²")?;
         if !(self.mass * self.gravity).is_finite() {
             return Err(ModelError::invalid(
                 "gravity",
@@ -394,7 +452,10 @@ impl Platform {
         for (i, r) in self.rotors.iter().enumerate() {
             let f = |name: &str| format!("rotor[{}].{name}", i + 1);
             for (k, v) in r.position.iter().enumerate() {
-                check_finite(&format!("{}[{k}]", f("position")), *v)?;
+                let field = format!("{}[{k}]", f("position"));
+                check_finite(&field, *v)?;
+                let max = scales::POSITION_MAX;
+                check_range(&field, v.abs(), (0.0, max), "m (absolute value)")?;
             }
             for (k, v) in r.axis.iter().enumerate() {
                 check_finite(&format!("{}[{k}]", f("axis")), *v)?;
@@ -415,8 +476,18 @@ impl Platform {
                     r.axis,
                 ));
             }
-            check_positive(&f("thrust_coefficient"), r.thrust_coefficient)?;
-            check_positive(&f("drag_coefficient"), r.drag_coefficient)?;
+            check_range(
+                &f("thrust_coefficient"),
+                r.thrust_coefficient,
+                scales::THRUST_COEFFICIENT,
+                "N",
+            )?;
+            check_range(
+                &f("drag_coefficient"),
+                r.drag_coefficient,
+                scales::DRAG_COEFFICIENT,
+                "N m",
+            )?;
             // ν_{2,i} (2.17) = (c_f S(p_i) − k_i c_τ I) ẑ_{P_i} must be finite for F to exist.
             let axis = Vector3::from(r.axis) / axis_norm;
             let moment = crate::allocation::moment_column(
@@ -441,6 +512,21 @@ impl Platform {
                 ));
             }
             check_finite(&f("thrust_min"), r.thrust_min)?;
+            let limit = (0.0, scales::THRUST_LIMIT_MAX);
+            check_range(
+                &f("thrust_min"),
+                r.thrust_min.abs(),
+                limit,
+                "N (absolute value)",
+            )?;
+            if r.thrust_max.is_finite() {
+                check_range(
+                    &f("thrust_max"),
+                    r.thrust_max.abs(),
+                    limit,
+                    "N (absolute value; leave it out for unlimited)",
+                )?;
+            }
             if r.thrust_max.is_nan() {
                 return Err(ModelError::invalid(
                     f("thrust_max"),
@@ -487,6 +573,18 @@ pub fn validate_inertia(j: &Matrix3<f64>) -> Result<(), ModelError> {
             j.as_slice(),
         ));
     }
+    // Every entry of a positive definite J is at most λ_max in size: refused before the eigensolver,
+    // which is slow to converge (or does not) on entries near the f64 limits.
+    let (_, hi) = scales::INERTIA;
+    if j.amax() > hi {
+        return Err(ModelError::invalid(
+            "inertia",
+            format!(
+                "entries must be at most {hi:e} kg m² in size (the scales the model's numerics support)"
+            ),
+            j.as_slice(),
+        ));
+    }
     let scale = j.norm().max(f64::MIN_POSITIVE);
     if (j - j.transpose()).norm() > 1e-9 * scale {
         return Err(ModelError::invalid(
@@ -495,11 +593,31 @@ pub fn validate_inertia(j: &Matrix3<f64>) -> Result<(), ModelError> {
             j.as_slice(),
         ));
     }
-    let eig = SymmetricEigen::new(*j).eigenvalues;
+    // On J / max|J_ij| (entries in [−1, 1]) with a bounded number of sweeps.
+    let amax = j.amax().max(f64::MIN_POSITIVE);
+    let Some(eig) =
+        SymmetricEigen::try_new(*j / amax, f64::EPSILON, 10_000).map(|e| e.eigenvalues * amax)
+    else {
+        return Err(ModelError::invalid(
+            "inertia",
+            "its eigenvalues could not be computed",
+            j.as_slice(),
+        ));
+    };
     if eig.iter().any(|&l| l <= 0.0) {
         return Err(ModelError::invalid(
             "inertia",
             "must be positive definite (eigenvalues > 0)",
+            eig.as_slice(),
+        ));
+    }
+    let (lo, hi) = scales::INERTIA;
+    if eig.iter().any(|&l| !(lo..=hi).contains(&l)) {
+        return Err(ModelError::invalid(
+            "inertia",
+            format!(
+                "eigenvalues must be in [{lo:e}, {hi:e}] kg m² (the scales the model's numerics support)"
+            ),
             eig.as_slice(),
         ));
     }

@@ -363,11 +363,14 @@ impl Scenario {
 
     /// Checks every rule once; the error names the field.
     pub fn validate(&self) -> Result<(), ModelError> {
-        if self.name.trim().is_empty() {
-            return Err(ModelError::invalid("name", "must not be empty", &self.name));
-        }
+        validate_name(&self.name)?;
         positive("duration", self.duration)?;
-        positive("control_period", self.control_period)?;
+        in_range(
+            "control_period",
+            self.control_period,
+            scales::CONTROL_PERIOD,
+            "s",
+        )?;
         if self.control_period > self.duration {
             return Err(ModelError::invalid(
                 "control_period",
@@ -390,29 +393,52 @@ impl Scenario {
             ));
         }
         self.gains.validate()?;
-        finite3("initial.position", &self.initial.position)?;
-        finite3("initial.velocity", &self.initial.velocity)?;
-        finite3("initial.angular_velocity", &self.initial.angular_velocity)?;
+        bounded3(
+            "initial.position",
+            &self.initial.position,
+            scales::POSITION_MAX,
+            "m",
+        )?;
+        bounded3(
+            "initial.velocity",
+            &self.initial.velocity,
+            scales::SPEED_MAX,
+            "m/s",
+        )?;
+        bounded3(
+            "initial.angular_velocity",
+            &self.initial.angular_velocity,
+            scales::ANGULAR_SPEED_MAX,
+            "rad/s",
+        )?;
+        if let Some(deg) = &self.initial.attitude_deg {
+            bounded3("initial.attitude_deg", deg, scales::ANGLE_MAX_DEG, "deg")?;
+        }
         self.initial_attitude()?;
-        finite3("reference.position", &self.reference.position)?;
+        bounded3(
+            "reference.position",
+            &self.reference.position,
+            scales::POSITION_MAX,
+            "m",
+        )?;
         finite3("reference.heading", &self.reference.heading)?;
-        if Vector3::from(self.reference.heading).norm() < 1e-9 {
+        let heading_norm = Vector3::from(self.reference.heading).norm();
+        if !(heading_norm >= 1e-9 && heading_norm.is_finite()) {
             return Err(ModelError::invalid(
                 "reference.heading",
-                "must be a nonzero vector",
+                "must be a nonzero vector with a finite norm",
                 self.reference.heading,
             ));
         }
-        positive("noise.decay", self.noise.decay)?;
-        if !(self.noise.diffusion.is_finite() && self.noise.diffusion >= 0.0) {
-            return Err(ModelError::invalid(
-                "noise.diffusion",
-                "must be finite and >= 0",
-                self.noise.diffusion,
-            ));
-        }
-        positive("lyapunov.c1", self.lyapunov.c1)?;
-        positive("lyapunov.c2", self.lyapunov.c2)?;
+        in_range("noise.decay", self.noise.decay, scales::NOISE, "1/s")?;
+        in_range(
+            "noise.diffusion",
+            self.noise.diffusion,
+            (0.0, scales::NOISE.1),
+            "",
+        )?;
+        in_range("lyapunov.c1", self.lyapunov.c1, scales::MULTIPLIER, "")?;
+        in_range("lyapunov.c2", self.lyapunov.c2, scales::MULTIPLIER, "")?;
         if !(self.region.psi.is_finite() && self.region.psi > 0.0 && self.region.psi < 1.0) {
             return Err(ModelError::invalid(
                 "region.psi",
@@ -420,8 +446,35 @@ impl Scenario {
                 self.region.psi,
             ));
         }
-        positive("region.omega_max", self.region.omega_max)?;
-        positive("region.ep_max", self.region.ep_max)?;
+        in_range(
+            "region.omega_max",
+            self.region.omega_max,
+            scales::REGION,
+            "rad/s",
+        )?;
+        in_range("region.ep_max", self.region.ep_max, scales::REGION, "m")?;
+        Ok(())
+    }
+
+    /// [`Scenario::validate`] and the rule of a run that keeps its log ([`Simulator::run`]): one
+    /// [`LogRow`] per control period, at most [`MAX_LOGGED_STEPS`] of them (issue 18: a 19999 s run
+    /// aborted allocating 5.8 GB).
+    pub fn validate_logged(&self) -> Result<(), ModelError> {
+        self.validate()?;
+        if self.steps() > MAX_LOGGED_STEPS {
+            let row = std::mem::size_of::<LogRow>();
+            return Err(ModelError::invalid(
+                "duration",
+                format!(
+                    "a logged run keeps one {row}-byte row per control period: at most {MAX_LOGGED_STEPS} periods \
+                     ({:.0} s at a control period of {} s, {:.1} GB); the Monte-Carlo mode keeps no log",
+                    MAX_LOGGED_STEPS as f64 * self.control_period,
+                    self.control_period,
+                    (MAX_LOGGED_STEPS * row) as f64 / 1e9
+                ),
+                self.duration,
+            ));
+        }
         Ok(())
     }
 
@@ -477,6 +530,85 @@ impl Scenario {
 pub const MAX_STEPS: usize = 10_000_000;
 /// The most integrator steps per control period.
 const MAX_SUBSTEPS: usize = 10_000;
+
+/// The most control periods a run that keeps its log may have: 10⁶ (2000 s at 500 Hz, ≈ 0.6 GB).
+pub const MAX_LOGGED_STEPS: usize = 1_000_000;
+
+/// The scales a scenario may use (issue 18, docs/robustness.md): inside them every logged quantity
+/// stays finite (positions stay below the divergence radius, kinetic energies and the Lyapunov
+/// function far from overflow).
+pub mod scales {
+    /// |component| of a position (initial or reference) \[m\].
+    pub const POSITION_MAX: f64 = 1e5;
+    /// |component| of the initial velocity \[m/s\].
+    pub const SPEED_MAX: f64 = 1e4;
+    /// |component| of the initial angular velocity \[rad/s\].
+    pub const ANGULAR_SPEED_MAX: f64 = 1e7;
+    /// |component| of the initial rotation vector \[deg\].
+    pub const ANGLE_MAX_DEG: f64 = 1e4;
+    /// The control period \[s\].
+    pub const CONTROL_PERIOD: (f64, f64) = (1e-6, 10.0);
+    /// θ and σ of the noise.
+    pub const NOISE: (f64, f64) = (1e-6, 1e6);
+    /// c1, c2 of (6.16)–(6.17).
+    pub const MULTIPLIER: (f64, f64) = (1e-9, 1e9);
+    /// ω^max and e_p^max of the region 𝒟.
+    pub const REGION: (f64, f64) = (1e-9, 1e9);
+}
+
+/// A scenario name is a name, not a path: it becomes the directory `out/<name>` (issue 18: a name
+/// `../../x` or `/tmp/x` made `simulate` write there).
+pub fn validate_name(name: &str) -> Result<(), ModelError> {
+    let rule = if name.trim().is_empty() {
+        Some("must not be empty")
+    } else if name.contains(['/', '\\']) {
+        Some("must be a name, not a path (no / or \\)")
+    } else if name == "." || name == ".." {
+        Some("must be a name, not . or ..")
+    } else if name.chars().any(char::is_control) {
+        Some("must not contain control characters")
+    } else if name.len() > 200 {
+        Some("must be at most 200 bytes")
+    } else {
+        None
+    };
+    match rule {
+        Some(rule) => Err(ModelError::invalid("name", rule, name)),
+        None => Ok(()),
+    }
+}
+
+fn in_range(field: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), ModelError> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        let unit = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        Err(ModelError::invalid(
+            field,
+            format!("must be in [{lo:e}, {hi:e}]{unit} (the scales the model's numerics support)"),
+            v,
+        ))
+    }
+}
+
+fn bounded3(field: &str, v: &[f64; 3], max: f64, unit: &str) -> Result<(), ModelError> {
+    finite3(field, v)?;
+    if v.iter().all(|x| x.abs() <= max) {
+        Ok(())
+    } else {
+        Err(ModelError::invalid(
+            field,
+            format!(
+                "every component must be at most {max:e} {unit} in size (the scales the model's numerics support)"
+            ),
+            v,
+        ))
+    }
+}
 
 fn positive(field: &str, v: f64) -> Result<(), ModelError> {
     if v.is_finite() && v > 0.0 {
@@ -655,7 +787,8 @@ impl Simulator {
 
     /// Runs the scenario and keeps the log.
     pub fn run(&self) -> Simulation {
-        let mut log = Vec::with_capacity(self.scenario.steps() + 1);
+        // Reserved up to the logged-run cap only: a longer run grows the log as it goes.
+        let mut log = Vec::with_capacity(self.scenario.steps().min(MAX_LOGGED_STEPS) + 1);
         let summary = self.run_from(&self.initial, |row| log.push(*row));
         Simulation {
             scenario: self.scenario.clone(),
@@ -803,7 +936,11 @@ impl Simulator {
             for _ in 0..sc.substeps {
                 s = rkmk4_step(&s, h, |x| plant.derivative(x, &u));
             }
-            if !s.is_finite() || s.p.norm() > DIVERGENCE_RADIUS {
+            if !s.is_finite()
+                || s.p.norm() > DIVERGENCE_RADIUS
+                || s.v.norm() > DIVERGENCE_SPEED
+                || s.omega.norm() > DIVERGENCE_ANGULAR_SPEED
+            {
                 acc.diverged_at = Some(t + period);
                 break;
             }
@@ -815,6 +952,10 @@ impl Simulator {
 
 /// Beyond this distance from the origin \[m\] a run counts as diverged and stops.
 const DIVERGENCE_RADIUS: f64 = 1e6;
+/// Beyond this speed \[m/s\] a run counts as diverged and stops (m ‖v‖² and k_v ‖v‖ stay finite).
+const DIVERGENCE_SPEED: f64 = 1e7;
+/// Beyond this angular speed \[rad/s\] a run counts as diverged and stops (ωᵀ J ω stays finite).
+const DIVERGENCE_ANGULAR_SPEED: f64 = 1e9;
 
 fn finite_or_zero(v: Vector3<f64>) -> Vector3<f64> {
     if v.iter().all(|x| x.is_finite()) {

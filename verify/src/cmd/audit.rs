@@ -1,6 +1,6 @@
 //! `hoverproof audit`: run the registry and report.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use model::Gains;
 
@@ -38,10 +38,10 @@ pub struct AuditArgs {
     /// Samples per sampled check.
     #[arg(long, default_value_t = DEFAULT_BUDGET)]
     pub budget: usize,
-    /// Write the Markdown report here.
+    /// Write the Markdown report to FILE (`-`: stdout, instead of the table).
     #[arg(long)]
     pub markdown: Option<PathBuf>,
-    /// Write the JSON report here.
+    /// Write the JSON report to FILE (`-`: stdout, instead of the table).
     #[arg(long)]
     pub json: Option<PathBuf>,
     /// Exit with code 1 if any claim is violated.
@@ -87,46 +87,35 @@ impl AuditArgs {
     }
 }
 
-fn io_error(path: &Path, e: &std::io::Error) -> CliError {
-    CliError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
-}
-
-/// Opens an output file before the audit runs, so an unwritable path fails at once, not after it.
-fn create(path: &Option<PathBuf>) -> Result<Option<(&Path, std::fs::File)>, CliError> {
-    path.as_deref()
-        .map(|p| {
-            std::fs::File::create(p)
-                .map(|f| (p, f))
-                .map_err(|e| io_error(p, &e))
-        })
-        .transpose()
-}
-
-fn write(out: Option<(&Path, std::fs::File)>, text: &str) -> Result<(), CliError> {
-    use std::io::Write as _;
-    match out {
-        Some((path, mut file)) => file
-            .write_all(text.as_bytes())
-            .map_err(|e| io_error(path, &e)),
-        None => Ok(()),
-    }
-}
-
 /// Runs `hoverproof audit`.
 pub fn run(args: &AuditArgs) -> Result<(), CliError> {
     let ctx = args.context()?;
-    let json = create(&args.json)?;
-    let markdown = create(&args.markdown)?;
+    // Planned before the audit (an unwritable path fails at once, nothing is truncated, the same
+    // file twice is refused); written atomically after it (see `cmd::output`).
+    let mut outputs = super::output::Outputs::new();
+    let json = args
+        .json
+        .as_deref()
+        .map(|p| outputs.plan("--json", p))
+        .transpose()?;
+    let markdown = args
+        .markdown
+        .as_deref()
+        .map(|p| outputs.plan("--markdown", p))
+        .transpose()?;
     let report = run_audit(&ctx);
-    print!("{}", report.to_table());
-    if json.is_some() {
-        write(json, &report.to_json())?;
+    if !json
+        .iter()
+        .chain(&markdown)
+        .any(super::output::Target::is_stdout)
+    {
+        print!("{}", report.to_table());
     }
-    if markdown.is_some() {
-        write(markdown, &report.to_markdown())?;
+    if let Some(t) = &json {
+        t.write(&report.to_json())?;
+    }
+    if let Some(t) = &markdown {
+        t.write(&report.to_markdown())?;
     }
     if args.strict && report.violated() > 0 {
         return Err(CliError::StrictViolations(report.violated()));

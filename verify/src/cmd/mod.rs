@@ -8,6 +8,7 @@ pub mod audit;
 pub mod classify;
 pub mod fuzz;
 pub mod gains;
+pub mod output;
 pub mod simulate;
 
 use clap::{Parser, Subcommand};
