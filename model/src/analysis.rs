@@ -19,7 +19,8 @@ pub use classification::{
 pub use failures::{FailureRow, failure_table};
 pub use hover::{
     DEFAULT_MARGIN_FRACTION, HoverOptions, HoverSolution, Hoverability, InputLimits,
-    hover_direction, hover_direction_with, hover_with_stuck_rotors, hoverability,
+    ThrustLimitsVerdict, hover_direction, hover_direction_with, hover_input_within_thrust_limits,
+    hover_with_stuck_rotors, hoverability,
 };
 pub use rank::RankDecision;
 

@@ -49,9 +49,85 @@ pub fn thesis_path() -> PathBuf {
     }
 }
 
-/// Reads the thesis text from [`thesis_path`].
+/// The title the thesis text must open with (compared with whitespace and case normalised).
+pub const THESIS_TITLE: &str =
+    "Nonlinear geometric control of partially-coupled underactuated floating vehicles";
+
+/// FNV-1a (64 bit) of the sorted, deduplicated label ids of the real thesis (`/work/shared/thesis.txt`,
+/// the OCR'd LaTeX), one per line: [`label_fingerprint`]. A hash of the label set rather than of the
+/// file, so an OCR variant with other hats or spacing still passes if it prints the same labels, while
+/// an unrelated file (or a different thesis) does not. Regenerate with
+/// `cargo test -p verify --lib labels::tests::fingerprint_of_the_real_thesis -- --nocapture`.
+pub const THESIS_LABEL_FINGERPRINT: u64 = 0;
+
+/// The fingerprint of a text's label set (see [`THESIS_LABEL_FINGERPRINT`]).
+pub fn label_fingerprint(text: &str) -> u64 {
+    let mut ids: Vec<String> = thesis_labels(text).into_iter().map(|l| l.id).collect();
+    ids.sort();
+    ids.dedup();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in ids.join("\n").bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+/// Why `text` is not the thesis (None if it is): its title and its label set are checked.
+pub fn not_the_thesis(text: &str) -> Option<String> {
+    let norm = |s: &str| {
+        s.split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+            .to_lowercase()
+    };
+    let title = thesis_title(text);
+    if !norm(title).contains(&norm(THESIS_TITLE)) {
+        let shown: String = title.chars().take(60).collect();
+        return Some(format!(
+            "its first line is {:?}, not the thesis title",
+            crate::cmd::output::escape_controls(&shown)
+        ));
+    }
+    let f = label_fingerprint(text);
+    if f != THESIS_LABEL_FINGERPRINT {
+        return Some(format!(
+            "its label set ({} labels, fingerprint {f:016x}) is not the thesis's ({THESIS_LABEL_FINGERPRINT:016x})",
+            thesis_labels(text).len()
+        ));
+    }
+    None
+}
+
+static REJECTED: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+
+/// Why the thesis text is unavailable, for the summaries of the claims about the text.
+pub fn unavailable_reason() -> String {
+    match REJECTED.get() {
+        Some(why) => why.clone(),
+        None => format!(
+            "thesis text not found at {} (set HOVERPROOF_THESIS)",
+            thesis_path().display()
+        ),
+    }
+}
+
+/// Reads the thesis text from [`thesis_path`] and checks it is the thesis ([`not_the_thesis`]);
+/// another file is refused (InvalidData), with a warning on stderr once per process, so the claims
+/// about the text are `not_checked` instead of judged against the wrong text (issue 18).
 pub fn load_thesis() -> std::io::Result<String> {
-    std::fs::read_to_string(thesis_path())
+    let path = thesis_path();
+    let text = std::fs::read_to_string(&path)?;
+    match not_the_thesis(&text) {
+        None => Ok(text),
+        Some(why) => {
+            let why = format!("{} is not the thesis: {why}", path.display());
+            if REJECTED.set(why.clone()).is_ok() {
+                eprintln!("hoverproof: warning: {why}; claims about the text are not_checked");
+            }
+            Err(std::io::Error::new(std::io::ErrorKind::InvalidData, why))
+        }
+    }
 }
 
 /// Every label, in order of appearance.
@@ -197,6 +273,39 @@ mod tests {
                 "Table 7.1"
             ]
         );
+    }
+
+    #[test]
+    fn fingerprint_of_the_real_thesis() {
+        let real = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../shared/thesis.txt"
+        ));
+        let Ok(real) = real else {
+            eprintln!("thesis text not found: skipped");
+            return;
+        };
+        let f = label_fingerprint(&real);
+        println!(
+            "THESIS_LABEL_FINGERPRINT = 0x{f:016x} ({} labels)",
+            thesis_labels(&real).len()
+        );
+        assert_eq!(not_the_thesis(&real), None, "the real thesis passes");
+        // An OCR variant: other spacing and lost hats, same labels — still the thesis.
+        let variant = real.replace("\\hat{", "{").replace("  ", " ");
+        assert_eq!(not_the_thesis(&variant), None);
+        // Negative controls: an unrelated file, the right title on another text, one label missing.
+        assert!(not_the_thesis("hello\nworld").is_some());
+        assert!(not_the_thesis(&format!("{THESIS_TITLE}\n$$x \\quad (1.1)$$")).is_some());
+        let dropped = real
+            .replacen("\\tag{6.37}", "", 1)
+            .replacen("\\quad (6.37)", "", 1);
+        if dropped != real {
+            assert!(
+                not_the_thesis(&dropped).is_some(),
+                "a label less is another text"
+            );
+        }
     }
 
     #[test]

@@ -199,6 +199,74 @@ pub struct Hoverability {
     pub statically_hoverable: bool,
     /// Def. 4.4: (3.1) ∧ (4.2) ∧ (4.4) (no actuator limits involved).
     pub definition_4_4: bool,
+    /// Sec. 4.1, third prerequisite: the hover input δ b̂ (4.7) lies in 𝒰 = 𝒰_1 × … × 𝒰_n, the
+    /// actuator limits [u_min,i, u_max,i] (None when there is no hover point, (4.6) failing).
+    pub thrust_limits: Option<ThrustLimitsVerdict>,
+}
+
+/// Sec. 4.1 / (4.7)–(4.8): whether the hover input fits the thrust limits, and the rotor that decides.
+///
+/// The thesis uses 𝒰 twice: in (4.2)–(4.5) it is the sign constraint u ≥ 0 (Def. 4.4 is homogeneous
+/// in u and cannot see an upper limit), and in Sec. 4.1's third prerequisite it is the admissible set
+/// 𝒰_1 × … × 𝒰_n of the actuators, which (4.8) ℋ ⊂ 𝒰 refines. An equilibrium whose input leaves
+/// these limits is not an equilibrium of the saturated plant, so no stability claim about it applies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThrustLimitsVerdict {
+    /// The best hover input found lies within the limits (margin ≥ 0).
+    pub within: bool,
+    /// The answer is exhaustive (dim 𝔉_B ≤ 1: the hover input is unique up to the sign of b̂, both
+    /// tried). Otherwise `within = false` means none was found by the direction search, not that
+    /// none exists.
+    pub decided: bool,
+    /// The rotor (1-based, analysed platform) nearest to or furthest beyond its limits.
+    pub rotor: usize,
+    /// Its hover thrust c_f,i u_i \[N\].
+    pub thrust: f64,
+    /// Its thrust limits \[N\] (thrust_min, thrust_max; ∞ for unlimited).
+    pub limits: (f64, f64),
+    /// The margin of the hover input (fraction of the range; negative: outside).
+    pub margin: f64,
+}
+
+impl ThrustLimitsVerdict {
+    /// The verdict for a hover solution of `platform`.
+    pub fn of(platform: &Platform, s: &HoverSolution) -> Self {
+        let i = s.limiting_rotor - 1;
+        let r = &platform.rotors[i];
+        ThrustLimitsVerdict {
+            within: s.within_limits,
+            decided: s.free_dim <= 1,
+            rotor: s.limiting_rotor,
+            thrust: r.thrust_coefficient * s.hover_input[i],
+            limits: (r.thrust_min, r.thrust_max),
+            margin: s.margin,
+        }
+    }
+
+    /// One line in the field's words, e.g. "rotor 3 needs 7.36 N, outside its limits [0, 0.05] N".
+    pub fn describe(&self) -> String {
+        let inside = if self.within { "within" } else { "outside" };
+        format!(
+            "the hover input δ b̂ (4.7) needs rotor {} at {:.4} N, {inside} its limits [{}, {}] N{}",
+            self.rotor,
+            self.thrust,
+            self.limits.0,
+            self.limits.1,
+            if self.decided || self.within {
+                ""
+            } else {
+                " (best of a direction search over 𝔉_B; not exhaustive)"
+            }
+        )
+    }
+}
+
+/// For Prop. 6.1 and every claim about the hover equilibrium: Sec. 4.1's saturation prerequisite on
+/// `platform` (None when it has no hover point at all). The audit must not call an equilibrium
+/// stable when this says `within = false`: the saturated plant cannot hold it.
+pub fn hover_input_within_thrust_limits(platform: &Platform) -> Option<ThrustLimitsVerdict> {
+    let alloc = Allocation::new(platform);
+    hover_direction(platform, &alloc).map(|s| ThrustLimitsVerdict::of(platform, &s))
 }
 
 /// The hover point of `platform` with the default margin fraction (see the module docs for how b̂ is
@@ -288,6 +356,9 @@ pub fn hoverability(
         nonnegative_kernel_thrust: nonnegative_kernel_thrust.clone(),
         statically_hoverable: rank_f2_full && kernel_thrust && in_margin_set,
         definition_4_4: rank_f2_full && any_moment.holds && nonnegative_kernel_thrust.holds,
+        thrust_limits: solution
+            .as_ref()
+            .map(|s| ThrustLimitsVerdict::of(platform, s)),
         solution,
         in_margin_set,
     }

@@ -182,6 +182,8 @@ pub struct AnalysisReport {
     pub conditions: Vec<ConditionReport>,
     pub statically_hoverable: bool,
     pub definition_4_4: bool,
+    /// Sec. 4.1's saturation prerequisite: the hover input lies within the thrust limits.
+    pub within_thrust_limits: bool,
     pub hover: Option<HoverReport>,
 }
 
@@ -330,6 +332,16 @@ impl AnalysisReport {
                 ),
             },
             ConditionReport {
+                label: "Sec. 4.1 𝒰 (limits)".into(),
+                statement: match &h.thrust_limits {
+                    Some(l) => format!("δ b̂ within the thrust limits: {}", l.describe()),
+                    None => "δ b̂ within the thrust limits (no hover point)".into(),
+                },
+                met: h.thrust_limits.as_ref().is_some_and(|l| l.within),
+                value: h.thrust_limits.as_ref().and_then(|l| clean(l.thrust)),
+                method: "hover thrust c_f,i u_i of the margin-maximising hover input against [thrust_min, thrust_max] [N]".into(),
+            },
+            ConditionReport {
                 label: "Prop. 4.2.2.2 / (4.8)".into(),
                 statement: format!(
                     "δ b̂ ∈ ℋ: every rotor at least {}% of its range from its limits",
@@ -380,6 +392,7 @@ impl AnalysisReport {
             conditions,
             statically_hoverable: h.statically_hoverable,
             definition_4_4: h.definition_4_4,
+            within_thrust_limits: h.thrust_limits.as_ref().is_some_and(|l| l.within),
             hover: h.solution.as_ref().map(|x| hover_report(x, a)),
         }
     }

@@ -7,7 +7,7 @@ use crate::registry::{AuditContext, Outcome};
 fn text(ctx: &AuditContext) -> Result<&str, Outcome> {
     ctx.thesis_text
         .as_deref()
-        .ok_or_else(|| Outcome::not_checked("thesis text not found (set HOVERPROOF_THESIS)"))
+        .ok_or_else(|| Outcome::not_checked(crate::labels::unavailable_reason()))
 }
 
 /// Lines (1-based) containing `needle`.

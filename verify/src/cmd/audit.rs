@@ -39,10 +39,10 @@ pub struct AuditArgs {
     #[arg(long, default_value_t = DEFAULT_BUDGET)]
     pub budget: usize,
     /// Write the Markdown report to FILE (`-`: stdout, instead of the table).
-    #[arg(long)]
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub markdown: Option<PathBuf>,
     /// Write the JSON report to FILE (`-`: stdout, instead of the table).
-    #[arg(long)]
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub json: Option<PathBuf>,
     /// Exit with code 1 if any claim is violated.
     #[arg(long)]

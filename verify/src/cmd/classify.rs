@@ -117,7 +117,10 @@ pub fn render_text(r: &AnalysisReport) -> String {
     let _ = writeln!(
         s,
         "platform: {} (n = {}, m = {} kg, g = {} m/s²)",
-        r.platform, r.n, r.mass, r.gravity
+        super::output::escape_controls(&r.platform),
+        r.n,
+        r.mass,
+        r.gravity
     );
     if !r.failed.is_empty() {
         let _ = writeln!(
@@ -195,14 +198,27 @@ pub fn render_text(r: &AnalysisReport) -> String {
     }
     let _ = writeln!(s, "\nstatic hoverability (Ch. 4):");
     for c in &r.conditions {
-        let v = c.value.map_or(String::new(), |v| format!(" [{v}]"));
+        let v = c.value.map_or(String::new(), |v| {
+            format!("\n      decided by {}: {v}", c.method)
+        });
         let _ = writeln!(s, "  {} {:<24} {}{}", mark(c.met), c.label, c.statement, v);
     }
+    // Def. 4.4 reads 𝒰 as the sign constraint u ≥ 0 and cannot see an upper limit: say so when the
+    // limits (Sec. 4.1's 𝒰) are what rules the hover out (issue 18).
+    let def_4_4 = match (
+        r.definition_4_4,
+        r.within_thrust_limits || r.hover.is_none(),
+    ) {
+        (true, false) => {
+            "yes with 𝒰 = {u ≥ 0}, but NOT with the thrust limits of Sec. 4.1 (see above)"
+        }
+        (true, true) => "yes",
+        (false, _) => "no",
+    };
     let _ = writeln!(
         s,
-        "  => statically hoverable (Prop. 4.2): {}; Def. 4.4 ((3.1), (4.2), (4.4)): {}",
+        "  => statically hoverable (Prop. 4.2): {}; Def. 4.4 ((3.1), (4.2), (4.4)): {def_4_4}",
         if r.statically_hoverable { "YES" } else { "NO" },
-        if r.definition_4_4 { "yes" } else { "no" }
     );
     if let Some(h) = &r.hover {
         let _ = writeln!(
@@ -280,7 +296,8 @@ fn failure_rows(rows: &[FailureReport]) -> String {
 fn failure_table_text(rows: &[FailureReport]) -> String {
     format!(
         "failures (stuck at zero), every single and every pair:\n{}",
-        failure_rows(rows)
+        // Terminal text: the Markdown escapes of the table header are noise here.
+        failure_rows(rows).replace("\\|", "|")
     )
 }
 

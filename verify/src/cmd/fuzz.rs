@@ -56,9 +56,9 @@ pub struct FuzzArgs {
     /// Run the deliberately weakened copies instead (negative controls: all must be violated).
     #[arg(long = "negative-controls")]
     pub negative_controls: bool,
-    /// Print the reports as JSON on stdout.
-    #[arg(long)]
-    pub json: bool,
+    /// The reports as JSON instead of text: on stdout, or with FILE written to FILE (`-`: stdout).
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
+    pub json: Option<PathBuf>,
 }
 
 fn from_fuzz(e: FuzzError) -> CliError {
@@ -97,31 +97,56 @@ fn params(args: &FuzzArgs) -> Result<(AnalysisParams, ParamsProvenance), CliErro
     Ok((p, ParamsProvenance { source, assumed }))
 }
 
+/// The relation that holds between lhs and rhs, and the claimed one when they differ, e.g.
+/// "lhs 5.4e-5 > rhs 3.6e-5 (claimed ≤)" (issue 18: a violation was printed as "lhs … <= rhs …").
+pub fn relation_text(lhs: f64, rhs: f64, claimed: fuzz::Relation) -> String {
+    let actual = if lhs < rhs {
+        "<"
+    } else if lhs > rhs {
+        ">"
+    } else if lhs == rhs {
+        "="
+    } else {
+        "?"
+    };
+    let claimed_holds = match claimed {
+        fuzz::Relation::Le => lhs <= rhs,
+        fuzz::Relation::Eq => lhs == rhs,
+    };
+    let claimed_word = match claimed {
+        fuzz::Relation::Le => "≤",
+        fuzz::Relation::Eq => "=",
+    };
+    let mut t = format!("lhs {lhs:.6e} {actual} rhs {rhs:.6e}");
+    if !claimed_holds {
+        t += &format!(" (claimed {claimed_word})");
+    }
+    t
+}
+
 fn print_human(r: &ClaimReport) {
     println!("{}", r.summary_line());
     if let Some(cx) = &r.counterexample {
         let x = &cx.error_state;
         println!(
-            "    counterexample e_p={:?} v={:?} xi={:?} w={:?}: lhs {:.6e} {} rhs {:.6e} (ratio {:.3e}, {}, reproduces: {})",
-            x.e_p,
-            x.v,
-            x.attitude,
-            x.omega,
-            cx.lhs,
-            if cx.relation == fuzz::Relation::Le {
-                "<="
-            } else {
-                "=="
-            },
-            cx.rhs,
+            "    counterexample e_p = {} m, v = {} m/s, ξ = {} rad, ω = {} rad/s: {} (ratio {:.3e}, found by {}, reproduces: {})",
+            vec3(&x.e_p),
+            vec3(&x.v),
+            vec3(&x.attitude),
+            vec3(&x.omega),
+            relation_text(cx.lhs, cx.rhs, cx.relation),
             cx.ratio,
             cx.found_by,
-            cx.reproduces
+            if cx.reproduces { "yes" } else { "no" }
         );
         if !cx.sits_on.is_empty() {
             println!("    sits on: {}", cx.sits_on.join(", "));
         }
     }
+}
+
+fn vec3(v: &[f64; 3]) -> String {
+    format!("({:.4e}, {:.4e}, {:.4e})", v[0], v[1], v[2])
 }
 
 /// Runs `hoverproof fuzz`.
@@ -140,7 +165,7 @@ pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
         seconds: args.seconds,
         local_starts: args.local_starts,
         local_iters: args.local_iters,
-        progress: !args.json,
+        progress: args.json.is_none(),
     };
     budget.validate().map_err(from_fuzz)?;
     let claims: Vec<&fuzz::Claim> = match &args.claim {
@@ -157,18 +182,27 @@ pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
             if args.platform.is_none() {
                 s.platform_name = "thesis quadrotor (Table 7.1)".into();
             } else if let Some(p) = &args.platform {
-                s.platform_name = p.display().to_string();
+                s.platform_name = super::output::escape_controls(&p.display().to_string());
             }
             s
         }
         // Outside the thesis class or no admissible multipliers: a result, not an error.
         Err(e @ (FuzzError::OutsideClass(_) | FuzzError::NoMultiplier(_))) => {
+            // (With --json FILE the file is not written: there is no report.)
             println!("nothing to fuzz: {e}");
             return Ok(());
         }
         Err(e) => return Err(from_fuzz(e)),
     };
-    if !args.json {
+    // Planned before the campaign (cmd::output): an unwritable file fails at once.
+    let mut outputs = super::output::Outputs::new();
+    let json = args
+        .json
+        .as_deref()
+        .map(|p| outputs.plan("--json", p))
+        .transpose()?;
+    let human = !json.as_ref().is_some_and(super::output::Target::is_stdout);
+    if human {
         let s = setup.summary();
         println!(
             "fuzz: {} | gains kp={} kv={} kR={} kw={} | psi={:.6} delta={:.6} w_max={:.6} ep_max={} | v_max={} (sampler bound, not part of D) | c1={:.6} c2={:.6} | seed {} | {} samples/claim",
@@ -197,12 +231,12 @@ pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
     for c in claims {
         let r =
             run_claim(c, &setup, &budget, args.seed, args.negative_controls).map_err(from_fuzz)?;
-        if !args.json {
+        if human {
             print_human(&r);
         }
         reports.push(r);
     }
-    if args.json {
+    if let Some(target) = &json {
         // Wall-clock time is left out so the same command prints the same bytes (the human output
         // keeps it); every claim report carries the setup, parameters, seed and budget.
         let out = FuzzOutput {
@@ -216,7 +250,7 @@ pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
         };
         let text = serde_json::to_string_pretty(&out)
             .map_err(|e| CliError::input("json", e.to_string()))?;
-        println!("{text}");
+        target.write(&format!("{text}\n"))?;
     }
     Ok(())
 }

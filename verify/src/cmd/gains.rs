@@ -52,9 +52,9 @@ pub struct GainsArgs {
     /// Output directory for --map.
     #[arg(long, value_name = "DIR", requires = "map")]
     pub out: Option<PathBuf>,
-    /// JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
+    /// JSON instead of text: on stdout, or with FILE written to FILE (`-`: stdout).
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
+    pub json: Option<PathBuf>,
 }
 
 // The one adaptation point to the CLI error type of `crate::cmd`.
@@ -66,17 +66,37 @@ fn anyhow_like(message: String) -> std::io::Error {
     std::io::Error::new(std::io::ErrorKind::InvalidInput, message)
 }
 
-fn plant_constants(platform: &model::Platform) -> Result<PlantConstants, CliError> {
-    let f = model::allocation::Allocation::new(platform).f();
-    let (f1, f2) = (f.rows(0, 3).into_owned(), f.rows(3, 3).into_owned());
-    let gamma = bounds::gamma(&f1, &f2).ok_or_else(|| {
-        invalid(
-            "platform: rank F2 < 3, γ of (6.26) does not exist; Prop. 6.1 does not apply".into(),
-        )
-    })?;
+/// The plant constants of Prop. 6.1, or (Err(message)) why the platform is outside the thesis's
+/// class — a result, not an error (README; issue 18: `gains` exited 2 where `classify` exits 0).
+fn plant_constants(platform: &model::Platform) -> Result<Result<PlantConstants, String>, CliError> {
+    let alloc = model::allocation::Allocation::new(platform);
+    let name = super::output::escape_controls(&platform.name);
+    if model::controller::HoverDirection::default_for(&alloc).is_none() {
+        return Ok(Err(format!(
+            "platform {name} is outside the thesis's class: no hover direction b̂ ∈ ker F2 with F1 b̂ ≠ 0 (Prop. 4.2); the gain conditions of Prop. 6.1 do not apply (see `hoverproof classify`)"
+        )));
+    }
+    let Some(gamma) = bounds::gamma(&alloc.f1, &alloc.f2) else {
+        return Ok(Err(format!(
+            "platform {name} is outside the thesis's class: rank F2 < 3, so γ of (6.26) does not exist; the gain conditions of Prop. 6.1 do not apply"
+        )));
+    };
     let [j_min, _, j_max] = platform.inertia_eigenvalues();
     PlantConstants::new(platform.mass, platform.gravity, j_min, j_max, gamma)
+        .map(Ok)
         .map_err(|e| invalid(e.to_string()))
+}
+
+/// A spinner on stderr while a long computation runs, drawn only to a terminal.
+fn spinner(message: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal as _;
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let p = indicatif::ProgressBar::new_spinner();
+    p.set_message(message.to_string());
+    p.enable_steady_tick(std::time::Duration::from_millis(120));
+    p
 }
 
 /// What `gains --json` prints: the report's fields plus the tool and the options that produced it.
@@ -98,7 +118,13 @@ pub fn run(args: &GainsArgs) -> Result<(), CliError> {
         }
         None => model::Platform::thesis_quadrotor(),
     };
-    let plant = plant_constants(&platform)?;
+    let plant = match plant_constants(&platform)? {
+        Ok(p) => p,
+        Err(outside) => {
+            println!("{outside}");
+            return Ok(());
+        }
+    };
     let gains = match &args.gains {
         Some(s) => Gains::parse_csv(s).map_err(|e| invalid(e.to_string()))?,
         None => Gains::THESIS,
@@ -111,34 +137,42 @@ pub fn run(args: &GainsArgs) -> Result<(), CliError> {
         args.ep_max.unwrap_or(d.ep_max),
     )
     .map_err(|e| invalid(e.to_string()))?;
-    // Before the work, so that an unwritable --out fails at once.
+    // Before the work, so that an unwritable --out or --json fails at once (cmd::output).
+    let mut outputs = super::output::Outputs::new();
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| invalid(format!("out: {}: {e}", dir.display())))?;
+        outputs.plan_dir("--out", dir)?;
     }
+    let json = args
+        .json
+        .as_deref()
+        .map(|p| outputs.plan("--json", p))
+        .transpose()?;
     let an = Analysis::new(plant, gains, params);
     let opts = ReportOptions {
         reproduce: args.tune,
         synthesize: args.synthesize.then(SynthesisConfig::default),
         exact_points: if args.tune { 200 } else { 0 },
     };
+    let progress = spinner(if args.synthesize {
+        "searching the gain box (--synthesize)…"
+    } else {
+        "checking the gain conditions…"
+    });
     let r = report(&an, &opts);
-    if args.json {
+    progress.finish_and_clear();
+    if let Some(target) = &json {
         let out = GainsOutput {
             tool: crate::report::ToolInfo::current(),
             options: &opts,
             report: &r,
         };
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&out).map_err(|e| invalid(e.to_string()))?
-        );
-    } else {
+        let text = serde_json::to_string_pretty(&out).map_err(|e| invalid(e.to_string()))?;
+        target.write(&format!("{text}\n"))?;
+    }
+    if !json.as_ref().is_some_and(super::output::Target::is_stdout) {
         print!("{}", r.render_text());
     }
     if let (Some(kind), Some(dir)) = (args.map, &args.out) {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| invalid(format!("out: {}: {e}", dir.display())))?;
         let maps = match kind {
             MapKind::C1 => vec![c1_map(&an, (0.05, 5.0), (0.05, 5.0), 80)],
             MapKind::C2 => c2_maps(
@@ -156,9 +190,13 @@ pub fn run(args: &GainsArgs) -> Result<(), CliError> {
                 if kind == MapKind::C1 { "c1" } else { "c2" }
             ));
             let svg = m.to_svg().map_err(invalid)?;
-            std::fs::write(stem.with_extension("csv"), m.to_csv())
-                .map_err(|e| invalid(e.to_string()))?;
-            std::fs::write(stem.with_extension("svg"), svg).map_err(|e| invalid(e.to_string()))?;
+            for (ext, text) in [("csv", m.to_csv()), ("svg", svg)] {
+                let path = stem.with_extension(ext);
+                super::output::write_atomic(&path, text.as_bytes())?;
+                if !json.as_ref().is_some_and(super::output::Target::is_stdout) {
+                    println!("wrote {}", path.display());
+                }
+            }
         }
     }
     Ok(())

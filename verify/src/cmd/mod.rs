@@ -76,7 +76,30 @@ pub fn usage_error_line(e: &clap::Error) -> String {
 
 /// hoverproof: a machine audit of the thesis's stability proof.
 #[derive(Debug, Parser)]
-#[command(name = "hoverproof", version, about, propagate_version = true)]
+#[command(
+    name = "hoverproof",
+    version,
+    about,
+    long_about = "hoverproof referees, by machine, the stability proof of the thesis \"Nonlinear geometric control of \
+partially-coupled underactuated floating vehicles\": every numbered equation, definition, proposition and \
+weight-bearing sentence is a claim whose check runs against the model and computes its verdict. It also \
+classifies any platform's actuation (Ch. 3-4), checks gains (Ch. 6), flies the manoeuvres of Ch. 7 and \
+searches the stability region for counterexamples.",
+    after_long_help = "Verdicts: verified (proof-grade: exact, certified or a derived identity); holds_on_samples (N samples, \
+the region named); violated (with a reproducing counterexample); inconsistent (the text disagrees with itself); \
+unstated (a value the thesis needs but does not give, with the value assumed); not_checked (with why).
+
+Environment: HOVERPROOF_THESIS = the thesis text (default ../shared/thesis.txt beside the checkout). A file \
+that is not the thesis (title and label set checked) is refused with a warning; claims about the text are \
+then not_checked.
+
+Outputs: --json FILE / --markdown FILE write FILE (parent directories created, written completely or not at \
+all); `-` or a bare --json means stdout.
+
+Exit codes: 0 the command ran (a platform outside the thesis's class is a result); 1 audit --strict with a \
+violated claim; 2 bad input, one line naming the field and the rule.",
+    propagate_version = true
+)]
 pub struct Cli {
     /// The subcommand.
     #[command(subcommand)]

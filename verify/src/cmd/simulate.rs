@@ -16,6 +16,7 @@ use model::simulation::{Scenario, Simulator, Summary};
 use model::{AttitudeLaw, Gains};
 
 use crate::cmd::CliError;
+use crate::cmd::output::{Outputs, Target, write_atomic, write_atomic_with};
 
 /// Arguments of `hoverproof simulate`.
 #[derive(Debug, clap::Args)]
@@ -51,9 +52,10 @@ pub struct SimulateArgs {
     /// Skip the figures.
     #[arg(long)]
     pub no_figures: bool,
-    /// Print the summary as JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
+    /// The summary (or the Monte-Carlo report) as JSON instead of text: on stdout, or with FILE
+    /// written to FILE (`-`: stdout).
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
+    pub json: Option<PathBuf>,
     /// Fly N seeded random initial conditions instead (default base scenario: 7.3.3's hover at the
     /// origin, 30 s).
     #[arg(long, value_name = "N")]
@@ -124,6 +126,14 @@ pub fn scenario_from_args(args: &SimulateArgs) -> Result<Scenario, CliError> {
         sc.noise.enabled = true;
     }
     if let Some(seed) = args.seed {
+        // A seed nothing reads is refused rather than ignored (issue 18): it would suggest a
+        // randomised run where the run is deterministic.
+        if !monte_carlo && !sc.noise.enabled {
+            return Err(CliError::input(
+                "--seed",
+                "seeds the input noise or the Monte-Carlo sampler: give --noise or --monte-carlo (this run has no randomness)",
+            ));
+        }
         sc.noise.seed = seed;
     }
     if args.no_saturation {
@@ -165,11 +175,33 @@ fn variant(sc: &Scenario) -> String {
     v.join(", ")
 }
 
-fn create_dir(dir: &Path) -> Result<(), CliError> {
-    std::fs::create_dir_all(dir).map_err(|e| CliError::Io {
-        path: dir.display().to_string(),
-        message: e.to_string(),
+/// True when the run is one of the thesis's manoeuvres as printed (the built-in scenario of that
+/// name on the thesis platform, with its gains, initial state and reference): only those carry the
+/// thesis's figure numbers (issue 18: `--platform other.toml` was titled "Fig. 7.6 … quadrotor").
+/// The law, noise, saturation and duration may differ: they are named in the title as a variant.
+pub fn is_thesis_run(sc: &Scenario) -> bool {
+    Scenario::builtin(&sc.name).is_some_and(|b| {
+        b.platform == sc.platform
+            && sc.base_dir.is_none()
+            && b.gains == sc.gains
+            && b.initial == sc.initial
+            && b.reference == sc.reference
     })
+}
+
+/// Before the work: the platform of a scenario must be one the controller of Ch. 5 can fly. A
+/// platform outside the class (no hover direction) is a result, not an error (README): say so.
+fn outside_class(sc: &Scenario) -> Result<Option<String>, CliError> {
+    let platform = sc.load_platform()?;
+    let alloc = model::allocation::Allocation::new(&platform);
+    Ok(model::controller::HoverDirection::default_for(&alloc)
+        .is_none()
+        .then(|| {
+            format!(
+                "not flown: platform {} is outside the thesis's class — it admits no hover direction b̂ ∈ ker F2 with F1 b̂ ≠ 0 (Prop. 4.2), so the controller of Ch. 5 is not defined for it (see `hoverproof classify`)",
+                super::output::escape_controls(&platform.name)
+            )
+        }))
 }
 
 /// What `run.json` records next to a run's outputs: enough to fly it again.
@@ -182,39 +214,44 @@ pub struct RunRecord<'a> {
 }
 
 fn run_single(args: &SimulateArgs, sc: Scenario) -> Result<(), CliError> {
+    // The log is kept in memory: refuse, naming the limit, what would not fit (issue 18).
+    sc.validate_logged()?;
+    if let Some(message) = outside_class(&sc)? {
+        println!("{message}");
+        return Ok(());
+    }
     let simulator = Simulator::new(&sc)?;
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&sc.name));
-    // Before the run, so that an unwritable --out fails at once.
-    create_dir(&dir)?;
+    // Before the run, so that an unwritable --out fails at once; every file is written atomically.
+    let mut outputs = Outputs::new();
+    let dir = outputs.plan_dir("--out", &dir)?;
+    let json_target = args
+        .json
+        .as_deref()
+        .map(|p| outputs.plan("--json", p))
+        .transpose()?;
     let sim = simulator.run();
-    let io_err = |path: &Path, e: std::io::Error| CliError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    };
     let record = RunRecord {
         tool: crate::report::ToolInfo::current(),
         scenario: &sc,
     };
-    let path = dir.join("run.json");
     let text = serde_json::to_string_pretty(&record).expect("a scenario serialises");
-    std::fs::write(&path, text).map_err(|e| io_err(&path, e))?;
-    let path = dir.join("log.csv");
-    let file = std::fs::File::create(&path).map_err(|e| io_err(&path, e))?;
-    sim.write_csv(std::io::BufWriter::new(file))
-        .map_err(|e| io_err(&path, e))?;
+    write_atomic(&dir.join("run.json"), text.as_bytes())?;
+    write_atomic_with(&dir.join("log.csv"), |w| sim.write_csv(w))?;
     let json = serde_json::to_string_pretty(&sim.summary).expect("a summary serialises");
-    let path = dir.join("summary.json");
-    std::fs::write(&path, &json).map_err(|e| io_err(&path, e))?;
+    write_atomic(&dir.join("summary.json"), json.as_bytes())?;
     let figures = if args.no_figures {
         Vec::new()
     } else {
-        figures::write_figures(&sim, &dir, &variant(&sc))?
+        figures::write_figures(&sim, &dir, &variant(&sc), is_thesis_run(&sc))?
     };
-    if args.json {
-        println!("{json}");
+    if let Some(target) = &json_target {
+        target.write(&format!("{json}\n"))?;
+    }
+    if json_target.as_ref().is_some_and(Target::is_stdout) {
     } else {
         print!("{}", render_summary(&sim.summary));
         println!(
@@ -226,26 +263,50 @@ fn run_single(args: &SimulateArgs, sc: Scenario) -> Result<(), CliError> {
     Ok(())
 }
 
+/// A number, or "none" for a non-finite one (a max over an empty set is not −inf: issue 18).
+fn finite_or_none(x: f64, decimals: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.decimals$}")
+    } else {
+        "none".into()
+    }
+}
+
+/// "value unit at t = … s", or "none (no instant counted)" for a peak over an empty set (every
+/// instant degenerate, for ω_d).
+fn peak(p: &model::simulation::Peak, decimals: usize, unit: &str) -> String {
+    if p.value.is_finite() {
+        format!("{:.decimals$}{unit} at t = {:.3} s", p.value, p.t)
+    } else {
+        "none (no instant counted)".into()
+    }
+}
+
 /// The summary as a few lines of text.
 pub fn render_summary(s: &Summary) -> String {
     let f = &s.final_errors;
+    let law = match s.controller {
+        AttitudeLaw::Thesis => "the thesis's (5.10)",
+        AttitudeLaw::Lee => "Lee's (5.24)",
+    };
     let mut out = format!(
-        "scenario {} · controller {:?} · noise {} · saturation {}\n",
-        s.scenario, s.controller, s.noise, s.saturation
+        "scenario {} · attitude law {law} · input noise {} · saturation {}\n",
+        super::output::escape_controls(&s.scenario),
+        if s.noise { "on" } else { "off" },
+        if s.saturation { "on" } else { "off" }
     );
     out += &format!(
-        "  Ψ(0) = {:.6}; max Ψ = {:.6} at t = {:.3} s\n",
-        s.psi_initial, s.max_psi.value, s.max_psi.t
+        "  Ψ(0) = {:.6}; max Ψ = {}\n",
+        s.psi_initial,
+        peak(&s.max_psi, 6, "")
     );
     for a in &s.time_psi_above {
         out += &format!("  time with Ψ > {}: {:.3} s\n", a.threshold, a.seconds);
     }
     out += &format!(
-        "  max ‖ω‖ = {:.4} rad/s at {:.3} s; max ‖e_p‖ = {:.4} m at {:.3} s; settling (2 % of peak ‖e_p‖): {}\n",
-        s.max_angular_speed.value,
-        s.max_angular_speed.t,
-        s.max_position_error.value,
-        s.max_position_error.t,
+        "  max ‖ω‖ = {}; max ‖e_p‖ = {}; settling (2 % of peak ‖e_p‖): {}\n",
+        peak(&s.max_angular_speed, 4, " rad/s"),
+        peak(&s.max_position_error, 4, " m"),
         s.settling_time
             .map_or("not settled".into(), |t| format!("{t:.3} s"))
     );
@@ -263,13 +324,21 @@ pub fn render_summary(s: &Summary) -> String {
         }
     }
     out += "\n";
+    let range = if s.heading_projection_min.value.is_finite()
+        && s.heading_projection_max.value.is_finite()
+    {
+        format!(
+            "∈ [{:.4}, {:.4}]",
+            s.heading_projection_min.value, s.heading_projection_max.value
+        )
+    } else {
+        "none (no instant with f_r ≠ 0)".to_string()
+    };
     out += &format!(
-        "  max ‖spurious force‖ = {:.4} N, ∫ = {:.4} N s; max ‖ω_d‖ = {:.4} rad/s; f̂_r·R_r e1 ∈ [{:.4}, {:.4}]\n",
-        s.max_spurious_force.value,
-        s.spurious_force_integral,
-        s.max_desired_angular_speed.value,
-        s.heading_projection_min.value,
-        s.heading_projection_max.value
+        "  max ‖spurious force‖ = {}, ∫ = {} N s; max ‖ω_d‖ = {}; f̂_r·R_r e1 {range}\n",
+        peak(&s.max_spurious_force, 4, " N"),
+        finite_or_none(s.spurious_force_integral, 4),
+        peak(&s.max_desired_angular_speed, 4, " rad/s"),
     );
     let r = &s.region;
     out += &format!(
@@ -301,13 +370,23 @@ fn run_monte_carlo(args: &SimulateArgs, sc: Scenario, n: usize) -> Result<(), Cl
     if n == 0 {
         return Err(CliError::input("--monte-carlo", "must be at least 1"));
     }
+    if let Some(message) = outside_class(&sc)? {
+        println!("{message}");
+        return Ok(());
+    }
     let sim = Simulator::new(&sc)?;
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join("monte-carlo"));
     // Before the campaign, so that an unwritable --out fails at once.
-    create_dir(&dir)?;
+    let mut outputs = Outputs::new();
+    let dir = outputs.plan_dir("--out", &dir)?;
+    let json_target = args
+        .json
+        .as_deref()
+        .map(|p| outputs.plan("--json", p))
+        .transpose()?;
     let sampler = monte_carlo::Sampler {
         samples: n,
         seed: args.seed.unwrap_or(7),
@@ -324,19 +403,23 @@ fn run_monte_carlo(args: &SimulateArgs, sc: Scenario, n: usize) -> Result<(), Cl
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs · {elapsed} · eta {eta}")
             .expect("valid template"),
     );
-    let report = monte_carlo::run_and_write(&dir, &sim, &sampler, &progress)?;
+    let report = monte_carlo::run_and_write(&dir, &sim, &sampler, &progress, !args.no_figures)?;
     progress.finish_and_clear();
-    if args.json {
-        println!(
-            "{}",
+    if let Some(target) = &json_target {
+        target.write(&format!(
+            "{}\n",
             serde_json::to_string_pretty(&report).expect("serialises")
-        );
-    } else {
+        ))?;
+    }
+    if !json_target.as_ref().is_some_and(Target::is_stdout) {
         println!(
-            "Monte Carlo on {} ({} s, controller {:?}): {} samples, seed {}, angle ≤ {}°, ‖e_p(0)‖ ≤ {} m",
-            sc.name,
+            "Monte Carlo on {} ({} s, attitude law {}): {} samples, seed {}, angle ≤ {}°, ‖e_p(0)‖ ≤ {} m",
+            super::output::escape_controls(&sc.name),
             sc.duration,
-            sc.controller,
+            match sc.controller {
+                AttitudeLaw::Thesis => "(5.10)",
+                AttitudeLaw::Lee => "Lee (5.24)",
+            },
             n,
             sampler.seed,
             sampler.max_angle_deg,
@@ -360,8 +443,13 @@ fn run_monte_carlo(args: &SimulateArgs, sc: Scenario, n: usize) -> Result<(), Cl
             );
         }
         println!(
-            "wrote {} (samples.csv, region_of_attraction.csv, monte_carlo.json, region_of_attraction.svg)",
-            dir.display()
+            "wrote {} (samples.csv, region_of_attraction.csv, monte_carlo.json{})",
+            dir.display(),
+            if args.no_figures {
+                ""
+            } else {
+                ", region_of_attraction.svg"
+            }
         );
     }
     Ok(())

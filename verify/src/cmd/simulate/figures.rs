@@ -81,29 +81,39 @@ pub fn thesis_number(scenario: &str, kind: FigureKind) -> Option<&'static str> {
 }
 
 /// Writes every figure of `sim` into `dir`; returns the files written. `variant` (e.g. "lee law,
-/// noise") is appended to the titles when the run differs from the thesis set-up.
+/// noise") is appended to the titles when the run differs from the thesis set-up. `thesis` says the
+/// run is a thesis manoeuvre on the thesis platform (`simulate::is_thesis_run`): only then do files
+/// and titles carry the thesis's figure numbers.
 pub fn write_figures(
     sim: &Simulation,
     dir: &Path,
     variant: &str,
+    thesis: bool,
 ) -> Result<Vec<PathBuf>, CliError> {
     let mut written = Vec::new();
+    let name = crate::cmd::output::escape_controls(&sim.scenario.name);
     for kind in FigureKind::ALL {
-        let number = thesis_number(&sim.scenario.name, kind);
+        let number = if thesis {
+            thesis_number(&sim.scenario.name, kind)
+        } else {
+            None
+        };
         // For the thesis manoeuvres draw the thesis figures only (7.16 exists for 7.3.2 alone).
-        if number.is_none()
-            && model::simulation::BUILTIN_SCENARIOS.contains(&sim.scenario.name.as_str())
-        {
+        if thesis && number.is_none() {
             continue;
         }
         let (file, title) = match number {
             Some(n) => (
                 format!("fig_{}_{}.svg", n.replace('.', "_"), kind.slug()),
-                format!("Fig. {n} — {} ({})", kind.caption(), sim.scenario.name),
+                format!("Fig. {n} — {} ({name})", kind.caption()),
             ),
             None => (
                 format!("{}.svg", kind.slug()),
-                format!("{} — {}", sim.scenario.name, kind.caption()),
+                format!(
+                    "{name} — {}",
+                    kind.caption()
+                        .replace("of the quadrotor", "of the platform")
+                ),
             ),
         };
         let title = if variant.is_empty() {

@@ -313,13 +313,6 @@ pub fn write_sample_row(out: &mut impl std::io::Write, s: &Sample) -> std::io::R
     )
 }
 
-fn io_error(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
-    move |e| CliError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
-}
-
 /// Runs the campaign and writes samples.csv (streamed as the samples complete),
 /// region_of_attraction.csv, monte_carlo.json and region_of_attraction.svg into `dir`.
 pub fn run_and_write(
@@ -327,14 +320,21 @@ pub fn run_and_write(
     sim: &Simulator,
     sampler: &Sampler,
     progress: &indicatif::ProgressBar,
+    figures: bool,
 ) -> Result<MonteCarloReport, CliError> {
+    use crate::cmd::output::{write_atomic, write_atomic_with};
     use std::io::Write;
     let path = dir.join("samples.csv");
-    let mut out = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io_error(&path))?);
-    writeln!(out, "{SAMPLES_CSV_HEADER}").map_err(io_error(&path))?;
-    let campaign = run_campaign(sim, sampler, progress, |s| write_sample_row(&mut out, s))
-        .map_err(io_error(&path))?;
-    out.flush().map_err(io_error(&path))?;
+    // Streamed into a temporary file renamed over samples.csv at the end (cmd::output).
+    let mut finished = None;
+    write_atomic_with(&path, |out| {
+        writeln!(out, "{SAMPLES_CSV_HEADER}")?;
+        finished = Some(run_campaign(sim, sampler, progress, |s| {
+            write_sample_row(out, s)
+        })?);
+        Ok(())
+    })?;
+    let campaign = finished.expect("the campaign ran");
     let report = &campaign.report;
     let mut csv = String::from("variable,lo,hi,count,converged,fraction\n");
     for b in &report.bins {
@@ -348,14 +348,16 @@ pub fn run_and_write(
             b.fraction.map_or(String::new(), |f| f.to_string())
         ));
     }
-    let path = dir.join("region_of_attraction.csv");
-    std::fs::write(&path, csv).map_err(io_error(&path))?;
-    let path = dir.join("monte_carlo.json");
-    std::fs::write(
-        &path,
-        serde_json::to_string_pretty(report).expect("serialises"),
-    )
-    .map_err(io_error(&path))?;
+    write_atomic(&dir.join("region_of_attraction.csv"), csv.as_bytes())?;
+    write_atomic(
+        &dir.join("monte_carlo.json"),
+        serde_json::to_string_pretty(report)
+            .expect("serialises")
+            .as_bytes(),
+    )?;
+    if !figures {
+        return Ok(campaign.report);
+    }
     let path = dir.join("region_of_attraction.svg");
     plot(&path, &campaign).map_err(|e| CliError::Io {
         path: path.display().to_string(),
