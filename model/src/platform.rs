@@ -519,7 +519,8 @@ impl Platform {
                 limit,
                 "N (absolute value)",
             )?;
-            if r.thrust_max.is_finite() {
+            // f64::MAX is how `to_toml` writes "unlimited" (TOML has no portable infinity).
+            if r.thrust_max.is_finite() && r.thrust_max < f64::MAX {
                 check_range(
                     &f("thrust_max"),
                     r.thrust_max.abs(),
@@ -778,11 +779,11 @@ thrust_max = 15.0
             ),
             (
                 GOOD.replace("thrust_coefficient = 0.01", "thrust_coefficient = 0.0"),
-                "rotor[1].thrust_coefficient",
+                "layout.thrust_coefficient",
             ),
             (
                 GOOD.replace("drag_coefficient = 0.002", "drag_coefficient = 0.0"),
-                "rotor[1].drag_coefficient",
+                "layout.drag_coefficient",
             ),
             (
                 GOOD.replace("thrust_max = 15.0", "thrust_max = 15.0\nthrust_min = 20.0"),

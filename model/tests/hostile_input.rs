@@ -358,17 +358,31 @@ fn hand_picked_hostile_platforms_name_their_field() {
             ),
             "inertia",
         ),
-        // Arm so long that the moment columns c_f p × z overflow.
+        // Arm so long that the moment columns c_f p × z overflow: outside the supported scales now.
         (
             LAYOUT_PLATFORM
                 .replace("arm_length = 0.525", "arm_length = 1e308")
                 .replace("thrust_coefficient = 0.01", "thrust_coefficient = 1e10"),
-            "rotor[1].position",
+            "layout.arm_length",
         ),
-        // m g overflows.
+        // m g overflows: the mass is outside the supported scales.
         (
             LAYOUT_PLATFORM.replace("mass = 3.0", "mass = 1e308\ngravity = 1e308"),
-            "gravity",
+            "mass",
+        ),
+        // Issue 18: the arm and c_f at which the SVD of the rank analysis never converged.
+        (
+            LAYOUT_PLATFORM.replace("arm_length = 0.525", "arm_length = 1e160"),
+            "layout.arm_length",
+        ),
+        (
+            LAYOUT_PLATFORM.replace("thrust_coefficient = 0.01", "thrust_coefficient = 1e160"),
+            "layout.thrust_coefficient",
+        ),
+        // Issue 18: a subnormal mass was accepted.
+        (
+            LAYOUT_PLATFORM.replace("mass = 3.0", "mass = 1e-320"),
+            "mass",
         ),
         (
             LAYOUT_PLATFORM.replace("mass = 3.0", "mass = \"3\""),
