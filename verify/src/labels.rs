@@ -58,7 +58,7 @@ pub const THESIS_TITLE: &str =
 /// file, so an OCR variant with other hats or spacing still passes if it prints the same labels, while
 /// an unrelated file (or a different thesis) does not. Regenerate with
 /// `cargo test -p verify --lib labels::tests::fingerprint_of_the_real_thesis -- --nocapture`.
-pub const THESIS_LABEL_FINGERPRINT: u64 = 0;
+pub const THESIS_LABEL_FINGERPRINT: u64 = 0x770f_8369_16c7_dc00;
 
 /// The fingerprint of a text's label set (see [`THESIS_LABEL_FINGERPRINT`]).
 pub fn label_fingerprint(text: &str) -> u64 {
