@@ -130,8 +130,15 @@ fn prepare_file(path: &Path) -> Result<PathBuf, CliError> {
         });
     }
     let parent = parent_of(path);
-    ensure_dir(parent)?;
-    check_writable(parent)?;
+    // Errors name the path given, not its parent (the user typed the path).
+    std::fs::create_dir_all(parent).map_err(|e| io_error(path, &e))?;
+    check_writable(parent).map_err(|e| match e {
+        CliError::Io { message, .. } => CliError::Io {
+            path: path.display().to_string(),
+            message,
+        },
+        other => other,
+    })?;
     let dir = parent.canonicalize().map_err(|e| io_error(parent, &e))?;
     // A symlink to a file elsewhere is the file it points at.
     let joined = dir.join(name);
