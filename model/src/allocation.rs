@@ -92,14 +92,21 @@ impl Allocation {
 /// Every matrix here is at most 6 × 12: a few dozen sweeps suffice when the iteration converges at all.
 pub const SVD_MAX_ITERATIONS: usize = 10_000;
 
-/// The largest absolute entry, the scale the SVD works at (1 for a zero or non-finite matrix).
+/// The power of two nearest the largest absolute entry when it is outside [1e-100, 1e100], the scale
+/// the SVD works at (1 otherwise, and for a zero or non-finite matrix). A power of two, so that dividing by it is exact: on ordinary matrices the
+/// scaled SVD gives bit for bit the unscaled one.
 fn entry_scale(m: &DMatrix<f64>) -> f64 {
     let s = m.amax();
-    if s.is_finite() && s > 0.0 { s } else { 1.0 }
+    // Ordinary matrices are left as they are (the audit's residuals stay those of the unscaled SVD).
+    if s.is_finite() && s > 0.0 && !(1e-100..=1e100).contains(&s) {
+        2f64.powi((s.log2().round() as i32).clamp(-1000, 1000))
+    } else {
+        1.0
+    }
 }
 
-/// The singular values of M, computed on M / max|m_ij| (singular values are homogeneous, and the
-/// scaled matrix has entries in [−1, 1], where the SVD neither overflows nor underflows) with at most
+/// The singular values of M, computed on M / max|m_ij| (rounded to a power of two; singular values are
+/// homogeneous, and the scaled matrix has entries of order 1, where the SVD neither overflows nor underflows) with at most
 /// [`SVD_MAX_ITERATIONS`] sweeps; None if it does not converge (or M is not finite).
 pub fn try_singular_values(m: &DMatrix<f64>) -> Option<Vec<f64>> {
     if m.is_empty() {
