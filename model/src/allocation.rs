@@ -165,7 +165,10 @@ pub fn pseudo_inverse(m: &DMatrix<f64>) -> DMatrix<f64> {
     }
     let scale = entry_scale(m);
     let a = m / scale;
-    let Some(svd) = a.try_svd(true, true, f64::EPSILON, SVD_MAX_ITERATIONS) else {
+    // Unordered, as nalgebra's own `pseudo_inverse` (the same sums in the same order).
+    let Some(svd) =
+        nalgebra::SVD::try_new_unordered(a, true, true, f64::EPSILON, SVD_MAX_ITERATIONS)
+    else {
         return zero;
     };
     let smax = svd.singular_values.max();
