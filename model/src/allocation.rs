@@ -92,6 +92,9 @@ impl Allocation {
 /// Every matrix here is at most 6 × 12: a few dozen sweeps suffice when the iteration converges at all.
 pub const SVD_MAX_ITERATIONS: usize = 10_000;
 
+/// The convergence tolerance of nalgebra's own `svd` (5 ε), kept so results are those of `svd`.
+const SVD_EPS: f64 = 5.0 * f64::EPSILON;
+
 /// The power of two nearest the largest absolute entry when it is outside [1e-100, 1e100], the scale
 /// the SVD works at (1 otherwise, and for a zero or non-finite matrix). A power of two, so that dividing by it is exact: on ordinary matrices the
 /// scaled SVD gives bit for bit the unscaled one.
@@ -116,7 +119,7 @@ pub fn try_singular_values(m: &DMatrix<f64>) -> Option<Vec<f64>> {
         return None;
     }
     let scale = entry_scale(m);
-    let svd = (m / scale).try_svd(false, false, f64::EPSILON, SVD_MAX_ITERATIONS)?;
+    let svd = (m / scale).try_svd(false, false, SVD_EPS, SVD_MAX_ITERATIONS)?;
     let mut s: Vec<f64> = svd.singular_values.iter().map(|x| x * scale).collect();
     s.sort_by(|a, b| b.total_cmp(a));
     Some(s)
@@ -166,8 +169,7 @@ pub fn pseudo_inverse(m: &DMatrix<f64>) -> DMatrix<f64> {
     let scale = entry_scale(m);
     let a = m / scale;
     // Unordered, as nalgebra's own `pseudo_inverse` (the same sums in the same order).
-    let Some(svd) =
-        nalgebra::SVD::try_new_unordered(a, true, true, f64::EPSILON, SVD_MAX_ITERATIONS)
+    let Some(svd) = nalgebra::SVD::try_new_unordered(a, true, true, SVD_EPS, SVD_MAX_ITERATIONS)
     else {
         return zero;
     };
