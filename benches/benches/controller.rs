@@ -18,6 +18,16 @@ fn controller_step(c: &mut Criterion) {
     c.bench_function("controller_step_f64", |b| {
         b.iter(|| ctrl.control(black_box(&s), black_box(&reference)))
     });
+    // Latency: each call's state depends on the previous call's output (a dependent chain, as the
+    // C++ reference's ctrl_latency); the 1e-300 scale leaves the state numerically unchanged.
+    c.bench_function("controller_latency_f64", |b| {
+        let mut x = s;
+        b.iter(|| {
+            let u = ctrl.control(black_box(&x), black_box(&reference));
+            x.omega[0] = s.omega[0] + u[0] * 1e-300;
+            u
+        })
+    });
     let mut flags = ControlFlags::default();
     c.bench_function("desired_attitude_f64", |b| {
         b.iter(|| ctrl.desired_attitude(black_box(&s), black_box(&reference), &mut flags))

@@ -18,6 +18,7 @@ use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use crate::claims::{CLAIMS, Claim, known_ids};
 use crate::error::FuzzError;
@@ -121,21 +122,106 @@ fn broken_premises(claim: &Claim, p: &Point, setup: &Setup) -> Vec<String> {
         .collect()
 }
 
-#[derive(Clone, Debug, Default)]
-struct ChunkStats {
-    tried: usize,
-    modes: ModeCounts,
-    met: AssumptionCounts,
-    violations: usize,
-    violations_under_premises: usize,
-    /// The worst points overall and among those meeting the premises: (ratio, point).
-    worst: Vec<(f64, ErrorState)>,
-    worst_premises: Vec<(f64, ErrorState)>,
+/// One of `count` disjoint parts of a campaign: the chunks c with c mod count = index. The chunks
+/// and their seeds are those of the whole campaign, so N shards together draw exactly the samples one
+/// machine draws, and [`RandomPhase::merge`] of their phases (in any order) is the one-machine phase.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// K in `--shard K/N` (0-based).
+    pub index: usize,
+    /// N in `--shard K/N`.
+    pub count: usize,
 }
 
-impl ChunkStats {
-    /// Adds the counts of `st` and appends its worst points after ours (chunk order).
-    fn merge(&mut self, st: ChunkStats) {
+impl Shard {
+    /// The whole campaign (one shard).
+    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
+
+    /// Parses `K/N` with 0 ≤ K < N.
+    pub fn parse(s: &str) -> Result<Shard, String> {
+        let (k, n) = s
+            .split_once('/')
+            .ok_or_else(|| format!("expected K/N (e.g. 0/4), got {s:?}"))?;
+        let parse = |t: &str, what: &str| {
+            t.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("{what} in K/N must be a non-negative integer, got {s:?}"))
+        };
+        let (index, count) = (parse(k, "K")?, parse(n, "N")?);
+        if count == 0 || index >= count {
+            return Err(format!("must satisfy 0 <= K < N, got {s:?}"));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// Whether chunk `c` (of [`CHUNK`] samples, in index order) belongs to this shard.
+    pub fn owns(&self, c: usize) -> bool {
+        c % self.count == self.index
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// A point of the random phase ranked by its violation ratio; ties go to the lower sample index, so
+/// the top-k is unique and the same however the samples were split (over threads or shards).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(into = "RankedBits", from = "RankedBits")]
+pub struct Ranked {
+    pub ratio: f64,
+    /// The global sample index (chunk · CHUNK + position).
+    pub index: u64,
+    pub x: ErrorState,
+}
+
+/// [`Ranked`] as IEEE bit patterns: exact through JSON (and NaN-safe) whatever the float parser.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+struct RankedBits {
+    ratio_bits: u64,
+    index: u64,
+    state_bits: [u64; 12],
+}
+
+impl From<Ranked> for RankedBits {
+    fn from(r: Ranked) -> Self {
+        RankedBits {
+            ratio_bits: r.ratio.to_bits(),
+            index: r.index,
+            state_bits: r.x.to_array().map(f64::to_bits),
+        }
+    }
+}
+
+impl From<RankedBits> for Ranked {
+    fn from(r: RankedBits) -> Self {
+        Ranked {
+            ratio: f64::from_bits(r.ratio_bits),
+            index: r.index,
+            x: ErrorState::from_array(&r.state_bits.map(f64::from_bits)),
+        }
+    }
+}
+
+/// Everything the report takes from the random phase: counts, and the worst points with their
+/// indices. Mergeable: counts add, and the top-k of a union is the top-k of the parts' top-k.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RandomPhase {
+    pub tried: usize,
+    pub modes: ModeCounts,
+    pub met: AssumptionCounts,
+    pub violations: usize,
+    pub violations_under_premises: usize,
+    /// The worst points overall and among those meeting the premises, best first.
+    pub worst: Vec<Ranked>,
+    pub worst_premises: Vec<Ranked>,
+}
+
+impl RandomPhase {
+    /// Adds the counts of `st` and its worst points (the caller trims with [`keep_top`]).
+    pub fn merge(&mut self, st: RandomPhase) {
         self.tried += st.tried;
         self.modes.uniform += st.modes.uniform;
         self.modes.boundary += st.modes.boundary;
@@ -148,12 +234,24 @@ impl ChunkStats {
         self.worst.extend(st.worst);
         self.worst_premises.extend(st.worst_premises);
     }
+
+    /// Keeps the `k` worst of each list.
+    pub fn trim(&mut self, k: usize) {
+        keep_top(&mut self.worst, k);
+        keep_top(&mut self.worst_premises, k);
+    }
 }
 
-fn keep_top(v: &mut Vec<(f64, ErrorState)>, k: usize) {
-    // Stable: equal ratios keep chunk order, so the reduction is deterministic.
-    v.sort_by(|a, b| b.0.total_cmp(&a.0));
+/// The k largest ratios, ties by lower index: a total order, so the result does not depend on the
+/// order the points arrived in (the stable sort by ratio of the index-ordered list gives the same).
+fn keep_top(v: &mut Vec<Ranked>, k: usize) {
+    v.sort_by(|a, b| b.ratio.total_cmp(&a.ratio).then(a.index.cmp(&b.index)));
     v.truncate(k);
+}
+
+/// How many worst points a campaign keeps per list.
+pub fn keep_of(budget: &Budget) -> usize {
+    budget.local_starts.max(1)
 }
 
 fn run_chunk(
@@ -164,9 +262,9 @@ fn run_chunk(
     chunk: usize,
     n: usize,
     keep: usize,
-) -> ChunkStats {
+) -> RandomPhase {
     let mut rng = chunk_rng(seed, claim.id, chunk);
-    let mut st = ChunkStats::default();
+    let mut st = RandomPhase::default();
     for i in 0..n {
         let mode = mode_of(chunk * CHUNK + i);
         let x = sample(setup, claim.domain, mode, &mut rng);
@@ -187,18 +285,20 @@ fn run_chunk(
             st.violations += 1;
             st.violations_under_premises += prem as usize;
         }
-        let r = v.ratio();
-        st.worst.push((r, x));
+        let ranked = Ranked {
+            ratio: v.ratio(),
+            index: (chunk * CHUNK + i) as u64,
+            x,
+        };
+        st.worst.push(ranked);
         if prem {
-            st.worst_premises.push((r, x));
+            st.worst_premises.push(ranked);
         }
         if st.worst.len() > 4 * keep.max(1) {
-            keep_top(&mut st.worst, keep);
-            keep_top(&mut st.worst_premises, keep);
+            st.trim(keep);
         }
     }
-    keep_top(&mut st.worst, keep);
-    keep_top(&mut st.worst_premises, keep);
+    st.trim(keep);
     st.worst.shrink_to_fit();
     st.worst_premises.shrink_to_fit();
     st
@@ -403,12 +503,27 @@ pub fn run_claim(
     seed: u64,
     weakened: bool,
 ) -> Result<ClaimReport, FuzzError> {
+    let start = Instant::now();
+    let phase = random_phase(claim, setup, budget, seed, weakened, Shard::WHOLE)?;
+    finish_claim(claim, setup, budget, seed, weakened, phase, start)
+}
+
+/// The random phase of one claim over the chunks of `shard` (all of them for [`Shard::WHOLE`]).
+pub fn random_phase(
+    claim: &Claim,
+    setup: &Setup,
+    budget: &Budget,
+    seed: u64,
+    weakened: bool,
+    shard: Shard,
+) -> Result<RandomPhase, FuzzError> {
     budget.validate()?;
     let start = Instant::now();
     let chunks = budget.samples.div_ceil(CHUNK);
-    let keep = budget.local_starts.max(1);
+    let keep = keep_of(budget);
+    let mine: Vec<usize> = (0..chunks).filter(|&c| shard.owns(c)).collect();
     let bar = if budget.progress && std::io::stderr().is_terminal() {
-        ProgressBar::with_draw_target(Some(chunks as u64), ProgressDrawTarget::stderr())
+        ProgressBar::with_draw_target(Some(mine.len() as u64), ProgressDrawTarget::stderr())
     } else {
         ProgressBar::hidden()
     };
@@ -417,15 +532,14 @@ pub fn run_claim(
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     bar.set_message(claim.id.to_string());
-    // Chunks run in parallel a batch at a time and are merged in chunk order after each batch, so
-    // memory stays bounded however many samples are asked for (the soak run of 10⁸ samples) and the
-    // result does not depend on the thread count: the stable top-k of the prefix, extended by the
-    // next batch in order, is the top-k the whole list would give.
-    let mut total = ChunkStats::default();
-    for first in (0..chunks).step_by(BATCH) {
-        let stats: Vec<Option<ChunkStats>> = (first..(first + BATCH).min(chunks))
-            .into_par_iter()
-            .map(|c| {
+    // Chunks run in parallel a batch at a time and are merged after each batch, so memory stays
+    // bounded however many samples are asked for (the soak run of 10⁸ samples); the top-k under the
+    // total order of [`keep_top`] does not depend on the thread count or the shard split.
+    let mut total = RandomPhase::default();
+    for batch in mine.chunks(BATCH) {
+        let stats: Vec<Option<RandomPhase>> = batch
+            .par_iter()
+            .map(|&c| {
                 if budget
                     .seconds
                     .is_some_and(|s| start.elapsed().as_secs_f64() > s)
@@ -441,18 +555,31 @@ pub fn run_claim(
         for st in stats.into_iter().flatten() {
             total.merge(st);
         }
-        keep_top(&mut total.worst, keep);
-        keep_top(&mut total.worst_premises, keep);
+        total.trim(keep);
     }
     bar.finish_and_clear();
+    Ok(total)
+}
 
+/// The adversarial phase, shrinking and the report of one claim from its (merged) random phase.
+pub fn finish_claim(
+    claim: &Claim,
+    setup: &Setup,
+    budget: &Budget,
+    seed: u64,
+    weakened: bool,
+    mut total: RandomPhase,
+    start: Instant,
+) -> Result<ClaimReport, FuzzError> {
+    budget.validate()?;
+    total.trim(keep_of(budget));
     // Adversarial phase: from the worst points over the domain, and (for claims with premises)
     // from the worst points meeting them, constrained to keep meeting them.
     let mut starts: Vec<(bool, f64, ErrorState)> = total
         .worst
         .iter()
         .take(budget.local_starts)
-        .map(|&(r, x)| (false, r, x))
+        .map(|w| (false, w.ratio, w.x))
         .collect();
     if !claim.premises.is_empty() {
         starts.extend(
@@ -460,7 +587,7 @@ pub fn run_claim(
                 .worst_premises
                 .iter()
                 .take(budget.local_starts)
-                .map(|&(r, x)| (true, r, x)),
+                .map(|w| (true, w.ratio, w.x)),
         );
     }
     let local: Vec<(bool, (f64, ErrorState), usize)> = starts
@@ -474,8 +601,13 @@ pub fn run_claim(
 
     // Candidates in a fixed order: random worst, then adversarial results.
     let mut cands: Vec<(f64, ErrorState, &str)> = Vec::new();
-    cands.extend(total.worst.iter().map(|&(r, x)| (r, x, "random")));
-    cands.extend(total.worst_premises.iter().map(|&(r, x)| (r, x, "random")));
+    cands.extend(total.worst.iter().map(|w| (w.ratio, w.x, "random")));
+    cands.extend(
+        total
+            .worst_premises
+            .iter()
+            .map(|w| (w.ratio, w.x, "random")),
+    );
     cands.extend(local.iter().map(|&(_, (r, x), _)| (r, x, "adversarial")));
     let evaluated: Vec<(f64, ErrorState, &str, bool, bool)> = cands
         .iter()

@@ -18,7 +18,10 @@ pub mod setup;
 pub mod strategy;
 
 pub use claims::{CLAIMS, Claim, Relation, claim};
-pub use engine::{Budget, check_claim, check_claim_with_params, run_all};
+pub use engine::{
+    Budget, RandomPhase, Ranked, Shard, check_claim, check_claim_with_params, finish_claim,
+    random_phase, run_all,
+};
 pub use error::FuzzError;
 pub use report::{ClaimReport, Verdict};
 pub use sampler::{Domain, ErrorState, Mode};

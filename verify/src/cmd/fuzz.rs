@@ -59,6 +59,10 @@ pub struct FuzzArgs {
     /// Print the reports as JSON on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Run only shard K of N (0 <= K < N: every N-th chunk of each claim's random phase, from K) and
+    /// print its partial result (JSON, needs --json) for `hoverproof merge`.
+    #[arg(long, value_name = "K/N", value_parser = fuzz::Shard::parse)]
+    pub shard: Option<fuzz::Shard>,
 }
 
 fn from_fuzz(e: FuzzError) -> CliError {
@@ -124,8 +128,16 @@ fn print_human(r: &ClaimReport) {
     }
 }
 
-/// Runs `hoverproof fuzz`.
-pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
+/// What a command line asks for: the setup, the claims (in `fuzz::CLAIMS` order) and the budget.
+pub(crate) struct Prepared {
+    pub setup: Setup,
+    pub claims: Vec<&'static fuzz::Claim>,
+    pub budget: Budget,
+}
+
+/// Validates the command line and builds the setup; `None` (after printing why) when there is
+/// nothing to fuzz. Shared by `fuzz` and `merge`, so a merge rebuilds exactly the shards' setup.
+pub(crate) fn prepare(args: &FuzzArgs) -> Result<Option<Prepared>, CliError> {
     let platform = match &args.platform {
         Some(path) => Platform::from_file(path)?,
         None => Platform::thesis_quadrotor(),
@@ -164,10 +176,38 @@ pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
         // Outside the thesis class or no admissible multipliers: a result, not an error.
         Err(e @ (FuzzError::OutsideClass(_) | FuzzError::NoMultiplier(_))) => {
             println!("nothing to fuzz: {e}");
-            return Ok(());
+            return Ok(None);
         }
         Err(e) => return Err(from_fuzz(e)),
     };
+    Ok(Some(Prepared {
+        setup,
+        claims,
+        budget,
+    }))
+}
+
+/// Runs `hoverproof fuzz`.
+pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
+    let Some(Prepared {
+        setup,
+        claims,
+        budget,
+    }) = prepare(args)?
+    else {
+        return Ok(());
+    };
+    if let Some(shard) = args.shard {
+        if !args.json {
+            return Err(CliError::input(
+                "--shard",
+                "the partial result is JSON: add --json",
+            ));
+        }
+        let part = super::merge::fuzz_partial(args, shard, &setup, &claims, &budget)?;
+        println!("{part}");
+        return Ok(());
+    }
     if !args.json {
         let s = setup.summary();
         println!(
@@ -203,22 +243,25 @@ pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
         reports.push(r);
     }
     if args.json {
-        // Wall-clock time is left out so the same command prints the same bytes (the human output
-        // keeps it); every claim report carries the setup, parameters, seed and budget.
-        let out = FuzzOutput {
-            tool: crate::report::ToolInfo::current(),
-            seed: args.seed,
-            negative_controls: args.negative_controls,
-            claims: reports
-                .into_iter()
-                .map(ClaimReport::without_timing)
-                .collect(),
-        };
-        let text = serde_json::to_string_pretty(&out)
-            .map_err(|e| CliError::input("json", e.to_string()))?;
-        println!("{text}");
+        println!("{}", json_text(args, reports)?);
     }
     Ok(())
+}
+
+/// The JSON of `fuzz --json` (and of `merge` of fuzz shards). Wall-clock time is left out so the
+/// same command prints the same bytes (the human output keeps it); every claim report carries the
+/// setup, parameters, seed and budget.
+pub(crate) fn json_text(args: &FuzzArgs, reports: Vec<ClaimReport>) -> Result<String, CliError> {
+    let out = FuzzOutput {
+        tool: crate::report::ToolInfo::current(),
+        seed: args.seed,
+        negative_controls: args.negative_controls,
+        claims: reports
+            .into_iter()
+            .map(ClaimReport::without_timing)
+            .collect(),
+    };
+    serde_json::to_string_pretty(&out).map_err(|e| CliError::input("json", e.to_string()))
 }
 
 /// What `fuzz --json` prints.

@@ -8,6 +8,7 @@ pub mod audit;
 pub mod classify;
 pub mod fuzz;
 pub mod gains;
+pub mod merge;
 pub mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -95,6 +96,8 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Search the stability region for counterexamples.
     Fuzz(fuzz::FuzzArgs),
+    /// Combine the partial results of `fuzz --shard` or `simulate --monte-carlo --shard`.
+    Merge(merge::MergeArgs),
 }
 
 /// Runs a parsed command line.
@@ -105,5 +108,6 @@ pub fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Gains(a) => gains::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Fuzz(a) => fuzz::run(a),
+        Command::Merge(a) => merge::run(a),
     }
 }

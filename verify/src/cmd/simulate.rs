@@ -64,6 +64,10 @@ pub struct SimulateArgs {
     /// Monte Carlo: radius of the ball of initial positions around p_r [m].
     #[arg(long, default_value_t = 10.0, requires = "monte_carlo")]
     pub radius: f64,
+    /// Monte Carlo: fly only shard K of N (0 <= K < N: every N-th chunk of samples, from K) and write
+    /// its partial result, DIR/partial-K-of-N.json, for `hoverproof merge`.
+    #[arg(long, value_name = "K/N", value_parser = fuzz::Shard::parse, requires = "monte_carlo")]
+    pub shard: Option<fuzz::Shard>,
 }
 
 /// The attitude law on the command line.
@@ -324,6 +328,13 @@ fn run_monte_carlo(args: &SimulateArgs, sc: Scenario, n: usize) -> Result<(), Cl
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs · {elapsed} · eta {eta}")
             .expect("valid template"),
     );
+    if let Some(shard) = args.shard {
+        let path =
+            crate::cmd::merge::monte_carlo_partial(args, &sim, &sampler, shard, &dir, &progress)?;
+        progress.finish_and_clear();
+        println!("wrote {}", path.display());
+        return Ok(());
+    }
     let report = monte_carlo::run_and_write(&dir, &sim, &sampler, &progress)?;
     progress.finish_and_clear();
     if args.json {

@@ -198,6 +198,104 @@ pub struct Campaign {
     pub scatter: Vec<Sample>,
 }
 
+/// The running statistics of a campaign, fed the samples in index order: the converged count, the
+/// bins, the density grid and the scatter. Integer counts only (and the first samples), so a fold
+/// of the same samples gives the same campaign however they were flown (threads, shards).
+pub struct Fold {
+    bins: Vec<Bin>,
+    density: Density,
+    scatter: Vec<Sample>,
+    converged: usize,
+}
+
+impl Fold {
+    /// The empty statistics of `sampler`'s campaign.
+    pub fn new(sampler: &Sampler) -> Self {
+        let radius = sampler.radius.max(1e-9);
+        let mut bins = empty_bins("psi_initial", 0.0, 2.0, 10);
+        bins.extend(empty_bins("position_error_initial", 0.0, radius, 10));
+        Fold {
+            bins,
+            density: Density::new(sampler.radius),
+            scatter: Vec::new(),
+            converged: 0,
+        }
+    }
+
+    /// Adds the next sample (in index order).
+    pub fn add(&mut self, s: &Sample) {
+        self.converged += usize::from(s.converged);
+        for b in self.bins.iter_mut() {
+            let x = match b.variable {
+                "psi_initial" => s.psi_initial,
+                _ => s.position_error_initial,
+            };
+            b.add(x, s.converged);
+        }
+        self.density.add(s);
+        if self.scatter.len() < SCATTER_SAMPLES {
+            self.scatter.push(s.clone());
+        }
+    }
+
+    /// The campaign of every sample added.
+    pub fn finish(mut self, sim: &Simulator, sampler: &Sampler) -> Campaign {
+        for b in self.bins.iter_mut() {
+            b.fraction = (b.count > 0).then(|| b.converged as f64 / b.count as f64);
+        }
+        let report = MonteCarloReport {
+            tool: crate::report::ToolInfo::current(),
+            scenario: sim.scenario.name.clone(),
+            base_scenario: sim.scenario.clone(),
+            sampler: *sampler,
+            tolerances: [
+                CONVERGED_POSITION_ERROR,
+                CONVERGED_PSI,
+                CONVERGED_ANGULAR_SPEED,
+            ],
+            converged_fraction: self.converged as f64 / sampler.samples.max(1) as f64,
+            bins: self.bins,
+        };
+        Campaign {
+            report,
+            density: self.density,
+            scatter: self.scatter,
+        }
+    }
+}
+
+/// Flies chunk `c` (samples c·CHUNK … in index order), in parallel.
+fn fly_chunk(
+    sim: &Simulator,
+    sampler: &Sampler,
+    c: usize,
+    progress: &indicatif::ProgressBar,
+) -> Vec<Sample> {
+    let start = c * CHUNK;
+    (start..(start + CHUNK).min(sampler.samples))
+        .into_par_iter()
+        .map(|i| {
+            let (s0, angle, axis, offset) = initial_state(sim, sampler, i);
+            let summary = sim.run_from(&s0, |_| {});
+            progress.inc(1);
+            outcome(i, angle, axis, offset, &summary)
+        })
+        .collect()
+}
+
+/// The samples of `shard`'s chunks, in index order (a partial campaign for `hoverproof merge`).
+pub fn shard_samples(
+    sim: &Simulator,
+    sampler: &Sampler,
+    shard: fuzz::Shard,
+    progress: &indicatif::ProgressBar,
+) -> Vec<Sample> {
+    (0..sampler.samples.div_ceil(CHUNK))
+        .filter(|&c| shard.owns(c))
+        .flat_map(|c| fly_chunk(sim, sampler, c, progress))
+        .collect()
+}
+
 /// Runs the campaign (in parallel; deterministic), with `progress` ticked once per sample. Every sample
 /// goes to `sink` in index order as its chunk completes (samples.csv is written this way), then is
 /// folded into the bins and the figure's density grid; nothing per sample is kept beyond the scatter.
@@ -207,58 +305,14 @@ pub fn run_campaign<E>(
     progress: &indicatif::ProgressBar,
     mut sink: impl FnMut(&Sample) -> Result<(), E>,
 ) -> Result<Campaign, E> {
-    let radius = sampler.radius.max(1e-9);
-    let mut bins = empty_bins("psi_initial", 0.0, 2.0, 10);
-    bins.extend(empty_bins("position_error_initial", 0.0, radius, 10));
-    let mut density = Density::new(sampler.radius);
-    let mut scatter = Vec::new();
-    let mut converged = 0usize;
-    for start in (0..sampler.samples).step_by(CHUNK) {
-        let chunk: Vec<Sample> = (start..(start + CHUNK).min(sampler.samples))
-            .into_par_iter()
-            .map(|i| {
-                let (s0, angle, axis, offset) = initial_state(sim, sampler, i);
-                let summary = sim.run_from(&s0, |_| {});
-                progress.inc(1);
-                outcome(i, angle, axis, offset, &summary)
-            })
-            .collect();
-        for s in &chunk {
+    let mut fold = Fold::new(sampler);
+    for c in 0..sampler.samples.div_ceil(CHUNK) {
+        for s in &fly_chunk(sim, sampler, c, progress) {
             sink(s)?;
-            converged += usize::from(s.converged);
-            for b in bins.iter_mut() {
-                let x = match b.variable {
-                    "psi_initial" => s.psi_initial,
-                    _ => s.position_error_initial,
-                };
-                b.add(x, s.converged);
-            }
-            density.add(s);
+            fold.add(s);
         }
-        let room = SCATTER_SAMPLES.saturating_sub(scatter.len());
-        scatter.extend(chunk.into_iter().take(room));
     }
-    for b in bins.iter_mut() {
-        b.fraction = (b.count > 0).then(|| b.converged as f64 / b.count as f64);
-    }
-    let report = MonteCarloReport {
-        tool: crate::report::ToolInfo::current(),
-        scenario: sim.scenario.name.clone(),
-        base_scenario: sim.scenario.clone(),
-        sampler: *sampler,
-        tolerances: [
-            CONVERGED_POSITION_ERROR,
-            CONVERGED_PSI,
-            CONVERGED_ANGULAR_SPEED,
-        ],
-        converged_fraction: converged as f64 / sampler.samples.max(1) as f64,
-        bins,
-    };
-    Ok(Campaign {
-        report,
-        density,
-        scatter,
-    })
+    Ok(fold.finish(sim, sampler))
 }
 
 /// `count` equal bins of `variable` over [lo, hi]; the last one is closed.
@@ -313,6 +367,35 @@ pub fn write_sample_row(out: &mut impl std::io::Write, s: &Sample) -> std::io::R
     )
 }
 
+/// Reads back a row of samples.csv (Rust prints each f64 in the shortest form that parses back to
+/// the same value, so this is exact).
+pub fn parse_sample_row(line: &str) -> Option<Sample> {
+    let f: Vec<&str> = line.trim_end().split(',').collect();
+    if f.len() != 16 {
+        return None;
+    }
+    let x = |i: usize| f[i].parse::<f64>().ok();
+    let b = |i: usize| match f[i] {
+        "0" => Some(false),
+        "1" => Some(true),
+        _ => None,
+    };
+    Some(Sample {
+        index: f[0].parse().ok()?,
+        angle_deg: x(1)?,
+        axis: [x(2)?, x(3)?, x(4)?],
+        offset: [x(5)?, x(6)?, x(7)?],
+        psi_initial: x(8)?,
+        position_error_initial: x(9)?,
+        max_psi: x(10)?,
+        final_position_error: x(11)?,
+        final_psi: x(12)?,
+        final_angular_speed: x(13)?,
+        diverged: b(14)?,
+        converged: b(15)?,
+    })
+}
+
 fn io_error(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
     move |e| CliError::Io {
         path: path.display().to_string(),
@@ -335,6 +418,25 @@ pub fn run_and_write(
     let campaign = run_campaign(sim, sampler, progress, |s| write_sample_row(&mut out, s))
         .map_err(io_error(&path))?;
     out.flush().map_err(io_error(&path))?;
+    write_summaries(dir, &campaign)?;
+    Ok(campaign.report)
+}
+
+/// Writes samples.csv from `samples` (index order) and the summaries of `campaign` into `dir`.
+pub fn write_all(dir: &Path, samples: &[Sample], campaign: &Campaign) -> Result<(), CliError> {
+    use std::io::Write;
+    let path = dir.join("samples.csv");
+    let mut out = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io_error(&path))?);
+    writeln!(out, "{SAMPLES_CSV_HEADER}").map_err(io_error(&path))?;
+    for s in samples {
+        write_sample_row(&mut out, s).map_err(io_error(&path))?;
+    }
+    out.flush().map_err(io_error(&path))?;
+    write_summaries(dir, campaign)
+}
+
+/// region_of_attraction.csv, monte_carlo.json and region_of_attraction.svg of `campaign`.
+fn write_summaries(dir: &Path, campaign: &Campaign) -> Result<(), CliError> {
     let report = &campaign.report;
     let mut csv = String::from("variable,lo,hi,count,converged,fraction\n");
     for b in &report.bins {
@@ -357,11 +459,10 @@ pub fn run_and_write(
     )
     .map_err(io_error(&path))?;
     let path = dir.join("region_of_attraction.svg");
-    plot(&path, &campaign).map_err(|e| CliError::Io {
+    plot(&path, campaign).map_err(|e| CliError::Io {
         path: path.display().to_string(),
         message: format!("drawing failed: {e}"),
-    })?;
-    Ok(campaign.report)
+    })
 }
 
 fn plot(path: &Path, campaign: &Campaign) -> Result<(), Box<dyn std::error::Error>> {
