@@ -503,8 +503,8 @@ mod tests {
     #[test]
     fn shard_option_is_validated() {
         for bad in ["4/4", "1/0", "a/2", "3", "-1/2"] {
-            let e =
-                Cli::try_parse_from(["hoverproof", "fuzz", "--json", "--shard", bad]).unwrap_err();
+            let shard = format!("--shard={bad}");
+            let e = Cli::try_parse_from(["hoverproof", "fuzz", "--json", &shard]).unwrap_err();
             let line = super::super::usage_error_line(&e);
             assert!(
                 line.contains("--shard") && !line.contains('\n'),
@@ -524,8 +524,6 @@ mod tests {
             "1",
             "--local-iters",
             "15",
-            "--seed",
-            "5",
             "--json",
         ];
         line.extend_from_slice(extra);
@@ -539,7 +537,7 @@ mod tests {
     #[test]
     fn four_fuzz_shards_merge_to_the_single_machine_json() {
         let dir = tempfile::tempdir().unwrap();
-        let single = fuzz_args(&[]);
+        let single = fuzz_args(&["--seed", "5"]);
         let Some(p) = super::super::fuzz::prepare(&single).unwrap() else {
             panic!()
         };
@@ -551,7 +549,7 @@ mod tests {
         let expected = super::super::fuzz::json_text(&single, reports).unwrap() + "\n";
         let mut parts = Vec::new();
         for k in [2, 0, 3, 1] {
-            let a = fuzz_args(&["--shard", &format!("{k}/4")]);
+            let a = fuzz_args(&["--seed", "5", "--shard", &format!("{k}/4")]);
             let text = fuzz_partial(&a, a.shard.unwrap(), &p.setup, &p.claims, &p.budget).unwrap();
             let path = dir.path().join(format!("part{k}.json"));
             std::fs::write(&path, text).unwrap();
