@@ -59,6 +59,10 @@ pub struct FuzzArgs {
     /// The reports as JSON instead of text: on stdout, or with FILE written to FILE (`-`: stdout).
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub json: Option<PathBuf>,
+    /// Run only shard K of N (0 <= K < N: every N-th chunk of each claim's random phase, from K) and
+    /// print its partial result (JSON, needs --json) for `hoverproof merge`.
+    #[arg(long, value_name = "K/N", value_parser = fuzz::Shard::parse)]
+    pub shard: Option<fuzz::Shard>,
 }
 
 fn from_fuzz(e: FuzzError) -> CliError {
@@ -149,8 +153,16 @@ fn vec3(v: &[f64; 3]) -> String {
     format!("({:.4e}, {:.4e}, {:.4e})", v[0], v[1], v[2])
 }
 
-/// Runs `hoverproof fuzz`.
-pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
+/// What a command line asks for: the setup, the claims (in `fuzz::CLAIMS` order) and the budget.
+pub(crate) struct Prepared {
+    pub setup: Setup,
+    pub claims: Vec<&'static fuzz::Claim>,
+    pub budget: Budget,
+}
+
+/// Validates the command line and builds the setup; `None` (after printing why) when there is
+/// nothing to fuzz. Shared by `fuzz` and `merge`, so a merge rebuilds exactly the shards' setup.
+pub(crate) fn prepare(args: &FuzzArgs) -> Result<Option<Prepared>, CliError> {
     let platform = match &args.platform {
         Some(path) => Platform::from_file(path)?,
         None => Platform::thesis_quadrotor(),
@@ -190,9 +202,26 @@ pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
         Err(e @ (FuzzError::OutsideClass(_) | FuzzError::NoMultiplier(_))) => {
             // (With --json FILE the file is not written: there is no report.)
             println!("nothing to fuzz: {e}");
-            return Ok(());
+            return Ok(None);
         }
         Err(e) => return Err(from_fuzz(e)),
+    };
+    Ok(Some(Prepared {
+        setup,
+        claims,
+        budget,
+    }))
+}
+
+/// Runs `hoverproof fuzz`.
+pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
+    let Some(Prepared {
+        setup,
+        claims,
+        budget,
+    }) = prepare(args)?
+    else {
+        return Ok(());
     };
     // Planned before the campaign (cmd::output): an unwritable file fails at once.
     let mut outputs = super::output::Outputs::new();
@@ -201,6 +230,17 @@ pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
         .as_deref()
         .map(|p| outputs.plan("--json", p))
         .transpose()?;
+    if let Some(shard) = args.shard {
+        let Some(target) = &json else {
+            return Err(CliError::input(
+                "--shard",
+                "the partial result is JSON: add --json [FILE]",
+            ));
+        };
+        let part = super::merge::fuzz_partial(args, shard, &setup, &claims, &budget)?;
+        target.write(&format!("{part}\n"))?;
+        return Ok(());
+    }
     let human = !json.as_ref().is_some_and(super::output::Target::is_stdout);
     if human {
         let s = setup.summary();
@@ -237,22 +277,25 @@ pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
         reports.push(r);
     }
     if let Some(target) = &json {
-        // Wall-clock time is left out so the same command prints the same bytes (the human output
-        // keeps it); every claim report carries the setup, parameters, seed and budget.
-        let out = FuzzOutput {
-            tool: crate::report::ToolInfo::current(),
-            seed: args.seed,
-            negative_controls: args.negative_controls,
-            claims: reports
-                .into_iter()
-                .map(ClaimReport::without_timing)
-                .collect(),
-        };
-        let text = serde_json::to_string_pretty(&out)
-            .map_err(|e| CliError::input("json", e.to_string()))?;
-        target.write(&format!("{text}\n"))?;
+        target.write(&format!("{}\n", json_text(args, reports)?))?;
     }
     Ok(())
+}
+
+/// The JSON of `fuzz --json` (and of `merge` of fuzz shards). Wall-clock time is left out so the
+/// same command prints the same bytes (the human output keeps it); every claim report carries the
+/// setup, parameters, seed and budget.
+pub(crate) fn json_text(args: &FuzzArgs, reports: Vec<ClaimReport>) -> Result<String, CliError> {
+    let out = FuzzOutput {
+        tool: crate::report::ToolInfo::current(),
+        seed: args.seed,
+        negative_controls: args.negative_controls,
+        claims: reports
+            .into_iter()
+            .map(ClaimReport::without_timing)
+            .collect(),
+    };
+    serde_json::to_string_pretty(&out).map_err(|e| CliError::input("json", e.to_string()))
 }
 
 /// What `fuzz --json` prints.

@@ -12,6 +12,7 @@ pub mod fuzz;
 pub mod gains;
 pub mod graph;
 pub mod output;
+pub mod merge;
 pub mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -131,6 +132,8 @@ pub enum Command {
     Certify(certify::CertifyArgs),
     /// Re-verify a certificate file independently (exit 0 only if every step holds).
     Check(check::CheckArgs),
+    /// Combine the partial results of `fuzz --shard` or `simulate --monte-carlo --shard`.
+    Merge(merge::MergeArgs),
 }
 
 /// Runs a parsed command line.
@@ -144,5 +147,6 @@ pub fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Graph(a) => graph::run(a),
         Command::Certify(a) => certify::run(a),
         Command::Check(a) => check::run(a),
+        Command::Merge(a) => merge::run(a),
     }
 }

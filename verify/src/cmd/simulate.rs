@@ -74,6 +74,10 @@ pub struct SimulateArgs {
     /// (refused, and reported, when they are not statically hoverable).
     #[arg(long, value_name = "DELAY", requires = "fail")]
     pub reconfigure: Option<f64>,
+    /// Monte Carlo: fly only shard K of N (0 <= K < N: every N-th chunk of samples, from K) and write
+    /// its partial result, DIR/partial-K-of-N.json, for `hoverproof merge`.
+    #[arg(long, value_name = "K/N", value_parser = fuzz::Shard::parse, requires = "monte_carlo")]
+    pub shard: Option<fuzz::Shard>,
 }
 
 /// The hover flown by `--fail` without `--scenario` \[s\]: long enough for the thesis gains (7.6) to
@@ -549,6 +553,13 @@ fn run_monte_carlo(args: &SimulateArgs, sc: Scenario, n: usize) -> Result<(), Cl
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs · {elapsed} · eta {eta}")
             .expect("valid template"),
     );
+    if let Some(shard) = args.shard {
+        let path =
+            crate::cmd::merge::monte_carlo_partial(args, &sim, &sampler, shard, &dir, &progress)?;
+        progress.finish_and_clear();
+        println!("wrote {}", path.display());
+        return Ok(());
+    }
     let report = monte_carlo::run_and_write(&dir, &sim, &sampler, &progress, !args.no_figures)?;
     progress.finish_and_clear();
     if let Some(target) = &json_target {
