@@ -19,6 +19,8 @@ use nalgebra::{SMatrix, SVector, SymmetricEigen, Vector3};
 use serde::Serialize;
 use serde_json::{Value, json};
 
+mod certifiers;
+
 use crate::proof_graph::{GraphAnalysis, MAIN_RESULT, ProofGraph, is_finding};
 use crate::registry::{AuditContext, Verdict};
 
@@ -68,11 +70,9 @@ pub struct CertifiedLine {
 /// A certifier: returns its line for the audited platform and gains, or None if it has nothing.
 pub type Certifier = fn(&AuditContext) -> Option<CertifiedLine>;
 
-/// The certifiers whose lines join the bottom line.
-// TODO(i14a, i14b): register the certified region of attraction and the certified answer on
-// whether V of (6.15)–(6.17) decreases near hover here; each line is printed under Prop 6.1 and
-// written to `summary.certified` in the JSON.
-pub const CERTIFIERS: &[Certifier] = &[];
+/// The certifiers whose lines join the bottom line: each line is printed under Prop 6.1 and
+/// written to `summary.certified` in the JSON.
+pub const CERTIFIERS: &[Certifier] = &[certifiers::region_of_attraction, certifiers::thesis_v];
 
 /// The `summary` object of the JSON and the first lines of every report.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -181,7 +181,9 @@ pub fn summarise(view: &AuditView) -> Summary {
     let ctx = view.ctx;
     let local = LocalFacts::of(ctx);
     let admissible = admissibility(ctx);
-    let near_hover = local.as_ref().map(|l| v_decrease_near_hover(ctx, l));
+    // The certified LMI answer when it decides; else the floating-point grid.
+    let near_hover = certifiers::v_decreases_answer(ctx)
+        .or_else(|| local.as_ref().map(|l| v_decrease_near_hover(ctx, l)));
     let some_gains = gains_exist(ctx);
     let mut questions = vec![
         near_hover.clone().unwrap_or_else(|| Answer {

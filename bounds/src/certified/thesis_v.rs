@@ -482,9 +482,7 @@ fn rigorous_jacobian(controller: &HoverController<f64>) -> Option<IMat> {
         .jacobian_at_hover()
         .ok()?;
     let t = |i: usize| if (6..9).contains(&i) { 2.0 } else { 1.0 };
-    Some(IMat::from_fn(12, |i, j| {
-        a_eta[i][j] * point(t(i) / t(j))
-    }))
+    Some(IMat::from_fn(12, |i, j| a_eta[i][j] * point(t(i) / t(j))))
 }
 
 #[cfg(test)]
@@ -499,7 +497,9 @@ mod tests {
         assert!(lmi.with_jacobian_enclosure(enc.clone()).is_some());
         // Negative control: without the chart similarity the enclosure is refused.
         let reference = Reference::hover_at(Vector3::zeros());
-        let raw = model::chart::ChartLoop::new(&c, &reference).jacobian_at_hover().unwrap();
+        let raw = model::chart::ChartLoop::new(&c, &reference)
+            .jacobian_at_hover()
+            .unwrap();
         let unmapped = IMat::from_fn(12, |i, j| raw[i][j]);
         let (lmi, _) = HoverLmi::new(&c);
         assert!(lmi.with_jacobian_enclosure(unmapped).is_none());

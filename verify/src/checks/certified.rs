@@ -98,7 +98,12 @@ fn certified(
 
 /// Sec 6.5 v-upper-bound, certified.
 pub fn v_upper_bound(ctx: &AuditContext) -> Outcome {
-    certified(ctx, "Sec 6.5 v-upper-bound", false, crate::checks::proof_chain::v_upper_bound)
+    certified(
+        ctx,
+        "Sec 6.5 v-upper-bound",
+        false,
+        crate::checks::proof_chain::v_upper_bound,
+    )
 }
 
 /// Sec 6.5 v-lower-bound, certified (the control is the bound with 0.1 in front, which must prove).

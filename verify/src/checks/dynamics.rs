@@ -524,12 +524,36 @@ pub fn prop_6_1_with(ctx: &AuditContext, modify: impl Fn(&mut HoverController<f6
             json!({ "gains": { "kp": ctrl.gains.kp, "kv": ctrl.gains.kv, "kR": ctrl.gains.kr, "kw": ctrl.gains.kw }, "eigenvalue": worst, "reference": [1.0, -2.0, 3.0] }),
         );
     }
+    // Sec. 4.1's 𝒰 (thrust limits): an equilibrium the saturated plant cannot hold is not called
+    // stable, whatever the unsaturated linearisation says (issue 18, bug 7).
+    if let Some(t) = model::analysis::hover_input_within_thrust_limits(&ctx.platform)
+        && !t.within
+    {
+        return Outcome::not_checked(format!(
+            "{}: the saturated plant cannot hold the hover equilibrium{}, so Prop 6.1 (analysed without saturation) says nothing about this platform",
+            t.describe(),
+            if t.decided {
+                ""
+            } else {
+                " (no in-limits hover input found by the direction search)"
+            }
+        ));
+    }
+    if premises_feasible == Some(false) {
+        // The proposition is an implication: with (6.11) unsatisfiable for the audited gains it does
+        // not apply to them (not violated); the conclusion holds for another reason.
+        return Outcome::undischarged(
+            format!(
+                "premise (6.11) cannot be met for these gains (bounds obstruction certificate over every admissible c1, c2), so the proposition does not cover them; its conclusion, LES at hover, holds by linearisation instead (Jacobian Hurwitz, slowest rate {:.4} 1/s), with no region established",
+                lin.slowest_rate()
+            ),
+            evidence.clone(),
+            json!({ "premise": "(6.11)", "gains": { "kp": ctrl.gains.kp, "kv": ctrl.gains.kv, "kR": ctrl.gains.kr, "kw": ctrl.gains.kw }, "premises": evidence["premises"].clone() }),
+        );
+    }
     let caveat = match premises_feasible {
-        Some(false) => {
-            "but the proposition's sufficient condition (6.11) cannot be met for these gains (bounds obstruction certificate, every admissible c1, c2), so the thesis's proof does not cover them — the conclusion holds for another reason"
-        }
         Some(true) => "and the premises (6.8)–(6.11) are satisfiable for these gains",
-        None => "the premises could not be evaluated (see evidence)",
+        _ => "the premises could not be evaluated (see evidence)",
     };
     Outcome::verified(
         format!(

@@ -11,8 +11,8 @@ pub mod classify;
 pub mod fuzz;
 pub mod gains;
 pub mod graph;
-pub mod output;
 pub mod merge;
+pub mod output;
 pub mod simulate;
 
 use clap::{Parser, Subcommand};

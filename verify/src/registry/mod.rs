@@ -11,12 +11,12 @@ use std::fmt;
 
 use serde::{Serialize, Serializer};
 
-pub use dependencies::{
-    Dependencies, DependencyTable, PROOF_GRAPH_TOML, dependencies, parse_table, table,
-};
 pub use crate::judge::{
     AnalysisParams, AuditContext, CheckFn, DEFAULT_BUDGET, DEFAULT_SEED, DEFAULT_TOLERANCE,
     Outcome, Verdict,
+};
+pub use dependencies::{
+    Dependencies, DependencyTable, PROOF_GRAPH_TOML, dependencies, parse_table, table,
 };
 
 /// A claim's identifier, exactly the thesis label: "(6.28)", "(D.6)", "Prop 6.1", "Def 3.1",

@@ -396,13 +396,6 @@ pub fn parse_sample_row(line: &str) -> Option<Sample> {
     })
 }
 
-fn io_error(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
-    move |e| CliError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
-}
-
 /// Runs the campaign and writes samples.csv (streamed as the samples complete),
 /// region_of_attraction.csv, monte_carlo.json and region_of_attraction.svg into `dir`.
 pub fn run_and_write(

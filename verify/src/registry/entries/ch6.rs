@@ -563,6 +563,13 @@ pub(super) fn claims() -> Vec<Claim> {
             la::vdot_bound,
         ),
         c(
+            "Sec 6.5 thesis-V-near-hover",
+            INEQ,
+            "6.5",
+            "What (6.1) needs of V: V of (6.15)–(6.17) decreases along the closed loop near hover (V̇ < 0 for small x ≠ 0) for some admissible c1, c2 ((6.8)–(6.10)).",
+            crate::checks::certified::thesis_v_kappa_one,
+        ),
+        c(
             "Sec 6.5 vdot-quadratic-form",
             IDENT,
             "6.5",

@@ -239,5 +239,12 @@ pub(super) fn claims() -> Vec<Claim> {
             "c1, c2 can be tuned automatically: maximise the (6.11) margin subject to (6.8)–(6.10); the result is legal and as close as possible to (6.11).",
             crate::checks::admissibility::tuning,
         ),
+        c(
+            "Sec 8.2 weighted-V-near-hover",
+            COND,
+            "8.2",
+            "With a weight κ on V2 (the Sec. 8.2 improvement), some admissible (c1, c2, κ) make V1 + κV2 decrease along the closed loop near hover.",
+            crate::checks::certified::thesis_v_weighted,
+        ),
     ]
 }
