@@ -121,6 +121,10 @@ impl AuditView<'_> {
             set.extend(s.unsupported_by.iter().cloned());
             set.extend(s.premises_not_discharged.iter().cloned());
         }
+        // A result is not its own decider (Prop 6.1 is itself undischarged: its premises are listed).
+        for id in ids {
+            set.remove(*id);
+        }
         // Closest to the result first (edges from it backwards), then the global rank.
         let mut dist: std::collections::HashMap<String, usize> = Default::default();
         let mut frontier: Vec<String> = ids.iter().map(|s| s.to_string()).collect();
@@ -537,7 +541,7 @@ fn prop_6_1(view: &AuditView, local: Option<&LocalFacts>, adm: &Admissibility) -
     let holds_instead = local.map(|l| {
         if l.hurwitz() {
             format!(
-                "local exponential stability of hover by Lyapunov's indirect method: the exact closed-loop Jacobian is Hurwitz, slowest rate {} 1/s (max Re λ = {}) — no region of attraction",
+                "local exponential stability of hover by Lyapunov's indirect method: the exact closed-loop Jacobian is Hurwitz, slowest rate {} 1/s (max Re λ = {}) — a region of attraction only from the certificate below, if any",
                 fixed(l.lin.slowest_rate()),
                 fixed(l.lin.spectral_abscissa())
             )

@@ -451,7 +451,10 @@ impl AuditReport {
             .filter(|c| {
                 matches!(
                     c.verdict,
-                    Verdict::Violated | Verdict::Inconsistent | Verdict::Unstated
+                    Verdict::Violated
+                        | Verdict::Inconsistent
+                        | Verdict::Unstated
+                        | Verdict::Undischarged
                 )
             })
             .collect();
@@ -516,7 +519,9 @@ pub const DEFAULT_WIDTH: usize = 160;
 
 fn verdict_md(v: Verdict) -> String {
     match v {
-        Verdict::Violated | Verdict::Inconsistent => format!("**{}**", v.as_str()),
+        Verdict::Violated | Verdict::Inconsistent | Verdict::Undischarged => {
+            format!("**{}**", v.as_str())
+        }
         _ => v.as_str().to_string(),
     }
 }

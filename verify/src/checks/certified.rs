@@ -166,12 +166,21 @@ pub fn thesis_v_weighted(ctx: &AuditContext) -> Outcome {
     let ev = json!({ "free_kappa": lmi_json(&v.free_kappa), "admissible": v.admissible,
         "spectral_abscissa": v.spectral_abscissa, "enclosure": v.enclosure });
     match &v.free_kappa {
+        // One witness point, checked by interval Cholesky; not `verified` while the Hessians of V
+        // are enclosed by an f64 radius rather than rigorously (see the evidence).
         LmiVerdict::Feasible(f) => Outcome::holds_on_samples(
             format!(
-                "V = V1 + κV2 decreases near hover at c1 = {:.4}, c2 = {:.4}, κ = {:.3}: P_V ≻ 0 and AᵀP_V + P_V A ≺ 0 certified by interval Cholesky (pivots ≥ {:.3e}, {:.3e}) for every A in the enclosure — {}",
+                "V = V1 + κV2 decreases near hover at c1 = {:.4}, c2 = {:.4}, κ = {:.3}: P_V ≻ 0 and AᵀP_V + P_V A ≺ 0 by interval Cholesky (pivots ≥ {:.3e}, {:.3e}) at 1 witness point — {}",
                 f.c1, f.c2, f.kappa, f.p_pivot, f.vdot_pivot, v.enclosure
             ),
-            ev,
+            {
+                let mut ev = ev;
+                ev["samples"] = json!(1);
+                ev["sampler"] = json!(
+                    "one witness (c1, c2, κ) found by a zooming grid of the admissible box, checked by interval Cholesky"
+                );
+                ev
+            },
         ),
         LmiVerdict::Infeasible(c) => Outcome::violated(
             format!(

@@ -626,7 +626,6 @@ mod tests {
             ("(5.22)", eq_5_22),
             ("(6.2)", eq_6_2),
             ("(7.1)", eq_7_1),
-            ("Prop 6.1", prop_6_1),
         ] {
             let o = f(&c);
             assert_eq!(
@@ -637,6 +636,9 @@ mod tests {
                 o.evidence
             );
         }
+        // Prop 6.1 for gains (7.6): (6.11) cannot hold, so the implication does not cover them.
+        let p = prop_6_1(&c);
+        assert_eq!(p.verdict, Verdict::Undischarged, "{}", p.summary);
         let d = def_4_1(&c);
         assert_eq!(d.verdict, Verdict::Inconsistent, "{}", d.summary);
         let p = prop_6_1(&c);

@@ -35,7 +35,7 @@ pub enum EdgeKind {
 pub fn is_finding(v: Verdict) -> bool {
     matches!(
         v,
-        Verdict::Violated | Verdict::Inconsistent | Verdict::Unstated
+        Verdict::Violated | Verdict::Inconsistent | Verdict::Unstated | Verdict::Undischarged
     )
 }
 
