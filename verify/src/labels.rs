@@ -86,7 +86,7 @@ pub fn not_the_thesis(text: &str) -> Option<String> {
         let shown: String = title.chars().take(60).collect();
         return Some(format!(
             "its first line is {:?}, not the thesis title",
-            crate::cmd::output::escape_controls(&shown)
+            escape_controls(&shown)
         ));
     }
     let f = label_fingerprint(text);
@@ -314,4 +314,21 @@ mod tests {
         assert_eq!(l[0].id, "Theorem B.1");
         assert_eq!(l[0].chapter, "B");
     }
+}
+
+/// Replaces control characters (and the Unicode bidi overrides) of user-supplied text by escapes, so
+/// a platform or scenario name cannot move the cursor, clear the terminal or fake a line.
+pub fn escape_controls(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        if c.is_control()
+            || ('\u{202a}'..='\u{202e}').contains(&c)
+            || ('\u{2066}'..='\u{2069}').contains(&c)
+        {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }

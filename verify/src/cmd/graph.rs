@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use super::CliError;
 use super::audit::ContextArgs;
-use crate::proof_graph::render::{Scope, to_dot, to_svg};
+use super::graph_render::{Scope, to_dot, to_svg};
 use crate::report::run_audit;
 
 /// Arguments of `hoverproof graph`.

@@ -11,6 +11,7 @@ pub mod classify;
 pub mod fuzz;
 pub mod gains;
 pub mod graph;
+pub mod graph_render;
 pub mod merge;
 pub mod output;
 pub mod simulate;

@@ -191,22 +191,7 @@ where
     })
 }
 
-/// Replaces control characters (and the Unicode bidi overrides) of user-supplied text by escapes, so
-/// a platform or scenario name cannot move the cursor, clear the terminal or fake a line.
-pub fn escape_controls(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        if c.is_control()
-            || ('\u{202a}'..='\u{202e}').contains(&c)
-            || ('\u{2066}'..='\u{2069}').contains(&c)
-        {
-            out.extend(c.escape_default());
-        } else {
-            out.push(c);
-        }
-    }
-    out
-}
+pub use crate::labels::escape_controls;
 
 #[cfg(test)]
 mod tests {

@@ -6,8 +6,6 @@
 //! `same_finding_as` is counted once, under its root) and ranked by how much of the main result
 //! (Prop 6.1) they break.
 
-pub mod render;
-
 use std::collections::{BTreeSet, HashMap};
 
 use petgraph::Direction;

@@ -3,7 +3,7 @@
 //!
 //! One declarative table, `proof_graph.toml` beside this file, parsed once. The graph itself, and
 //! everything computed from it at run time (support, downstream claims, root findings), is in
-//! [`crate::proof_graph`].
+//! the `proof_graph` module.
 
 use std::collections::BTreeMap;
 use std::sync::OnceLock;

@@ -14,7 +14,7 @@ use layout::std_shapes::render::get_shape_size;
 use layout::std_shapes::shapes::{Arrow, Element, LineEndKind, ShapeKind};
 use layout::topo::layout::VisualGraph;
 
-use super::{EdgeKind, MAIN_RESULT};
+use crate::proof_graph::{EdgeKind, MAIN_RESULT};
 use crate::registry::Verdict;
 use crate::report::AuditReport;
 
