@@ -1296,6 +1296,7 @@ pub fn prop_4_3(ctx: &AuditContext) -> Outcome {
 /// d⋆ is "independent of the specific hovering configuration": true when dim 𝔉_B = 1 (d⋆ unique up to
 /// sign), not when dim 𝔉_B ≥ 2, where other admissible ũ give other d⋆ (evidence: the Y hexarotor).
 pub fn eq_4_9(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     let an = Analysis::of(&ctx.platform);
     let mut evidence = serde_json::Map::new();
     if let Some(s) = &an.hover.solution {
@@ -1347,7 +1348,7 @@ pub fn eq_4_9(ctx: &AuditContext) -> Outcome {
     out = out.annotate(&format!(
         "the text after (4.9) calls d⋆ independent of the hovering configuration; with dim 𝔉_B ≥ 2 it is not: on the Y hexarotor two positive hover inputs in ker F2 give d⋆ {angle:.3} rad apart"
     ));
-    out
+    out.as_conformance()
 }
 
 /// Prop 4.4: a GTM with |𝒞| < 4 controllable rotors is never statically hoverable — random 1–3 rotor
@@ -1863,12 +1864,13 @@ mod tests {
             ("(4.6)", eq_4_6(&c)),
             ("Def 4.4", def_4_4(&c)),
             ("Prop 4.3", prop_4_3(&c)),
-            ("(4.9)", eq_4_9(&c)),
             ("Prop 4.4", prop_4_4(&c)),
             ("Sec 5.1", platform_class(&c)),
         ] {
             assert_eq!(o.verdict, Verdict::Verified, "{name}: {}", o.summary);
         }
+        // (4.9) is a transcription: conformance (verdict rule 4).
+        assert_eq!(eq_4_9(&c).verdict, Verdict::Conformance);
         assert_eq!(prop_4_2(&c).verdict, Verdict::HoldsOnSamples);
         assert_eq!(
             feasible_near_equilibrium(&c).verdict,

@@ -309,7 +309,8 @@ pub fn eq_5_2(ctx: &AuditContext) -> Outcome {
 
 /// (5.4): the controller's f_r against −K_p e_p − K_v v + mg e3.
 pub fn eq_5_4(ctx: &AuditContext) -> Outcome {
-    eq_5_4_with(ctx, reference_force_from_text)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_5_4_with(ctx, reference_force_from_text).as_conformance()
 }
 
 /// (5.4) against a supplied formula (the negative control flips a sign).
@@ -369,7 +370,8 @@ pub fn eq_5_6(ctx: &AuditContext) -> Outcome {
 
 /// (5.10): τ_r = ω × Jω − K_R e_R − K_ω ω, with R_d and e_R rebuilt independently.
 pub fn eq_5_10(ctx: &AuditContext) -> Outcome {
-    eq_5_10_with(ctx, reference_moment_from_text)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_5_10_with(ctx, reference_moment_from_text).as_conformance()
 }
 
 /// (5.10) against a supplied formula.
@@ -402,6 +404,7 @@ pub fn eq_5_10_with(
 
 /// (5.24): Lee's τ̃_r = ω × Jω − K_R e_R − K_ω e_ω − J(ω × RᵀR_d ω_d − RᵀR_d ω̇_d), e_ω = ω − RᵀR_d ω_d.
 pub fn eq_5_24(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     let Some(rig) = Rig::of(ctx) else {
         return outside_class();
     };
@@ -433,6 +436,7 @@ pub fn eq_5_24(ctx: &AuditContext) -> Outcome {
             (res, p)
         },
     )
+    .as_conformance()
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -525,6 +529,7 @@ pub fn eq_5_13(ctx: &AuditContext) -> Outcome {
 
 /// (5.14): u_τ = F2† τ_r, against F2ᵀ(F2F2ᵀ)⁻¹ τ_r (independent of the SVD pseudo-inverse).
 pub fn eq_5_14(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     let Some(audited) = Rig::of(ctx) else {
         return outside_class();
     };
@@ -536,10 +541,12 @@ pub fn eq_5_14(ctx: &AuditContext) -> Outcome {
             point(&rig, &s, &r),
         )
     })
+    .as_conformance()
 }
 
 /// (5.15): u_f = u_r − u_τ = b̂ c.
 pub fn eq_5_15(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     let Some(audited) = Rig::of(ctx) else {
         return outside_class();
     };
@@ -554,6 +561,7 @@ pub fn eq_5_15(ctx: &AuditContext) -> Outcome {
         let want: Vec<f64> = rig.hover.b_hat.iter().map(|b| b * t.c).collect();
         (rel(&u_f, &want), point(&rig, &s, &r))
     })
+    .as_conformance()
 }
 
 /// (5.16): c = argmin_c ‖R F1 b̂ c − (f_r − R F1 F2† τ_r)‖², checked against the normal equation
@@ -780,7 +788,14 @@ mod tests {
             ("(5.24)", eq_5_24),
         ] {
             let o = f(&c);
-            assert_eq!(o.verdict, Verdict::Verified, "{name}: {}", o.summary);
+            // Pure transcriptions are conformance (verdict rule 4).
+            let conformance = ["(5.4)", "(5.10)", "(5.14)", "(5.15)", "(5.24)"];
+            let want = if conformance.contains(&name) {
+                Verdict::Conformance
+            } else {
+                Verdict::Verified
+            };
+            assert_eq!(o.verdict, want, "{name}: {}", o.summary);
         }
         let r2 = remark_2(&c);
         assert_eq!(r2.verdict, Verdict::Violated, "{}", r2.summary);

@@ -155,23 +155,28 @@ pub fn kinematics(ctx: &AuditContext, translational: bool) -> Outcome {
 
 /// (2.1): v = ṗ.
 pub fn eq_2_1(ctx: &AuditContext) -> Outcome {
-    kinematics(ctx, true)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    kinematics(ctx, true).as_conformance()
 }
 /// (2.2): Ṙ = R S(ω), ω in the body frame.
 pub fn eq_2_2(ctx: &AuditContext) -> Outcome {
-    kinematics(ctx, false)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    kinematics(ctx, false).as_conformance()
 }
 /// (2.20).
 pub fn eq_2_20(ctx: &AuditContext) -> Outcome {
-    open_loop(ctx, ModelPart::LinearDynamics)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    open_loop(ctx, ModelPart::LinearDynamics).as_conformance()
 }
 /// (2.21).
 pub fn eq_2_21(ctx: &AuditContext) -> Outcome {
-    open_loop(ctx, ModelPart::AngularDynamics)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    open_loop(ctx, ModelPart::AngularDynamics).as_conformance()
 }
 /// (2.22).
 pub fn eq_2_22(ctx: &AuditContext) -> Outcome {
-    open_loop(ctx, ModelPart::Model)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    open_loop(ctx, ModelPart::Model).as_conformance()
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -629,13 +634,14 @@ mod tests {
             ("Prop 6.1", prop_6_1),
         ] {
             let o = f(&c);
-            assert_eq!(
-                o.verdict,
-                Verdict::Verified,
-                "{name}: {} {}",
-                o.summary,
-                o.evidence
-            );
+            // Pure transcriptions are conformance (verdict rule 4).
+            let conformance = ["(2.1)", "(2.2)", "(2.20)", "(2.21)", "(2.22)"];
+            let want = if conformance.contains(&name) {
+                Verdict::Conformance
+            } else {
+                Verdict::Verified
+            };
+            assert_eq!(o.verdict, want, "{name}: {} {}", o.summary, o.evidence);
         }
         let d = def_4_1(&c);
         assert_eq!(d.verdict, Verdict::Inconsistent, "{}", d.summary);

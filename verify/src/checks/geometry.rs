@@ -265,7 +265,8 @@ pub fn def_2_1_with(ctx: &AuditContext, f_of: impl Fn(&Platform) -> DMatrix<f64>
 
 /// (2.3): ᴮp_i = l R_Z(θ_i) e1 with the printed θ_i.
 pub fn eq_2_3(ctx: &AuditContext) -> Outcome {
-    eq_2_3_with(ctx, theta_printed)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_2_3_with(ctx, theta_printed).as_conformance()
 }
 
 /// (2.3) with θ_i supplied (the negative control passes a wrong θ).
@@ -383,7 +384,8 @@ pub fn eq_2_4_with(ctx: &AuditContext, compose: impl Fn(f64, f64, f64) -> Matrix
 /// (2.5): w_i = ‖w_i‖ ŵ_i = k_i w_i z_Pi with k_i ∈ {−1, 1}: needs a unit z_Pi (the model normalises
 /// the axis on validation) and rejects any other k_i.
 pub fn eq_2_5(ctx: &AuditContext) -> Outcome {
-    eq_2_5_with(ctx, |validated, _raw| validated.axis())
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_2_5_with(ctx, |validated, _raw| validated.axis()).as_conformance()
 }
 
 /// (2.5) with the axis used for z_Pi supplied (validated rotor, raw rotor) → axis.
@@ -428,7 +430,8 @@ pub fn eq_2_5_with(ctx: &AuditContext, axis: impl Fn(&Rotor, &Rotor) -> Vector3<
 
 /// (2.6): f_i = k_i c_f ‖w_i‖² ŵ_i = c_f w_i² z_Pi, against the model's force column μ_1i u_i.
 pub fn eq_2_6(ctx: &AuditContext) -> Outcome {
-    eq_2_6_with(ctx, |cf, z, _k| force_column(cf, z))
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_2_6_with(ctx, |cf, z, _k| force_column(cf, z)).as_conformance()
 }
 
 /// (2.6) with the model's thrust per unit input supplied (c_f, z, k) → f_i / u_i.
@@ -458,7 +461,8 @@ pub fn eq_2_6_with(
 
 /// (2.7): τ_i^d = −c⁺_τ ‖w_i‖² ŵ_i = −k_i c⁺_τ w_i² z_Pi, against the model's moment column with c_f = 0.
 pub fn eq_2_7(ctx: &AuditContext) -> Outcome {
-    eq_2_7_with(ctx, |ct, k, p, z| moment_column(0.0, ct, k, p, z))
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_2_7_with(ctx, |ct, k, p, z| moment_column(0.0, ct, k, p, z)).as_conformance()
 }
 
 /// (2.7) with the model's drag per unit input supplied (c⁺_τ, k, p, z) → τ_i^d / u_i.
@@ -482,7 +486,8 @@ pub fn eq_2_7_with(
 
 /// (2.8): τ_i^t = r_Pi × f_i, against the model's moment column with c⁺_τ = 0.
 pub fn eq_2_8(ctx: &AuditContext) -> Outcome {
-    eq_2_8_with(ctx, |cf, k, p, z| moment_column(cf, 0.0, k, p, z))
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_2_8_with(ctx, |cf, k, p, z| moment_column(cf, 0.0, k, p, z)).as_conformance()
 }
 
 /// (2.8) with the model's thrust moment per unit input supplied (c_f, k, p, z) → τ_i^t / u_i.
@@ -615,11 +620,13 @@ pub fn sum_check_with(
 
 /// (2.9).
 pub fn eq_2_9(ctx: &AuditContext) -> Outcome {
-    sum_check(ctx, Sum::Force)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    sum_check(ctx, Sum::Force).as_conformance()
 }
 /// (2.10).
 pub fn eq_2_10(ctx: &AuditContext) -> Outcome {
-    sum_check(ctx, Sum::Drag)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    sum_check(ctx, Sum::Drag).as_conformance()
 }
 /// (2.11).
 pub fn eq_2_11(ctx: &AuditContext) -> Outcome {
@@ -627,13 +634,15 @@ pub fn eq_2_11(ctx: &AuditContext) -> Outcome {
 }
 /// (2.12): the total moment two ways (the model's F2 u, and Σ of (2.7) + (2.8) per rotor).
 pub fn eq_2_12(ctx: &AuditContext) -> Outcome {
-    sum_check(ctx, Sum::Moment)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    sum_check(ctx, Sum::Moment).as_conformance()
 }
 
 /// (2.13): f_c = F1 u, τ_c = F2 u (the model's wrench) equal the per-rotor sums of (2.6)–(2.8), on
 /// random platforms and inputs.
 pub fn eq_2_13(ctx: &AuditContext) -> Outcome {
-    eq_2_13_with(ctx, Allocation::new)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_2_13_with(ctx, Allocation::new).as_conformance()
 }
 
 /// (2.13) with the model's allocation supplied.
@@ -799,23 +808,28 @@ pub fn matrices_with(
 
 /// (2.14).
 pub fn eq_2_14(ctx: &AuditContext) -> Outcome {
-    matrices(ctx, Matrices::F1Columns)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    matrices(ctx, Matrices::F1Columns).as_conformance()
 }
 /// (2.15).
 pub fn eq_2_15(ctx: &AuditContext) -> Outcome {
-    matrices(ctx, Matrices::Mu)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    matrices(ctx, Matrices::Mu).as_conformance()
 }
 /// (2.16).
 pub fn eq_2_16(ctx: &AuditContext) -> Outcome {
-    matrices(ctx, Matrices::F2Columns)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    matrices(ctx, Matrices::F2Columns).as_conformance()
 }
 /// (2.17).
 pub fn eq_2_17(ctx: &AuditContext) -> Outcome {
-    matrices(ctx, Matrices::Nu)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    matrices(ctx, Matrices::Nu).as_conformance()
 }
 /// (2.18).
 pub fn eq_2_18(ctx: &AuditContext) -> Outcome {
-    matrices(ctx, Matrices::Stacked)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    matrices(ctx, Matrices::Stacked).as_conformance()
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -825,6 +839,7 @@ pub fn eq_2_18(ctx: &AuditContext) -> Outcome {
 /// Remark 1: the thrust direction f̂_c = f_c/‖f_c‖ of a feasible ū is (2.19) F1 ū/‖F1 ū‖: the unit vector
 /// of the per-rotor sum of (2.6) forces, on the audited platform at random feasible inputs.
 pub fn remark_1(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     let p = &ctx.platform;
     let a = Allocation::new(p);
     let sampler = format!(
@@ -850,15 +865,18 @@ pub fn remark_1(ctx: &AuditContext) -> Outcome {
             json!({ "u": u.as_slice() }),
         )
     })
+    .as_conformance()
 }
 
 /// (2.19): f̂_c = F1 ū/‖F1 ū‖ — the model's hover direction d* (analysis and controller) is (2.19)
 /// evaluated at its own hover input; at random feasible inputs the model's wrench gives (2.19).
 pub fn eq_2_19(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     eq_2_19_with(ctx, |f1, u| {
         let f = f1 * u;
         v3(&(&f / f.norm()))
     })
+    .as_conformance()
 }
 
 /// (2.19) with the formula under test supplied (F1, ū) → f̂_c.
@@ -1334,7 +1352,17 @@ mod tests {
             ("Sec 7.1", quadrotor_spurious(&c)),
             ("(7.3)", eq_7_3(&c)),
         ] {
-            assert_eq!(o.verdict, Verdict::Verified, "{name}: {}", o.summary);
+            // Pure transcriptions are conformance (verdict rule 4); `matrices` itself is not wrapped.
+            let conformance = [
+                "(2.3)", "(2.5)", "(2.6)", "(2.7)", "(2.8)", "(2.9)", "(2.10)", "(2.12)", "(2.13)",
+                "Remark 1", "(2.19)",
+            ];
+            let want = if conformance.contains(&name) {
+                Verdict::Conformance
+            } else {
+                Verdict::Verified
+            };
+            assert_eq!(o.verdict, want, "{name}: {}", o.summary);
         }
     }
 

@@ -456,6 +456,7 @@ fn v2_code(ctx: &AuditContext, st: &State) -> f64 {
 
 /// (6.16): the V1 the fuzzer differentiates equals the printed V1.
 pub fn eq_6_16(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     identity_on_samples(ctx, "(6.16)", STATE, |rng| {
         let st = State::draw(ctx, rng);
         let (a, b) = (
@@ -464,10 +465,12 @@ pub fn eq_6_16(ctx: &AuditContext) -> Outcome {
         );
         (rel(&[a], &[b]), st.json())
     })
+    .as_conformance()
 }
 
 /// (6.17): the V2 the fuzzer differentiates (model's Ψ, e_R) equals the printed V2.
 pub fn eq_6_17(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     identity_on_samples(ctx, "(6.17)", STATE, |rng| {
         let st = State::draw(ctx, rng);
         let (a, b) = (
@@ -476,12 +479,14 @@ pub fn eq_6_17(ctx: &AuditContext) -> Outcome {
         );
         (rel(&[a], &[b]), st.json())
     })
+    .as_conformance()
 }
 
 /// (6.15): V = V1 + V2, and its (6.57) bounds in the bounds crate bracket it (with the audited
 /// multipliers drawn on both sides of (E.1)/(E.3) the bracket needs M11, M21 ≻ 0 only for the
 /// lower side; here only the identity is claimed).
 pub fn eq_6_15(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     identity_on_samples(ctx, "(6.15)", STATE, |rng| {
         let st = State::draw(ctx, rng);
         let code = v1_code(ctx, &st) + v2_code(ctx, &st);
@@ -489,6 +494,7 @@ pub fn eq_6_15(ctx: &AuditContext) -> Outcome {
             + v2_printed(&ctx.platform.inertia, ctx.gains.kr, &st);
         (rel(&[code], &[printed]), st.json())
     })
+    .as_conformance()
 }
 
 // ---- Regrouping steps (6.28), (6.37), (6.40) ---------------------------------------------------
@@ -969,19 +975,17 @@ mod tests {
     #[test]
     fn definitions_are_verified_or_conformance() {
         let c = ctx();
-        for (id, f) in [
-            ("(6.15)", eq_6_15 as fn(&AuditContext) -> Outcome),
-            ("(6.16)", eq_6_16),
-            ("(6.17)", eq_6_17),
-            ("(6.42)", eq_6_42),
-        ] {
+        for (id, f) in [("(6.42)", eq_6_42 as fn(&AuditContext) -> Outcome)] {
             let o = f(&c);
             assert_eq!(o.verdict, Verdict::Verified, "{id}: {}", o.summary);
         }
         // Pure transcriptions: conformance, never counted as verified (their negative controls are
         // in wrong_printed_matrix_is_flagged).
         for (id, f) in [
-            ("(6.29)", eq_6_29 as fn(&AuditContext) -> Outcome),
+            ("(6.15)", eq_6_15 as fn(&AuditContext) -> Outcome),
+            ("(6.16)", eq_6_16),
+            ("(6.17)", eq_6_17),
+            ("(6.29)", eq_6_29),
             ("(6.30)", eq_6_30),
             ("(6.38)", eq_6_38),
             ("(6.39)", eq_6_39),
