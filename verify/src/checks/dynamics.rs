@@ -638,6 +638,9 @@ mod tests {
             let conformance = ["(2.1)", "(2.2)", "(2.20)", "(2.21)", "(2.22)"];
             let want = if conformance.contains(&name) {
                 Verdict::Conformance
+            } else if name == "Prop 6.1" {
+                // (6.11) cannot hold for the gains (7.6): the premise is undischarged (bottom line).
+                Verdict::Undischarged
             } else {
                 Verdict::Verified
             };
