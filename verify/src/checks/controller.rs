@@ -240,7 +240,7 @@ fn terms(rig: &Rig, s: &State<f64>, r: &Reference<f64>) -> ControlTerms<f64> {
 
 /// (4.7): u = δ b̂ with δ = mg/‖F1 b̂‖ gives F2 u = 0 and R F1 u = mg e3 for any R with R d⋆ = e3.
 pub fn eq_4_7(ctx: &AuditContext) -> Outcome {
-    eq_4_7_scaled(ctx, 1.0)
+    eq_4_7_scaled(ctx, 1.0).promised("the hover input gives zero moment and R F1 u = mg e3")
 }
 
 /// (4.7) with δ multiplied by `scale` (the negative control uses 1.01).
@@ -301,6 +301,7 @@ pub fn eq_5_2(ctx: &AuditContext) -> Outcome {
             )
         },
     )
+    .promised("F1 b̂/‖F1 b̂‖ is the thrust direction of every u = s b̂, s > 0")
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -366,6 +367,7 @@ pub fn eq_5_6(ctx: &AuditContext) -> Outcome {
             (ortho.max(det).max(maps).max(indep), p)
         },
     )
+    .promised("R_d is a rotation with R_d d⋆ = f̂_r")
 }
 
 /// (5.10): τ_r = ω × Jω − K_R e_R − K_ω ω, with R_d and e_R rebuilt independently.
@@ -478,6 +480,7 @@ pub fn eq_5_11(ctx: &AuditContext) -> Outcome {
             point(&rig, &s, &r),
         )
     })
+    .promised("the mapper realises τ_r exactly and Rᵀf_r along d⋆")
 }
 
 /// (5.12): u_r = u_τ + u_f with u_τ ∈ Im A2 = Im F2ᵀ and u_f ∈ Im B2 = ker F2.
@@ -496,6 +499,7 @@ pub fn eq_5_12(ctx: &AuditContext) -> Outcome {
         let off_b = (&u_f - &b2 * (b2.transpose() * &u_f)).norm() / scale;
         (off_a.max(off_b), point(&rig, &s, &r))
     })
+    .promised("u_τ ∈ Im F2ᵀ and u_f ∈ ker F2")
 }
 
 /// (5.13): under u_r = u_τ + u_f, [m p̈; J ω̇] = −[mg e3; ω × Jω] + [R F1 (u_τ + u_f); F2 u_τ]
@@ -569,6 +573,7 @@ pub fn eq_5_15(ctx: &AuditContext) -> Outcome {
 /// golden-section minimisation over [−C, C] (C = 2‖ρ‖/‖a‖ + 1) to 1e-6 of (|c| + ‖ρ‖/‖a‖ + 1).
 pub fn eq_5_16(ctx: &AuditContext) -> Outcome {
     eq_5_16_with(ctx, |t| t.c)
+        .promised("c is the least-squares minimiser (normal equation and a direct minimisation)")
 }
 
 /// (5.16) for a supplied c (the negative control perturbs the mapper's c).

@@ -235,7 +235,9 @@ fn v3(d: &DVector<f64>) -> Vector3<f64> {
 /// matrices must therefore be a per-rotor function of the rotor data only: permuting the rotors
 /// permutes the columns of F (and nothing else changes).
 pub fn def_2_1(ctx: &AuditContext) -> Outcome {
-    def_2_1_with(ctx, |p| Allocation::new(p).f())
+    def_2_1_with(ctx, |p| Allocation::new(p).f()).promised(
+        "F is a per-rotor function of the rotor data (permuting rotors permutes its columns)",
+    )
 }
 
 /// Def 2.1 with the model's F supplied.
@@ -349,6 +351,7 @@ pub fn coplanar_premise_on(ctx: &AuditContext, platform: &Platform) -> Outcome {
 /// text's verbal description (rotations about the moved axes) equals the printed product.
 pub fn eq_2_4(ctx: &AuditContext) -> Outcome {
     eq_2_4_with(ctx, r_p_printed)
+    .promised("R_Pi is a rotation (RᵀR = I, det 1) and equals the verbal description (rotations about the moved axes)")
 }
 
 /// (2.4) with the composition supplied (the negative control passes another order).
@@ -630,7 +633,7 @@ pub fn eq_2_10(ctx: &AuditContext) -> Outcome {
 }
 /// (2.11).
 pub fn eq_2_11(ctx: &AuditContext) -> Outcome {
-    sum_check(ctx, Sum::ThrustMoment)
+    sum_check(ctx, Sum::ThrustMoment).promised("S(p_i) z_Pi = p_i × z_Pi summed over the rotors")
 }
 /// (2.12): the total moment two ways (the model's F2 u, and Σ of (2.7) + (2.8) per rotor).
 pub fn eq_2_12(ctx: &AuditContext) -> Outcome {

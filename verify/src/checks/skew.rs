@@ -27,7 +27,7 @@ pub fn vee_printed(m: &Matrix3<f64>) -> Vector3<f64> {
 
 /// (A.1): S(v) w = v × w for all v, w (the property that defines S).
 pub fn a1(ctx: &AuditContext) -> Outcome {
-    a1_with(ctx, |v, w| v.cross(w))
+    a1_with(ctx, |v, w| v.cross(w)).promised("S(v) w = v × w")
 }
 
 /// (A.1) with the right-hand side supplied.

@@ -154,6 +154,16 @@ impl Outcome {
         self
     }
 
+    /// Names what a `verified` definition check established (verdict rule 4: a definition is
+    /// verified for what it promises, not for matching its printed formula); other verdicts pass
+    /// through unchanged.
+    pub fn promised(mut self, what: &str) -> Self {
+        if self.verdict == Verdict::Verified {
+            self.summary = format!("{what}: {}", self.summary);
+        }
+        self
+    }
+
     /// `not_checked`, with the reason as the summary.
     pub fn not_checked(reason: impl Into<String>) -> Self {
         let reason = reason.into();
@@ -187,5 +197,20 @@ impl Outcome {
             "background result, no check needed: {}",
             why.into()
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn conformance_and_promised_touch_only_verified() {
+        let v = Outcome::verified("agrees", json!({}));
+        assert_eq!(v.clone().as_conformance().verdict, Verdict::Conformance);
+        assert!(v.clone().promised("Ψ ≥ 0").summary.starts_with("Ψ ≥ 0: "));
+        let bad = Outcome::violated("fails", json!({}), json!({}));
+        assert_eq!(bad.clone().as_conformance().verdict, Verdict::Violated);
+        assert_eq!(bad.clone().promised("x").summary, "fails");
     }
 }
