@@ -457,29 +457,37 @@ fn v2_code(ctx: &AuditContext, st: &State) -> f64 {
 /// (6.16): the V1 the fuzzer differentiates equals the printed V1.
 pub fn eq_6_16(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_6_16_with(ctx, v1_printed).as_conformance()
+}
+
+/// (6.16) against a supplied V1 (the negative control drops a ½).
+fn eq_6_16_with(ctx: &AuditContext, printed: fn(f64, f64, &State) -> f64) -> Outcome {
     identity_on_samples(ctx, "(6.16)", STATE, |rng| {
         let st = State::draw(ctx, rng);
         let (a, b) = (
             v1_code(ctx, &st),
-            v1_printed(ctx.platform.mass, ctx.gains.kp, &st),
+            printed(ctx.platform.mass, ctx.gains.kp, &st),
         );
         (rel(&[a], &[b]), st.json())
     })
-    .as_conformance()
 }
 
 /// (6.17): the V2 the fuzzer differentiates (model's Ψ, e_R) equals the printed V2.
 pub fn eq_6_17(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_6_17_with(ctx, v2_printed).as_conformance()
+}
+
+/// (6.17) against a supplied V2 (the negative control flips the cross term).
+fn eq_6_17_with(ctx: &AuditContext, printed: fn(&Matrix3<f64>, f64, &State) -> f64) -> Outcome {
     identity_on_samples(ctx, "(6.17)", STATE, |rng| {
         let st = State::draw(ctx, rng);
         let (a, b) = (
             v2_code(ctx, &st),
-            v2_printed(&ctx.platform.inertia, ctx.gains.kr, &st),
+            printed(&ctx.platform.inertia, ctx.gains.kr, &st),
         );
         (rel(&[a], &[b]), st.json())
     })
-    .as_conformance()
 }
 
 /// (6.15): V = V1 + V2, and its (6.57) bounds in the bounds crate bracket it (with the audited
@@ -998,6 +1006,19 @@ mod tests {
             let o = f(&c);
             assert_eq!(o.verdict, Verdict::Conformance, "{id}: {}", o.summary);
         }
+    }
+
+    #[test]
+    fn wrong_printed_v_is_flagged() {
+        // Negative controls of the (6.16), (6.17) conformance checks: a lost ½, a flipped cross term.
+        let c = ctx();
+        let v1_wrong =
+            |m: f64, kp: f64, st: &State| v1_printed(m, kp, st) + 0.5 * kp * st.ep.norm_squared();
+        assert_eq!(eq_6_16_with(&c, v1_wrong).verdict, Verdict::Violated);
+        let v2_wrong = |j: &Matrix3<f64>, kr: f64, st: &State| {
+            v2_printed(j, kr, st) - 2.0 * st.c2 * attitude_error(&st.r, &st.rd).dot(&st.w)
+        };
+        assert_eq!(eq_6_17_with(&c, v2_wrong).verdict, Verdict::Violated);
     }
 
     #[test]
