@@ -240,7 +240,7 @@ fn terms(rig: &Rig, s: &State<f64>, r: &Reference<f64>) -> ControlTerms<f64> {
 
 /// (4.7): u = δ b̂ with δ = mg/‖F1 b̂‖ gives F2 u = 0 and R F1 u = mg e3 for any R with R d⋆ = e3.
 pub fn eq_4_7(ctx: &AuditContext) -> Outcome {
-    eq_4_7_scaled(ctx, 1.0)
+    eq_4_7_scaled(ctx, 1.0).promised("the hover input gives zero moment and R F1 u = mg e3")
 }
 
 /// (4.7) with δ multiplied by `scale` (the negative control uses 1.01).
@@ -301,6 +301,7 @@ pub fn eq_5_2(ctx: &AuditContext) -> Outcome {
             )
         },
     )
+    .promised("F1 b̂/‖F1 b̂‖ is the thrust direction of every u = s b̂, s > 0")
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -309,7 +310,8 @@ pub fn eq_5_2(ctx: &AuditContext) -> Outcome {
 
 /// (5.4): the controller's f_r against −K_p e_p − K_v v + mg e3.
 pub fn eq_5_4(ctx: &AuditContext) -> Outcome {
-    eq_5_4_with(ctx, reference_force_from_text)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_5_4_with(ctx, reference_force_from_text).as_conformance()
 }
 
 /// (5.4) against a supplied formula (the negative control flips a sign).
@@ -365,11 +367,13 @@ pub fn eq_5_6(ctx: &AuditContext) -> Outcome {
             (ortho.max(det).max(maps).max(indep), p)
         },
     )
+    .promised("R_d is a rotation with R_d d⋆ = f̂_r")
 }
 
 /// (5.10): τ_r = ω × Jω − K_R e_R − K_ω ω, with R_d and e_R rebuilt independently.
 pub fn eq_5_10(ctx: &AuditContext) -> Outcome {
-    eq_5_10_with(ctx, reference_moment_from_text)
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_5_10_with(ctx, reference_moment_from_text).as_conformance()
 }
 
 /// (5.10) against a supplied formula.
@@ -402,6 +406,7 @@ pub fn eq_5_10_with(
 
 /// (5.24): Lee's τ̃_r = ω × Jω − K_R e_R − K_ω e_ω − J(ω × RᵀR_d ω_d − RᵀR_d ω̇_d), e_ω = ω − RᵀR_d ω_d.
 pub fn eq_5_24(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     let Some(rig) = Rig::of(ctx) else {
         return outside_class();
     };
@@ -433,6 +438,7 @@ pub fn eq_5_24(ctx: &AuditContext) -> Outcome {
             (res, p)
         },
     )
+    .as_conformance()
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -474,6 +480,7 @@ pub fn eq_5_11(ctx: &AuditContext) -> Outcome {
             point(&rig, &s, &r),
         )
     })
+    .promised("the mapper realises τ_r exactly and Rᵀf_r along d⋆")
 }
 
 /// (5.12): u_r = u_τ + u_f with u_τ ∈ Im A2 = Im F2ᵀ and u_f ∈ Im B2 = ker F2.
@@ -492,6 +499,7 @@ pub fn eq_5_12(ctx: &AuditContext) -> Outcome {
         let off_b = (&u_f - &b2 * (b2.transpose() * &u_f)).norm() / scale;
         (off_a.max(off_b), point(&rig, &s, &r))
     })
+    .promised("u_τ ∈ Im F2ᵀ and u_f ∈ ker F2")
 }
 
 /// (5.13): under u_r = u_τ + u_f, [m p̈; J ω̇] = −[mg e3; ω × Jω] + [R F1 (u_τ + u_f); F2 u_τ]
@@ -525,6 +533,7 @@ pub fn eq_5_13(ctx: &AuditContext) -> Outcome {
 
 /// (5.14): u_τ = F2† τ_r, against F2ᵀ(F2F2ᵀ)⁻¹ τ_r (independent of the SVD pseudo-inverse).
 pub fn eq_5_14(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     let Some(audited) = Rig::of(ctx) else {
         return outside_class();
     };
@@ -536,10 +545,12 @@ pub fn eq_5_14(ctx: &AuditContext) -> Outcome {
             point(&rig, &s, &r),
         )
     })
+    .as_conformance()
 }
 
 /// (5.15): u_f = u_r − u_τ = b̂ c.
 pub fn eq_5_15(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     let Some(audited) = Rig::of(ctx) else {
         return outside_class();
     };
@@ -554,6 +565,7 @@ pub fn eq_5_15(ctx: &AuditContext) -> Outcome {
         let want: Vec<f64> = rig.hover.b_hat.iter().map(|b| b * t.c).collect();
         (rel(&u_f, &want), point(&rig, &s, &r))
     })
+    .as_conformance()
 }
 
 /// (5.16): c = argmin_c ‖R F1 b̂ c − (f_r − R F1 F2† τ_r)‖², checked against the normal equation
@@ -561,6 +573,7 @@ pub fn eq_5_15(ctx: &AuditContext) -> Outcome {
 /// golden-section minimisation over [−C, C] (C = 2‖ρ‖/‖a‖ + 1) to 1e-6 of (|c| + ‖ρ‖/‖a‖ + 1).
 pub fn eq_5_16(ctx: &AuditContext) -> Outcome {
     eq_5_16_with(ctx, |t| t.c)
+        .promised("c is the least-squares minimiser (normal equation and a direct minimisation)")
 }
 
 /// (5.16) for a supplied c (the negative control perturbs the mapper's c).
@@ -780,7 +793,14 @@ mod tests {
             ("(5.24)", eq_5_24),
         ] {
             let o = f(&c);
-            assert_eq!(o.verdict, Verdict::Verified, "{name}: {}", o.summary);
+            // Pure transcriptions are conformance (verdict rule 4).
+            let conformance = ["(5.4)", "(5.10)", "(5.14)", "(5.15)", "(5.24)"];
+            let want = if conformance.contains(&name) {
+                Verdict::Conformance
+            } else {
+                Verdict::Verified
+            };
+            assert_eq!(o.verdict, want, "{name}: {}", o.summary);
         }
         let r2 = remark_2(&c);
         assert_eq!(r2.verdict, Verdict::Violated, "{}", r2.summary);

@@ -456,11 +456,17 @@ fn v2_code(ctx: &AuditContext, st: &State) -> f64 {
 
 /// (6.16): the V1 the fuzzer differentiates equals the printed V1.
 pub fn eq_6_16(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_6_16_with(ctx, v1_printed).as_conformance()
+}
+
+/// (6.16) against a supplied V1 (the negative control drops a ½).
+fn eq_6_16_with(ctx: &AuditContext, printed: fn(f64, f64, &State) -> f64) -> Outcome {
     identity_on_samples(ctx, "(6.16)", STATE, |rng| {
         let st = State::draw(ctx, rng);
         let (a, b) = (
             v1_code(ctx, &st),
-            v1_printed(ctx.platform.mass, ctx.gains.kp, &st),
+            printed(ctx.platform.mass, ctx.gains.kp, &st),
         );
         (rel(&[a], &[b]), st.json())
     })
@@ -468,11 +474,17 @@ pub fn eq_6_16(ctx: &AuditContext) -> Outcome {
 
 /// (6.17): the V2 the fuzzer differentiates (model's Ψ, e_R) equals the printed V2.
 pub fn eq_6_17(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
+    eq_6_17_with(ctx, v2_printed).as_conformance()
+}
+
+/// (6.17) against a supplied V2 (the negative control flips the cross term).
+fn eq_6_17_with(ctx: &AuditContext, printed: fn(&Matrix3<f64>, f64, &State) -> f64) -> Outcome {
     identity_on_samples(ctx, "(6.17)", STATE, |rng| {
         let st = State::draw(ctx, rng);
         let (a, b) = (
             v2_code(ctx, &st),
-            v2_printed(&ctx.platform.inertia, ctx.gains.kr, &st),
+            printed(&ctx.platform.inertia, ctx.gains.kr, &st),
         );
         (rel(&[a], &[b]), st.json())
     })
@@ -482,6 +494,7 @@ pub fn eq_6_17(ctx: &AuditContext) -> Outcome {
 /// multipliers drawn on both sides of (E.1)/(E.3) the bracket needs M11, M21 ≻ 0 only for the
 /// lower side; here only the identity is claimed).
 pub fn eq_6_15(ctx: &AuditContext) -> Outcome {
+    // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     identity_on_samples(ctx, "(6.15)", STATE, |rng| {
         let st = State::draw(ctx, rng);
         let code = v1_code(ctx, &st) + v2_code(ctx, &st);
@@ -489,6 +502,7 @@ pub fn eq_6_15(ctx: &AuditContext) -> Outcome {
             + v2_printed(&ctx.platform.inertia, ctx.gains.kr, &st);
         (rel(&[code], &[printed]), st.json())
     })
+    .as_conformance()
 }
 
 // ---- Regrouping steps (6.28), (6.37), (6.40) ---------------------------------------------------
@@ -969,19 +983,17 @@ mod tests {
     #[test]
     fn definitions_are_verified_or_conformance() {
         let c = ctx();
-        for (id, f) in [
-            ("(6.15)", eq_6_15 as fn(&AuditContext) -> Outcome),
-            ("(6.16)", eq_6_16),
-            ("(6.17)", eq_6_17),
-            ("(6.42)", eq_6_42),
-        ] {
+        for (id, f) in [("(6.42)", eq_6_42 as fn(&AuditContext) -> Outcome)] {
             let o = f(&c);
             assert_eq!(o.verdict, Verdict::Verified, "{id}: {}", o.summary);
         }
         // Pure transcriptions: conformance, never counted as verified (their negative controls are
         // in wrong_printed_matrix_is_flagged).
         for (id, f) in [
-            ("(6.29)", eq_6_29 as fn(&AuditContext) -> Outcome),
+            ("(6.15)", eq_6_15 as fn(&AuditContext) -> Outcome),
+            ("(6.16)", eq_6_16),
+            ("(6.17)", eq_6_17),
+            ("(6.29)", eq_6_29),
             ("(6.30)", eq_6_30),
             ("(6.38)", eq_6_38),
             ("(6.39)", eq_6_39),
@@ -994,6 +1006,19 @@ mod tests {
             let o = f(&c);
             assert_eq!(o.verdict, Verdict::Conformance, "{id}: {}", o.summary);
         }
+    }
+
+    #[test]
+    fn wrong_printed_v_is_flagged() {
+        // Negative controls of the (6.16), (6.17) conformance checks: a lost ½, a flipped cross term.
+        let c = ctx();
+        let v1_wrong =
+            |m: f64, kp: f64, st: &State| v1_printed(m, kp, st) + 0.5 * kp * st.ep.norm_squared();
+        assert_eq!(eq_6_16_with(&c, v1_wrong).verdict, Verdict::Violated);
+        let v2_wrong = |j: &Matrix3<f64>, kr: f64, st: &State| {
+            v2_printed(j, kr, st) - 2.0 * st.c2 * attitude_error(&st.r, &st.rd).dot(&st.w)
+        };
+        assert_eq!(eq_6_17_with(&c, v2_wrong).verdict, Verdict::Violated);
     }
 
     #[test]
