@@ -130,6 +130,23 @@ pub fn relation_text(lhs: f64, rhs: f64, claimed: fuzz::Relation) -> String {
 
 fn print_human(r: &ClaimReport) {
     println!("{}", r.summary_line());
+    // The verdict the audit gives the same report: judged under the premises the thesis states for
+    // the claim, so a violation only outside them is not a violation of the claim (issue 13).
+    let audit = crate::judge::fuzzed::verdict_of(r);
+    if matches!(
+        r.verdict,
+        fuzz::Verdict::Violated {
+            under_premises: false,
+            ..
+        }
+    ) {
+        println!(
+            "    under the premises the thesis states for it: {} ({} samples met every premise, {} violations there) — the audit's verdict",
+            audit.as_str(),
+            r.assumptions_met.all_premises,
+            r.violations_under_premises
+        );
+    }
     if let Some(cx) = &r.counterexample {
         let x = &cx.error_state;
         println!(
