@@ -14,7 +14,7 @@ fn example(name: &str) -> Platform {
     Platform::from_file(std::path::Path::new(&path)).unwrap()
 }
 
-fn margin(p: &Platform, a: &Allocation, h: &HoverDirection) -> f64 {
+fn margin(p: &Platform, h: &HoverDirection) -> f64 {
     let delta = h.hover_scale(p);
     let u: DVector<f64> = &h.b_hat * delta;
     InputLimits::of(p).margin(&u).0
@@ -59,7 +59,7 @@ fn larger_kernels_get_the_margin_lp_direction() {
             p.name
         );
         assert!((h.b_hat.norm() - 1.0).abs() < 1e-12);
-        let (mh, md) = (margin(&p, &a, &h), margin(&p, &a, &d));
+        let (mh, md) = (margin(&p, &h), margin(&p, &d));
         assert!(
             mh >= md - 1e-12,
             "{}: LP margin {mh} < default {md}",
