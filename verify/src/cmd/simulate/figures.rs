@@ -320,10 +320,6 @@ fn panel(
     t: &[f64],
     curves: &[Curve],
 ) -> DrawResult {
-    let (t0, t1) = (
-        t.first().copied().unwrap_or(0.0),
-        t.last().copied().unwrap_or(1.0).max(1e-9),
-    );
     let finite = curves
         .iter()
         .flat_map(|c| c.values.iter().copied())
@@ -334,48 +330,8 @@ fn panel(
     if !lo.is_finite() {
         (lo, hi) = (-1.0, 1.0);
     }
-    let pad = ((hi - lo) * 0.06).max(1e-6 * (1.0 + hi.abs()));
-    let mut chart = ChartBuilder::on(area)
-        .caption(sub, ("sans-serif", 17))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(72)
-        .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))?;
-    chart
-        .configure_mesh()
-        .x_desc("t [s]")
-        .y_desc(y_label)
-        .label_style(("sans-serif", 14))
-        .draw()?;
-    let mut solid = 0;
-    for c in curves {
-        let pts = decimate(t, &c.values);
-        if c.dashed {
-            let style = BLACK.mix(0.55).stroke_width(1);
-            let s = chart.draw_series(DashedLineSeries::new(pts, 6, 4, style))?;
-            if !c.name.is_empty() {
-                s.label(c.name.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-            }
-        } else {
-            let color = COLORS[solid % COLORS.len()];
-            solid += 1;
-            chart
-                .draw_series(LineSeries::new(pts, color.stroke_width(2)))?
-                .label(c.name.as_str())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
-        }
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.4))
-        .label_font(("sans-serif", 14))
-        .draw()?;
-    Ok(())
+    // The same panel as a failure figure's, with no instants marked.
+    panel_with_markers(area, sub, y_label, t, curves, &[], (lo, hi))
 }
 
 // ---------------------------------------------------------------------------------------------
