@@ -285,6 +285,22 @@ pub struct RunRecord<'a> {
     pub failure: Option<model::simulation::FailureSpec>,
 }
 
+/// The output directory (`--out`, else `default_dir`) and the `--json` target, planned together
+/// (cmd::output) so that a bad or repeated path fails before any work.
+fn plan_outputs(
+    args: &SimulateArgs,
+    default_dir: &Path,
+) -> Result<(PathBuf, Option<Target>), CliError> {
+    let mut outputs = Outputs::new();
+    let dir = outputs.plan_dir("--out", args.out.as_deref().unwrap_or(default_dir))?;
+    let json = args
+        .json
+        .as_deref()
+        .map(|p| outputs.plan("--json", p))
+        .transpose()?;
+    Ok((dir, json))
+}
+
 fn run_single(args: &SimulateArgs, sc: Scenario) -> Result<(), CliError> {
     // The log is kept in memory: refuse, naming the limit, what would not fit (issue 18).
     sc.validate_logged()?;
@@ -297,18 +313,8 @@ fn run_single(args: &SimulateArgs, sc: Scenario) -> Result<(), CliError> {
         Some(spec) => Simulator::new(&sc)?.with_failure(spec)?,
         None => Simulator::new(&sc)?,
     };
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("out").join(&sc.name));
     // Before the run, so that an unwritable --out fails at once; every file is written atomically.
-    let mut outputs = Outputs::new();
-    let dir = outputs.plan_dir("--out", &dir)?;
-    let json_target = args
-        .json
-        .as_deref()
-        .map(|p| outputs.plan("--json", p))
-        .transpose()?;
+    let (dir, json_target) = plan_outputs(args, &Path::new("out").join(&sc.name))?;
     let sim = simulator.run();
     let record = RunRecord {
         tool: crate::report::ToolInfo::current(),
@@ -525,18 +531,8 @@ fn run_monte_carlo(args: &SimulateArgs, sc: Scenario, n: usize) -> Result<(), Cl
         return Ok(());
     }
     let sim = Simulator::new(&sc)?;
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("out").join("monte-carlo"));
     // Before the campaign, so that an unwritable --out fails at once.
-    let mut outputs = Outputs::new();
-    let dir = outputs.plan_dir("--out", &dir)?;
-    let json_target = args
-        .json
-        .as_deref()
-        .map(|p| outputs.plan("--json", p))
-        .transpose()?;
+    let (dir, json_target) = plan_outputs(args, &Path::new("out").join("monte-carlo"))?;
     let sampler = monte_carlo::Sampler {
         samples: n,
         seed: args.seed.unwrap_or(7),
