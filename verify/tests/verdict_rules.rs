@@ -55,7 +55,7 @@ fn an_explicit_assumption_broken_by_a_sample_is_not_violated() {
         );
     }
     // Negative control: a bound no solution reaches is not flagged at all.
-    let o = verify::checks::region::omega_max_premise_with(&ctx(), 1e3);
+    let o = verify::checks::region::sec_6_3_1_omega_max_premise_with(&ctx(), 1e3);
     assert_eq!(o.verdict, Verdict::HoldsOnSamples, "{}", o.summary);
 }
 

@@ -1411,12 +1411,12 @@ pub fn prop_4_4_with(ctx: &AuditContext, bound: usize) -> Outcome {
 // ---------------------------------------------------------------------------------------------
 
 /// Sec. 5.1: the class n ≥ 4, rank F2 = 3, rank [F1; F2] ≥ 4 — the audited platform is in it.
-pub fn platform_class(ctx: &AuditContext) -> Outcome {
-    platform_class_on(&ctx.platform)
+pub fn sec_5_1_platform_class(ctx: &AuditContext) -> Outcome {
+    sec_5_1_platform_class_on(&ctx.platform)
 }
 
 /// Sec. 5.1 on a given platform.
-pub fn platform_class_on(p: &Platform) -> Outcome {
+pub fn sec_5_1_platform_class_on(p: &Platform) -> Outcome {
     let a = Allocation::new(p);
     let (r2, rf) = (rank(&a.f2, 1e-9), rank(&stack(&a.f1, &a.f2), 1e-9));
     let an = Analysis::of(p);
@@ -1443,12 +1443,16 @@ pub fn platform_class_on(p: &Platform) -> Outcome {
 /// Sec. 5.3.3: u_r stays feasible near the equilibrium because the hover input is inside 𝒰 (Prop 4.2).
 /// At the equilibrium u_r = δ b̂; at states sampled within a small ball around it (‖e_p‖, ‖v‖ ≤ ε m(/s),
 /// rotation ≤ ε rad, ‖ω‖ ≤ ε rad/s with ε = 0.01) u_r must stay within the actuator limits.
-pub fn feasible_near_equilibrium(ctx: &AuditContext) -> Outcome {
-    feasible_near_equilibrium_on(ctx, &ctx.platform, 0.01)
+pub fn sec_5_3_3_feasible_near_equilibrium(ctx: &AuditContext) -> Outcome {
+    sec_5_3_3_feasible_near_equilibrium_on(ctx, &ctx.platform, 0.01)
 }
 
 /// Sec. 5.3.3 on a given platform and ball radius ε.
-pub fn feasible_near_equilibrium_on(ctx: &AuditContext, p: &Platform, eps: f64) -> Outcome {
+pub fn sec_5_3_3_feasible_near_equilibrium_on(
+    ctx: &AuditContext,
+    p: &Platform,
+    eps: f64,
+) -> Outcome {
     let a = Allocation::new(p);
     let Some(h) = HoverDirection::default_for(&a) else {
         return Outcome::not_checked(format!(
@@ -1677,7 +1681,7 @@ fn witness_search() -> (Option<(Platform, (usize, usize, f64, bool))>, usize) {
 /// checked with the static-hover LP (Prop 4.2, `HoverOptions::default()` margin) after each of the
 /// six single failures; the cited families (the thesis parametrisation (2.4), a common tilt) are
 /// kept in the evidence.
-pub fn hexarotor_failure_robust(ctx: &AuditContext) -> Outcome {
+pub fn sec_1_2_hexarotor_failure_robust(ctx: &AuditContext) -> Outcome {
     let cited = cited_families(ctx);
     let (found, tried) = witness_search();
     let searched = "star arms (l = 0.4 m, 60° apart), 12 N per rotor, m = 2.5 kg; spins PNPNPN and PPNNPN; every sign pattern of a tilt of 10°, 20° or 30° about the arm or about the tangent";
@@ -1865,7 +1869,7 @@ mod tests {
             ("Def 4.4", def_4_4(&c)),
             ("Prop 4.3", prop_4_3(&c)),
             ("Prop 4.4", prop_4_4(&c)),
-            ("Sec 5.1", platform_class(&c)),
+            ("Sec 5.1", sec_5_1_platform_class(&c)),
         ] {
             assert_eq!(o.verdict, Verdict::Verified, "{name}: {}", o.summary);
         }
@@ -1873,7 +1877,7 @@ mod tests {
         assert_eq!(eq_4_9(&c).verdict, Verdict::Conformance);
         assert_eq!(prop_4_2(&c).verdict, Verdict::HoldsOnSamples);
         assert_eq!(
-            feasible_near_equilibrium(&c).verdict,
+            sec_5_3_3_feasible_near_equilibrium(&c).verdict,
             Verdict::HoldsOnSamples
         );
         let o = eq_4_8(&c);
@@ -1896,7 +1900,7 @@ mod tests {
         let three = Platform::thesis_quadrotor().without_rotors(&[4]).unwrap();
         assert_eq!(eq_4_4_on(&c, &three).verdict, v);
         assert_eq!(eq_4_5_on(&three).verdict, v);
-        assert_eq!(platform_class_on(&three).verdict, v);
+        assert_eq!(sec_5_1_platform_class_on(&three).verdict, v);
         // FC tilted quadrotor: α = 90° (c(α) = 0) has F1 B2 = 0.
         let layout = Layout {
             n: 4,
@@ -1930,7 +1934,10 @@ mod tests {
         for r in &mut tight.rotors {
             r.thrust_max = u * r.thrust_coefficient;
         }
-        assert_eq!(feasible_near_equilibrium_on(&c, &tight, 0.01).verdict, v);
+        assert_eq!(
+            sec_5_3_3_feasible_near_equilibrium_on(&c, &tight, 0.01).verdict,
+            v
+        );
     }
 
     /// The equilibrium margin is the smallest distance of the hover input δ b̂ to a limit, as a fraction of
@@ -1942,14 +1949,14 @@ mod tests {
         let a = Allocation::new(p);
         let h = HoverDirection::default_for(&a).unwrap();
         let expected = range_margin(p, &(h.b_hat.clone() * h.hover_scale(p)));
-        let o = feasible_near_equilibrium(&c);
+        let o = sec_5_3_3_feasible_near_equilibrium(&c);
         let got = o.evidence["equilibrium_margin"].as_f64().unwrap();
         assert!((got - expected).abs() < 1e-9, "{got} vs {expected}");
     }
 
     #[test]
     fn hexarotor_failure_finding() {
-        let o = hexarotor_failure_robust(&ctx());
+        let o = sec_1_2_hexarotor_failure_robust(&ctx());
         println!("{}\n{:#}", o.summary, o.evidence["witness"]);
         // Verdict rule 2: an existential claim is never violated by a failed search.
         assert_ne!(o.verdict, Verdict::Violated);

@@ -181,7 +181,7 @@ pub(crate) fn check_e1(ctx: &AuditContext, bound: fn(&Sym) -> f64) -> Outcome {
     )
 }
 
-pub fn e_1(ctx: &AuditContext) -> Outcome {
+pub fn eq_e_1(ctx: &AuditContext) -> Outcome {
     check_e1(ctx, |s| (s.m * s.kp).sqrt())
 }
 
@@ -203,7 +203,7 @@ pub(crate) fn check_e2(ctx: &AuditContext, cond: fn(&Sym) -> bool) -> Outcome {
     )
 }
 
-pub fn e_2(ctx: &AuditContext) -> Outcome {
+pub fn eq_e_2(ctx: &AuditContext) -> Outcome {
     let o = check_e2(ctx, |s| s.c1 < s.kv * (1.0 - s.e()) && s.c1 < t3(s));
     let det = exact(ctx, "(E.2): det W1");
     o.annotate(&format!(
@@ -226,7 +226,7 @@ pub(crate) fn check_e3(ctx: &AuditContext, bound: fn(&Sym) -> f64) -> Outcome {
     )
 }
 
-pub fn e_3(ctx: &AuditContext) -> Outcome {
+pub fn eq_e_3(ctx: &AuditContext) -> Outcome {
     check_e3(ctx, |s| (s.jmin * s.kr).sqrt())
 }
 
@@ -245,7 +245,7 @@ pub(crate) fn check_e4(ctx: &AuditContext, bound: fn(&Sym) -> f64) -> Outcome {
     )
 }
 
-pub fn e_4(ctx: &AuditContext) -> Outcome {
+pub fn eq_e_4(ctx: &AuditContext) -> Outcome {
     check_e4(ctx, |s| (s.jmax * s.kr * 2.0 / (2.0 - s.psi)).sqrt()).annotate(
         "never active after (E.3): √(λ_min k_R) < √(λ_max k_R 2/(2 − ψ)) (App E sqrt-comparison)",
     )
@@ -276,7 +276,7 @@ fn e5_condition(s: &Sym) -> bool {
         && w2_printed(s).determinant() > 0.0
 }
 
-pub fn e_5(ctx: &AuditContext) -> Outcome {
+pub fn eq_e_5(ctx: &AuditContext) -> Outcome {
     check_e5(ctx, e5_condition).annotate(
         "for W2 as printed in (6.41); Prop. 6.1's W2 has λ_min(J) in W2[0,0] (see Prop 6.1 W2-statement)",
     )
@@ -332,7 +332,7 @@ pub(crate) fn check_e6(ctx: &AuditContext, variant: W2Variant) -> Outcome {
     }
 }
 
-pub fn e_6(ctx: &AuditContext) -> Outcome {
+pub fn eq_e_6(ctx: &AuditContext) -> Outcome {
     check_e6(ctx, W2Variant::Printed).annotate(
         "(E.6)–(E.9) expand the printed W2 (6.41); with W2 re-derived from (6.37) the same check fails (Sec 6.3.2 sigma-consistency)",
     )
@@ -363,15 +363,15 @@ pub(crate) fn check_abc(ctx: &AuditContext, id: &str, which: usize, variant: W2V
     })
 }
 
-pub fn e_7(ctx: &AuditContext) -> Outcome {
+pub fn eq_e_7(ctx: &AuditContext) -> Outcome {
     check_abc(ctx, "(E.7)", 0, W2Variant::Printed)
         .annotate("A is the c2² coefficient of −det W2 for the printed W2 (6.41)")
 }
-pub fn e_8(ctx: &AuditContext) -> Outcome {
+pub fn eq_e_8(ctx: &AuditContext) -> Outcome {
     check_abc(ctx, "(E.8)", 1, W2Variant::Printed)
         .annotate("B is the c2 coefficient of det W2 for the printed W2 (6.41)")
 }
-pub fn e_9(ctx: &AuditContext) -> Outcome {
+pub fn eq_e_9(ctx: &AuditContext) -> Outcome {
     check_abc(ctx, "(E.9)", 2, W2Variant::Printed)
         .annotate("C is minus the constant term of det W2 for the printed W2 (6.41)")
 }
@@ -403,7 +403,7 @@ pub(crate) fn check_e10(ctx: &AuditContext, roots: fn(f64, f64, f64) -> (f64, f6
     )
 }
 
-pub fn e_10(ctx: &AuditContext) -> Outcome {
+pub fn eq_e_10(ctx: &AuditContext) -> Outcome {
     check_e10(ctx, |a, b, d| ((b - d.sqrt()) / (2.0 * a), (b + d.sqrt()) / (2.0 * a)))
         .annotate("the equivalence needs only Δ > 0 (A > 0 always); B > 0 is what makes the interval positive (Remark 6)")
 }
@@ -779,7 +779,7 @@ pub(crate) fn check_pd_conditions(
     )
 }
 
-pub fn pd_conditions(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_5_pd_conditions(ctx: &AuditContext) -> Outcome {
     check_pd_conditions(ctx, c2_interval_text)
 }
 
@@ -866,7 +866,7 @@ pub fn eq_7_6(ctx: &AuditContext) -> Outcome {
     }
 }
 
-pub fn gains_sufficient(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_2_gains_sufficient(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
     }
@@ -885,7 +885,7 @@ pub fn gains_sufficient(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec. 7.2: c1^max = 0.346885 — reproduced only with an unstated ψ.
-pub fn c1_max(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_2_c1_max(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
     }
@@ -946,7 +946,7 @@ fn reproductions_json(rs: &[reproduction::C2Reproduction]) -> Value {
 }
 
 /// Sec. 7.2: [c2^min, c2^max] = [0.181705, 0.219184] — reproduced only with unstated δ, ω^max.
-pub fn c2_interval(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_2_c2_interval(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
     }
@@ -1006,7 +1006,7 @@ fn text_states_value(text: &str, symbol: &str) -> bool {
 }
 
 /// Sec. 7.2: ψ is not stated; which ψ the printed c1^max needs.
-pub fn psi_unstated(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_2_psi_unstated(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
     }
@@ -1049,7 +1049,7 @@ pub fn psi_unstated(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec. 7.2: δ and ω^max are not stated; which values the printed c2 interval needs.
-pub fn delta_omega_unstated(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_2_delta_omega_unstated(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
     }
@@ -1101,7 +1101,7 @@ pub fn delta_omega_unstated(ctx: &AuditContext) -> Outcome {
 
 /// Sec. 7.2 vs 7.3: the gains were designed for Ψ ≤ ψ (ψ from c1^max), but the manoeuvres reach
 /// Ψ far above ψ while the text says "(6.7) holds".
-pub fn design_psi_vs_simulations(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_2_design_psi_vs_simulations(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
     }
@@ -1263,7 +1263,7 @@ fn block(w1: &Matrix2<f64>, wt: &Matrix2<f64>, w2: &Matrix2<f64>) -> Matrix4<f64
     m
 }
 
-pub fn block_criterion(ctx: &AuditContext) -> Outcome {
+pub fn sec_8_2_block_criterion(ctx: &AuditContext) -> Outcome {
     check_block(ctx, |final_holds, block_holds| !final_holds || block_holds)
 }
 
@@ -1334,7 +1334,7 @@ pub(crate) fn check_tuning(
     )
 }
 
-pub fn tuning(ctx: &AuditContext) -> Outcome {
+pub fn sec_8_2_tuning(ctx: &AuditContext) -> Outcome {
     check_tuning(ctx, |an, v| {
         bounds::tuning::tune(an, v, Criterion::Final, false, 9)
     })
@@ -1352,16 +1352,16 @@ mod tests {
     fn appendix_e_verdicts() {
         let c = ctx();
         for (id, f) in [
-            ("(E.1)", e_1 as fn(&AuditContext) -> Outcome),
-            ("(E.2)", e_2),
-            ("(E.3)", e_3),
-            ("(E.4)", e_4),
-            ("(E.5)", e_5),
-            ("(E.6)", e_6),
-            ("(E.7)", e_7),
-            ("(E.8)", e_8),
-            ("(E.9)", e_9),
-            ("(E.10)", e_10),
+            ("(E.1)", eq_e_1 as fn(&AuditContext) -> Outcome),
+            ("(E.2)", eq_e_2),
+            ("(E.3)", eq_e_3),
+            ("(E.4)", eq_e_4),
+            ("(E.5)", eq_e_5),
+            ("(E.6)", eq_e_6),
+            ("(E.7)", eq_e_7),
+            ("(E.8)", eq_e_8),
+            ("(E.9)", eq_e_9),
+            ("(E.10)", eq_e_10),
             ("Remark 6", remark_6),
             ("(6.8)", eq_6_8),
             ("(6.9)", eq_6_9),
@@ -1370,7 +1370,7 @@ mod tests {
             let o = f(&c);
             assert_eq!(o.verdict, Verdict::Verified, "{id}: {}", o.summary);
         }
-        assert_eq!(pd_conditions(&c).verdict, Verdict::HoldsOnSamples);
+        assert_eq!(sec_6_5_pd_conditions(&c).verdict, Verdict::HoldsOnSamples);
     }
 
     #[test]
@@ -1464,7 +1464,10 @@ mod tests {
     #[test]
     fn thesis_gains_fail_6_11_with_a_certificate() {
         let c = ctx();
-        for f in [eq_7_6 as fn(&AuditContext) -> Outcome, gains_sufficient] {
+        for f in [
+            eq_7_6 as fn(&AuditContext) -> Outcome,
+            sec_7_2_gains_sufficient,
+        ] {
             let o = f(&c);
             assert_eq!(o.verdict, Verdict::Violated, "{}", o.summary);
             assert!(o.counterexample.as_ref().unwrap()["certificate"]["impossible"] == json!(true));
@@ -1486,7 +1489,10 @@ mod tests {
     #[test]
     fn sec72_numbers_are_unstated() {
         let c = ctx();
-        for f in [c1_max as fn(&AuditContext) -> Outcome, psi_unstated] {
+        for f in [
+            sec_7_2_c1_max as fn(&AuditContext) -> Outcome,
+            sec_7_2_psi_unstated,
+        ] {
             let o = f(&c);
             assert_eq!(o.verdict, Verdict::Unstated, "{}", o.summary);
         }
@@ -1497,20 +1503,23 @@ mod tests {
     #[test]
     fn sec72_solvers_and_simulations() {
         let c = ctx();
-        assert_eq!(c2_interval(&c).verdict, Verdict::Unstated);
-        assert_eq!(delta_omega_unstated(&c).verdict, Verdict::Unstated);
-        assert_eq!(design_psi_vs_simulations(&c).verdict, Verdict::Inconsistent);
+        assert_eq!(sec_7_2_c2_interval(&c).verdict, Verdict::Unstated);
+        assert_eq!(sec_7_2_delta_omega_unstated(&c).verdict, Verdict::Unstated);
+        assert_eq!(
+            sec_7_2_design_psi_vs_simulations(&c).verdict,
+            Verdict::Inconsistent
+        );
     }
 
     #[test]
     fn block_criterion_and_tuning() {
         let c = ctx();
-        let o = block_criterion(&c);
+        let o = sec_8_2_block_criterion(&c);
         assert_eq!(o.verdict, Verdict::HoldsOnSamples, "{}", o.summary);
         // Control: the converse (M ≻ 0 ⇒ (6.11)) is false and must be flagged.
         let o = check_block(&c, |final_holds, block_holds| !block_holds || final_holds);
         assert_eq!(o.verdict, Verdict::Violated);
-        assert_eq!(tuning(&c).verdict, Verdict::HoldsOnSamples);
+        assert_eq!(sec_8_2_tuning(&c).verdict, Verdict::HoldsOnSamples);
         // Control: a "tuner" that returns a corner of the box is beaten by the grid or illegal.
         let o = check_tuning(&c, |an, v| {
             let bx = bounds::tuning::search_box(an, v, Criterion::Final)?;

@@ -91,7 +91,7 @@ pub fn eq_5_9(ctx: &AuditContext) -> Outcome {
 }
 
 /// (C.1): Ψ̇ = ⟨e_ω, e_R⟩ with e_ω = ω − RᵀR_d ω_d (C.7).
-pub fn c1(ctx: &AuditContext) -> Outcome {
+pub fn eq_c_1(ctx: &AuditContext) -> Outcome {
     identity_on_samples(ctx, "(C.1)", PAIRS, |rng| {
         let (r, rd) = pair(rng);
         let (w, wd) = (vector(rng, 1.0), vector(rng, 1.0));
@@ -107,12 +107,12 @@ pub fn c1(ctx: &AuditContext) -> Outcome {
 }
 
 /// (C.2): the step before it, ½ S⁻¹(R_dᵀR S(e_ω) + S(e_ω) RᵀR_d) = C(R_dᵀR) e_ω via (A.6).
-pub fn c2(ctx: &AuditContext) -> Outcome {
-    c2_with(ctx, c_matrix)
+pub fn eq_c_2(ctx: &AuditContext) -> Outcome {
+    eq_c_2_with(ctx, c_matrix)
 }
 
 /// (C.2) with the matrix C supplied.
-pub fn c2_with(
+pub fn eq_c_2_with(
     ctx: &AuditContext,
     c: impl Fn(&Matrix3<f64>, &Matrix3<f64>) -> Matrix3<f64>,
 ) -> Outcome {
@@ -130,7 +130,7 @@ pub fn c2_with(
 }
 
 /// (C.3): ė_R = C(R_dᵀR) e_ω along Ṙ = R S(ω), Ṙ_d = R_d S(ω_d).
-pub fn c3(ctx: &AuditContext) -> Outcome {
+pub fn eq_c_3(ctx: &AuditContext) -> Outcome {
     identity_on_samples(ctx, "(C.3)", PAIRS, |rng| {
         let (r, rd) = pair(rng);
         let (w, wd) = (vector(rng, 1.0), vector(rng, 1.0));
@@ -146,12 +146,12 @@ pub fn c3(ctx: &AuditContext) -> Outcome {
 }
 
 /// (C.4): ‖C(R_dᵀR)‖₂ ≤ 1 for every R_dᵀR ∈ SO(3).
-pub fn c4(ctx: &AuditContext) -> Outcome {
-    c4_with(ctx, 1.0)
+pub fn eq_c_4(ctx: &AuditContext) -> Outcome {
+    eq_c_4_with(ctx, 1.0)
 }
 
 /// (C.4) against the bound supplied (the negative control passes a bound below the true sup).
-pub fn c4_with(ctx: &AuditContext, bound: f64) -> Outcome {
+pub fn eq_c_4_with(ctx: &AuditContext, bound: f64) -> Outcome {
     inequality_on_samples(ctx, "(C.4)", PAIRS, |rng| {
         let (r, rd) = pair(rng);
         let norm = c_matrix(&r, &rd).singular_values().max();
@@ -164,7 +164,7 @@ pub fn c4_with(ctx: &AuditContext, bound: f64) -> Outcome {
 }
 
 /// App. C: C(e^{S(x)}) = ½(2cos‖x‖ I + sin‖x‖ S(x̂) − (1 − cos‖x‖) S²(x̂)) (Rodrigues form before (C.4)).
-pub fn c_rodrigues(ctx: &AuditContext) -> Outcome {
+pub fn app_c_c_rodrigues(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
         "App C C-rodrigues",
@@ -187,7 +187,7 @@ pub fn c_rodrigues(ctx: &AuditContext) -> Outcome {
 }
 
 /// App. C: CᵀC = cos²‖x‖ I − (½ + ½cos‖x‖ − cos²‖x‖) S²(x̂), eigenvalues cos²‖x‖ and ½ + ½cos‖x‖ (twice).
-pub fn c_eigenvalues(ctx: &AuditContext) -> Outcome {
+pub fn app_c_ctc_eigenvalues(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
         "App C CtC-eigenvalues",
@@ -215,7 +215,7 @@ pub fn c_eigenvalues(ctx: &AuditContext) -> Outcome {
 }
 
 /// (C.5): Ψ = 1 − cos‖x‖ for R_dᵀR = e^{S(x)}, hence 0 ≤ Ψ ≤ 2.
-pub fn c5(ctx: &AuditContext) -> Outcome {
+pub fn eq_c_5(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
         "(C.5)",
@@ -239,7 +239,7 @@ pub fn c5(ctx: &AuditContext) -> Outcome {
 }
 
 /// (C.6): R_dᵀR − RᵀR_d = 2 sin‖x‖ S(x̂) and ‖e_R‖² = sin²‖x‖ = (2 − Ψ)Ψ.
-pub fn c6(ctx: &AuditContext) -> Outcome {
+pub fn eq_c_6(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
         "(C.6)",
@@ -264,7 +264,7 @@ pub fn c6(ctx: &AuditContext) -> Outcome {
 }
 
 /// (C.7): with e_ω = ω − RᵀR_d ω_d, d/dt(R_dᵀR) = R_dᵀR S(e_ω) (and Ṙ − Ṙ_d R_dᵀR = R S(e_ω)).
-pub fn c7(ctx: &AuditContext) -> Outcome {
+pub fn eq_c_7(ctx: &AuditContext) -> Outcome {
     identity_on_samples(ctx, "(C.7)", PAIRS, |rng| {
         let (r, rd) = pair(rng);
         let (w, wd) = (vector(rng, 1.0), vector(rng, 1.0));
@@ -303,32 +303,32 @@ mod tests {
         for (name, f) in [
             ("5.8", eq_5_8 as fn(&AuditContext) -> Outcome),
             ("5.9", eq_5_9),
-            ("C.1", c1),
-            ("C.2", c2),
-            ("C.3", c3),
-            ("C.5", c5),
-            ("C.6", c6),
-            ("C.7", c7),
-            ("rodrigues", c_rodrigues),
-            ("eigen", c_eigenvalues),
+            ("C.1", eq_c_1),
+            ("C.2", eq_c_2),
+            ("C.3", eq_c_3),
+            ("C.5", eq_c_5),
+            ("C.6", eq_c_6),
+            ("C.7", eq_c_7),
+            ("rodrigues", app_c_c_rodrigues),
+            ("eigen", app_c_ctc_eigenvalues),
         ] {
             let o = f(&c);
             assert_eq!(o.verdict, Verdict::Verified, "{name}: {}", o.summary);
         }
-        assert_eq!(c4(&c).verdict, Verdict::HoldsOnSamples);
+        assert_eq!(eq_c_4(&c).verdict, Verdict::HoldsOnSamples);
     }
 
     #[test]
     fn negative_controls_are_flagged() {
         let c = ctx();
         // C without the transpose on R_dᵀR (i.e. built from R_dᵀR instead of RᵀR_d).
-        let wrong_c = c2_with(&c, |r, rd| {
+        let wrong_c = eq_c_2_with(&c, |r, rd| {
             let q = rd.transpose() * r;
             0.5 * (Matrix3::identity() * q.trace() - q)
         });
         assert_eq!(wrong_c.verdict, Verdict::Violated, "{}", wrong_c.summary);
         // ‖C‖ reaches 1 at the identity, so any bound below 1 must fail.
-        let wrong_bound = c4_with(&c, 0.95);
+        let wrong_bound = eq_c_4_with(&c, 0.95);
         assert_eq!(
             wrong_bound.verdict,
             Verdict::Violated,

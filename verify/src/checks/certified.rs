@@ -97,7 +97,7 @@ fn certified(
 }
 
 /// Sec 6.5 v-upper-bound, certified.
-pub fn v_upper_bound(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_5_v_upper_bound(ctx: &AuditContext) -> Outcome {
     certified(
         ctx,
         "Sec 6.5 v-upper-bound",
@@ -107,12 +107,12 @@ pub fn v_upper_bound(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec 6.5 v-lower-bound, certified (the control is the bound with 0.1 in front, which must prove).
-pub fn v_lower_bound(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_5_v_lower_bound(ctx: &AuditContext) -> Outcome {
     certified(ctx, "Sec 6.5 v-lower-bound", true, la::v_lower_bound)
 }
 
 /// App E sqrt-comparison at the audited J and ψ, every k_R > 0, certified.
-pub fn sqrt_comparison(ctx: &AuditContext) -> Outcome {
+pub fn app_e_sqrt_comparison(ctx: &AuditContext) -> Outcome {
     certified(ctx, "App E sqrt-comparison", false, pc::sqrt_comparison)
 }
 
@@ -122,7 +122,7 @@ fn lmi_json(v: &LmiVerdict) -> Value {
 
 /// Part 5, κ = 1 (the thesis's V, Prop 6.1): does any admissible (c1, c2) make V decrease near
 /// hover? Violated with the Farkas certificate when no (c1, c2) does.
-pub fn thesis_v_kappa_one(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_5_thesis_v_near_hover(ctx: &AuditContext) -> Outcome {
     let Some(v) = thesis_v_near_hover(&ctx.platform, &ctx.gains, &ctx.params) else {
         return Outcome::not_checked("the platform is not hoverable or has no γ: no V to test");
     };
@@ -159,7 +159,7 @@ pub fn thesis_v_kappa_one(ctx: &AuditContext) -> Outcome {
 
 /// Part 5, κ free (Sec 8.2): some admissible (c1, c2) and κ ∈ [1e-4, 1e4] make V decrease near hover.
 /// `holds_on_samples`-grade until the Jacobian enclosure is rigorous (see the evidence).
-pub fn thesis_v_weighted(ctx: &AuditContext) -> Outcome {
+pub fn sec_8_2_weighted_v_near_hover(ctx: &AuditContext) -> Outcome {
     let Some(v) = thesis_v_near_hover(&ctx.platform, &ctx.gains, &ctx.params) else {
         return Outcome::not_checked("the platform is not hoverable or has no γ: no V to test");
     };
@@ -204,10 +204,13 @@ mod tests {
     #[test]
     fn certified_verdicts_on_the_thesis_platform() {
         let ctx = AuditContext::thesis_default();
-        assert_eq!(v_upper_bound(&ctx).verdict, Verdict::Verified);
-        assert_eq!(v_lower_bound(&ctx).verdict, Verdict::Violated);
-        assert_eq!(sqrt_comparison(&ctx).verdict, Verdict::Verified);
-        assert_eq!(thesis_v_kappa_one(&ctx).verdict, Verdict::Violated);
-        assert_eq!(thesis_v_weighted(&ctx).verdict, Verdict::HoldsOnSamples);
+        assert_eq!(sec_6_5_v_upper_bound(&ctx).verdict, Verdict::Verified);
+        assert_eq!(sec_6_5_v_lower_bound(&ctx).verdict, Verdict::Violated);
+        assert_eq!(app_e_sqrt_comparison(&ctx).verdict, Verdict::Verified);
+        assert_eq!(sec_6_5_thesis_v_near_hover(&ctx).verdict, Verdict::Violated);
+        assert_eq!(
+            sec_8_2_weighted_v_near_hover(&ctx).verdict,
+            Verdict::HoldsOnSamples
+        );
     }
 }

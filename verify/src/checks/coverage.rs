@@ -44,12 +44,12 @@ fn two_hover_inputs(p: &Platform) -> Option<(DVector<f64>, DVector<f64>, f64)> {
 /// {u ∈ ker F2 ∩ 𝒰 : ‖F1 u‖ = mg}, of dimension dim ker F2 − 1: a line (span b̂) only when
 /// dim ker F2 = 1 (n = 4 with (3.1)). Checked on the audited platform and on a statically hoverable
 /// hexarotor of the thesis's class (Sec. 1.2's Y hexarotor).
-pub fn hover_input_line(ctx: &AuditContext) -> Outcome {
-    hover_input_line_on(&[ctx.platform.clone(), star_hexarotor(20.0, 60.0)])
+pub fn sec_4_2_hover_input_line(ctx: &AuditContext) -> Outcome {
+    sec_4_2_hover_input_line_on(&[ctx.platform.clone(), star_hexarotor(20.0, 60.0)])
 }
 
 /// The check on the given platforms (the negative control passes the quadrotor alone).
-pub fn hover_input_line_on(platforms: &[Platform]) -> Outcome {
+pub fn sec_4_2_hover_input_line_on(platforms: &[Platform]) -> Outcome {
     let mut rows = Vec::new();
     for p in platforms {
         let a = Allocation::new(p);
@@ -105,10 +105,10 @@ mod tests {
 
     #[test]
     fn hover_inputs_form_a_line_only_for_four_rotors() {
-        let o = hover_input_line(&AuditContext::thesis_default());
+        let o = sec_4_2_hover_input_line(&AuditContext::thesis_default());
         assert_eq!(o.verdict, Verdict::Violated, "{}", o.summary);
         // Negative control: on the thesis quadrotor alone the sentence holds.
-        let q = hover_input_line_on(&[Platform::thesis_quadrotor()]);
+        let q = sec_4_2_hover_input_line_on(&[Platform::thesis_quadrotor()]);
         assert_eq!(q.verdict, Verdict::Verified, "{}", q.summary);
     }
 }

@@ -282,7 +282,7 @@ pub fn heading_matrix(w3: &Vector3<f64>, r1: &Vector3<f64>, sign: f64) -> Matrix
 
 /// (D.1): with R_b constant, ω_d = S⁻¹(R_bᵀR_wᵀṘ_wR_b) equals the exact S⁻¹(R_dᵀṘ_d), and the
 /// argument is skew-symmetric.
-pub fn d1(ctx: &AuditContext) -> Outcome {
+pub fn eq_d_1(ctx: &AuditContext) -> Outcome {
     flow_identity(ctx, "(D.1)", |a, _| {
         let rb = a.setup.controller.r_b;
         let m = rb.transpose() * a.r_w.transpose() * a.r_w_dot * rb;
@@ -301,7 +301,7 @@ pub fn d1(ctx: &AuditContext) -> Outcome {
 }
 
 /// (D.2): ω_w := S⁻¹(Ṙ_wR_wᵀ) satisfies Ṙ_w = S(ω_w)R_w, and ω_d = R_dᵀω_w.
-pub fn d2(ctx: &AuditContext) -> Outcome {
+pub fn eq_d_2(ctx: &AuditContext) -> Outcome {
     flow_identity(ctx, "(D.2)", |a, _| {
         let ww = vee(&(a.r_w_dot * a.r_w.transpose()));
         let mut lhs = v3(&(a.flow.terms.r_d.transpose() * ww));
@@ -313,7 +313,7 @@ pub fn d2(ctx: &AuditContext) -> Outcome {
 }
 
 /// (D.3): ẇ_i = ω_w × w_i for the three columns of R_w.
-pub fn d3(ctx: &AuditContext) -> Outcome {
+pub fn eq_d_3(ctx: &AuditContext) -> Outcome {
     flow_identity(ctx, "(D.3)", |a, _| {
         let ww = vee(&(a.r_w_dot * a.r_w.transpose()));
         let (mut lhs, mut rhs) = (Vec::new(), Vec::new());
@@ -326,12 +326,12 @@ pub fn d3(ctx: &AuditContext) -> Outcome {
 }
 
 /// (D.5): ω_w = [I + (r̂1ᵀw3/‖w3 × r̂1‖²) w3 r̂1ᵀ](w3 × ẇ3).
-pub fn d5(ctx: &AuditContext) -> Outcome {
-    d5_with(ctx, 1.0)
+pub fn eq_d_5(ctx: &AuditContext) -> Outcome {
+    eq_d_5_with(ctx, 1.0)
 }
 
 /// (D.5) with the sign of the bracket term given (−1 and 0 are the negative controls).
-pub fn d5_with(ctx: &AuditContext, sign: f64) -> Outcome {
+pub fn eq_d_5_with(ctx: &AuditContext, sign: f64) -> Outcome {
     flow_identity(ctx, "(D.5)", move |a, _| {
         let ww = vee(&(a.r_w_dot * a.r_w.transpose()));
         let formula = heading_matrix(&a.w3(), &a.heading(), sign) * a.w3().cross(&a.w3_dot());
@@ -341,12 +341,12 @@ pub fn d5_with(ctx: &AuditContext, sign: f64) -> Outcome {
 
 /// (D.6): ω_d = R_dᵀ[I + …](w3 × ẇ3) against the exact ω_d; and the model's implementation of
 /// (D.6) with ḟ_r from (6.4) (`desired_angular_velocity`) agrees with both.
-pub fn d6(ctx: &AuditContext) -> Outcome {
-    d6_with(ctx, 1.0)
+pub fn eq_d_6(ctx: &AuditContext) -> Outcome {
+    eq_d_6_with(ctx, 1.0)
 }
 
 /// (D.6) with the sign of the bracket term given.
-pub fn d6_with(ctx: &AuditContext, sign: f64) -> Outcome {
+pub fn eq_d_6_with(ctx: &AuditContext, sign: f64) -> Outcome {
     flow_identity(ctx, "(D.6)", move |a, _| {
         let rd = a.flow.terms.r_d;
         let formula = rd.transpose()
@@ -430,17 +430,17 @@ impl MovingHeading {
 }
 
 /// (D.7) and Remark 5: ω_d for a time-varying heading, printed term ṙ1ᵀ(w3 × r̂1) w3.
-pub fn d7(ctx: &AuditContext) -> Outcome {
-    d7_with(ctx, "(D.7)", HeadingTerm::Printed)
+pub fn eq_d_7(ctx: &AuditContext) -> Outcome {
+    eq_d_7_with(ctx, "(D.7)", HeadingTerm::Printed)
 }
 
 /// Remark 5 asserts (D.7); the same computation.
 pub fn remark_5(ctx: &AuditContext) -> Outcome {
-    d7_with(ctx, "Remark 5", HeadingTerm::Printed)
+    eq_d_7_with(ctx, "Remark 5", HeadingTerm::Printed)
 }
 
 /// (D.7) with the heading term written as `term`; the evidence always shows all four forms.
-pub fn d7_with(ctx: &AuditContext, salt: &str, term: HeadingTerm) -> Outcome {
+pub fn eq_d_7_with(ctx: &AuditContext, salt: &str, term: HeadingTerm) -> Outcome {
     let base = setup_or_return!(ctx);
     let mut rng = ctx.rng(salt);
     let n = ctx.budget.max(1);
@@ -694,12 +694,12 @@ pub fn eq_6_6_with(ctx: &AuditContext, reading: RateReading, x_sign: f64) -> Out
 /// Sec. 6.1: the origin (e_p, v, e_R, ω) = 0 is an equilibrium of (6.6): the closed-loop field
 /// vanishes there, for several reference positions and headings (by `linearize`'s residual and by
 /// evaluating the plant under the law directly).
-pub fn origin_equilibrium(ctx: &AuditContext) -> Outcome {
-    origin_equilibrium_with(ctx, Vector3::zeros())
+pub fn sec_6_1_origin_equilibrium(ctx: &AuditContext) -> Outcome {
+    sec_6_1_origin_equilibrium_with(ctx, Vector3::zeros())
 }
 
 /// The same with the attitude offset ξ from R_d (a nonzero offset is the negative control).
-pub fn origin_equilibrium_with(ctx: &AuditContext, offset: Vector3<f64>) -> Outcome {
+pub fn sec_6_1_origin_equilibrium_with(ctx: &AuditContext, offset: Vector3<f64>) -> Outcome {
     let base = setup_or_return!(ctx);
     let mut rng = ctx.rng("Sec 6.1 origin-equilibrium");
     let c = &base.controller;
@@ -927,22 +927,22 @@ mod tests {
     fn app_d_identities_hold_and_their_negative_controls_fail() {
         let c = ctx();
         for (name, o) in [
-            ("D.1", d1(&c)),
-            ("D.2", d2(&c)),
-            ("D.3", d3(&c)),
-            ("D.5", d5(&c)),
-            ("D.6", d6(&c)),
+            ("D.1", eq_d_1(&c)),
+            ("D.2", eq_d_2(&c)),
+            ("D.3", eq_d_3(&c)),
+            ("D.5", eq_d_5(&c)),
+            ("D.6", eq_d_6(&c)),
         ] {
             assert_eq!(o.verdict, Verdict::Verified, "{name}: {}", o.summary);
         }
         for sign in [-1.0, 0.0] {
             assert_eq!(
-                d5_with(&c, sign).verdict,
+                eq_d_5_with(&c, sign).verdict,
                 Verdict::Violated,
                 "(D.5) sign {sign}"
             );
             assert_eq!(
-                d6_with(&c, sign).verdict,
+                eq_d_6_with(&c, sign).verdict,
                 Verdict::Violated,
                 "(D.6) sign {sign}"
             );
@@ -952,7 +952,7 @@ mod tests {
     #[test]
     fn d7_printed_term_lacks_the_normalisation_and_the_rederived_one_matches() {
         let c = ctx();
-        let printed = d7(&c);
+        let printed = eq_d_7(&c);
         assert_eq!(printed.verdict, Verdict::Violated, "{}", printed.summary);
         assert!(
             printed.summary.contains("lacks the factor"),
@@ -960,15 +960,15 @@ mod tests {
             printed.summary
         );
         assert_eq!(
-            d7_with(&c, "(D.7)", HeadingTerm::Derived).verdict,
+            eq_d_7_with(&c, "(D.7)", HeadingTerm::Derived).verdict,
             Verdict::Verified
         );
         assert_eq!(
-            d7_with(&c, "(D.7)", HeadingTerm::Dropped).verdict,
+            eq_d_7_with(&c, "(D.7)", HeadingTerm::Dropped).verdict,
             Verdict::Violated
         );
         assert_eq!(
-            d7_with(&c, "(D.7)", HeadingTerm::SignFlipped).verdict,
+            eq_d_7_with(&c, "(D.7)", HeadingTerm::SignFlipped).verdict,
             Verdict::Violated
         );
         assert_eq!(remark_5(&c).verdict, Verdict::Violated);
@@ -1005,9 +1005,9 @@ mod tests {
     #[test]
     fn origin_is_an_equilibrium_and_an_offset_is_not() {
         let c = ctx();
-        let o = origin_equilibrium(&c);
+        let o = sec_6_1_origin_equilibrium(&c);
         assert_eq!(o.verdict, Verdict::Verified, "{}", o.summary);
-        let off = origin_equilibrium_with(&c, Vector3::new(0.05, 0.0, 0.0));
+        let off = sec_6_1_origin_equilibrium_with(&c, Vector3::new(0.05, 0.0, 0.0));
         assert_eq!(off.verdict, Verdict::Violated);
     }
 
@@ -1031,7 +1031,7 @@ mod tests {
     #[test]
     fn counterexample_of_d7_reproduces() {
         let c = ctx();
-        let o = d7(&c);
+        let o = eq_d_7(&c);
         let cx = o.counterexample.expect("violated");
         let exact: Vec<f64> = serde_json::from_value(cx["omega_d_exact"].clone()).unwrap();
         let printed: Vec<f64> = serde_json::from_value(cx["omega_d_printed_D7"].clone()).unwrap();

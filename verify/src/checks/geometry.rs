@@ -293,12 +293,12 @@ fn layout_json(l: &Layout) -> Value {
 /// Sec. 2.3 footnote 1: the propeller centres and the CoM lie in one plane. Checked two ways: every
 /// (2.3) layout satisfies it (positions in z_B = 0), and the audited platform does (rank of its
 /// position matrix ≤ 2, i.e. a plane through the CoM).
-pub fn coplanar_premise(ctx: &AuditContext) -> Outcome {
-    coplanar_premise_on(ctx, &ctx.platform)
+pub fn sec_2_3_coplanar_premise(ctx: &AuditContext) -> Outcome {
+    sec_2_3_coplanar_premise_on(ctx, &ctx.platform)
 }
 
 /// The coplanarity premise on a given platform (the negative control lifts one rotor).
-pub fn coplanar_premise_on(ctx: &AuditContext, platform: &Platform) -> Outcome {
+pub fn sec_2_3_coplanar_premise_on(ctx: &AuditContext, platform: &Platform) -> Outcome {
     let mut rng = ctx.rng("Sec 2.3 coplanar-premise");
     let n = ctx.budget.max(1);
     let mut worst_layout = 0.0f64;
@@ -1195,12 +1195,12 @@ pub fn eq_3_13(ctx: &AuditContext) -> Outcome {
 /// Sec. 7.1: a tilted quadrotor (n = 4, rank F = 4, rank F2 = 3) with rank F1 ≥ 2 is certainly
 /// subject to the spurious force. Checked in the strong sense: F1 F2† ≠ 0 (what (7.2) gives) and the
 /// spurious force map P⋆⊥ F1 F2† = (I − d⋆d⋆ᵀ) F1 F2† itself is nonzero (so some τ_r produces it).
-pub fn quadrotor_spurious(ctx: &AuditContext) -> Outcome {
-    quadrotor_spurious_with(ctx, 2)
+pub fn sec_7_1_quadrotor_spurious(ctx: &AuditContext) -> Outcome {
+    sec_7_1_quadrotor_spurious_with(ctx, 2)
 }
 
 /// The claim with the premise "rank F1 ≥ `min_rank_f1`" (the negative control drops it to 1).
-pub fn quadrotor_spurious_with(ctx: &AuditContext, min_rank_f1: usize) -> Outcome {
+pub fn sec_7_1_quadrotor_spurious_with(ctx: &AuditContext, min_rank_f1: usize) -> Outcome {
     let mut rng = ctx.rng("Sec 7.1 quadrotor-spurious");
     let n = ctx.budget.max(1);
     let mut platforms: Vec<Platform> = vec![Platform::thesis_quadrotor()];
@@ -1351,8 +1351,8 @@ mod tests {
             ("(2.19)", eq_2_19(&c)),
             ("(3.9)", eq_3_9(&c)),
             ("(3.10)", eq_3_10(&c)),
-            ("coplanar", coplanar_premise(&c)),
-            ("Sec 7.1", quadrotor_spurious(&c)),
+            ("coplanar", sec_2_3_coplanar_premise(&c)),
+            ("Sec 7.1", sec_7_1_quadrotor_spurious(&c)),
             ("(7.3)", eq_7_3(&c)),
         ] {
             // Pure transcriptions are conformance (verdict rule 4); `matrices` itself is not wrapped.
@@ -1467,9 +1467,9 @@ mod tests {
         // Coplanarity: lift one rotor.
         let mut lifted = Platform::thesis_quadrotor();
         lifted.rotors[0].position[2] = 0.1;
-        assert_eq!(coplanar_premise_on(&c, &lifted).verdict, v);
+        assert_eq!(sec_2_3_coplanar_premise_on(&c, &lifted).verdict, v);
         // Sec 7.1: with collinear quadrotors admitted, a counterexample appears.
-        assert_eq!(quadrotor_spurious_with(&c, 1).verdict, v);
+        assert_eq!(sec_7_1_quadrotor_spurious_with(&c, 1).verdict, v);
         // (7.3): k_1 = −1 must not reproduce the printed matrix.
         let mut wrong = Platform::thesis_quadrotor();
         wrong.rotors[0].direction = -1;

@@ -212,12 +212,15 @@ fn random_sym(rng: &mut ChaCha8Rng) -> Matrix2<f64> {
 }
 
 /// Sec. 6.5: from (6.43), V̇ ≤ −λ_min(W1)‖z1‖² + ‖W̃‖‖z1‖‖z2‖ − λ_min(W2)‖z2‖² (symmetric PD W1, W2, any W̃).
-pub fn vdot_bound(ctx: &AuditContext) -> Outcome {
-    vdot_bound_with(ctx, |m| eig2(m).0)
+pub fn sec_6_5_vdot_bound(ctx: &AuditContext) -> Outcome {
+    sec_6_5_vdot_bound_with(ctx, |m| eig2(m).0)
 }
 
 /// The step with the eigenvalue supplied (the negative control passes λ_max).
-pub fn vdot_bound_with(ctx: &AuditContext, lambda: impl Fn(&Matrix2<f64>) -> f64) -> Outcome {
+pub fn sec_6_5_vdot_bound_with(
+    ctx: &AuditContext,
+    lambda: impl Fn(&Matrix2<f64>) -> f64,
+) -> Outcome {
     inequality_on_samples(
         ctx,
         "Sec 6.5 vdot-bound",
@@ -243,12 +246,12 @@ pub fn vdot_bound_with(ctx: &AuditContext, lambda: impl Fn(&Matrix2<f64>) -> f64
 
 /// Sec. 6.5: the bound equals −[‖z1‖ ‖z2‖] [[λ_min(W1), −‖W̃‖/2], [−‖W̃‖/2, λ_min(W2)]] [‖z1‖ ‖z2‖]ᵀ, and
 /// that matrix is positive definite iff ‖W̃‖² < 4 λ_min(W1) λ_min(W2) (given λ_min(W1), λ_min(W2) > 0).
-pub fn vdot_quadratic_form(ctx: &AuditContext) -> Outcome {
-    vdot_quadratic_form_with(ctx, 4.0)
+pub fn sec_6_5_vdot_quadratic_form(ctx: &AuditContext) -> Outcome {
+    sec_6_5_vdot_quadratic_form_with(ctx, 4.0)
 }
 
 /// The quadratic-form claim with the constant of the criterion supplied (the negative control passes 1).
-pub fn vdot_quadratic_form_with(ctx: &AuditContext, four: f64) -> Outcome {
+pub fn sec_6_5_vdot_quadratic_form_with(ctx: &AuditContext, four: f64) -> Outcome {
     identity_on_samples(
         ctx,
         "Sec 6.5 vdot-quadratic-form",
@@ -290,14 +293,14 @@ mod tests {
     fn true_bounds_hold() {
         let c = ctx();
         // (6.23)–(6.57) and Sec 6.5 v-upper-bound are the fuzz claims' (checks::proof_chain).
-        for (name, f) in [("vdot", vdot_bound)] {
+        for (name, f) in [("vdot", sec_6_5_vdot_bound)] {
             let o = f(&c);
             assert_eq!(o.verdict, Verdict::HoldsOnSamples, "{name}: {}", o.summary);
         }
         for (name, f) in [
             ("6.43", eq_6_43 as fn(&AuditContext) -> Outcome),
             ("R4", remark_4),
-            ("quad", vdot_quadratic_form),
+            ("quad", sec_6_5_vdot_quadratic_form),
         ] {
             assert_eq!(f(&c).verdict, Verdict::Verified, "{name}");
         }
@@ -316,8 +319,8 @@ mod tests {
     fn negative_controls_are_flagged() {
         let c = ctx();
         let wrong = [
-            ("vdot", vdot_bound_with(&c, |m| eig2(m).1)),
-            ("quad", vdot_quadratic_form_with(&c, 1.0)),
+            ("vdot", sec_6_5_vdot_bound_with(&c, |m| eig2(m).1)),
+            ("quad", sec_6_5_vdot_quadratic_form_with(&c, 1.0)),
         ];
         for (name, o) in wrong {
             assert_eq!(

@@ -836,7 +836,7 @@ fn er_w_coefficient_from_substitution(s: &Sym) -> f64 {
 }
 
 /// Sec. 6.3.2: σ_{R,ω} as printed vs re-derived from (6.36) → (6.37).
-pub fn sigma_consistency(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_3_2_sigma_consistency(ctx: &AuditContext) -> Outcome {
     let an = match audited_analysis(ctx) {
         Ok(a) => a,
         Err(o) => return o,
@@ -1099,7 +1099,10 @@ mod tests {
     fn w2_statements_and_sigma_are_inconsistent_and_controls_are_not() {
         let c = ctx();
         assert_eq!(prop_6_1_w2_statement(&c).verdict, Verdict::Inconsistent);
-        assert_eq!(sigma_consistency(&c).verdict, Verdict::Inconsistent);
+        assert_eq!(
+            sec_6_3_2_sigma_consistency(&c).verdict,
+            Verdict::Inconsistent
+        );
         // Controls: with λ_min(J) = λ_max(J) the statements coincide; with γ = 1 σ agrees.
         let mut an = audited_analysis(&c).unwrap();
         an.plant.j_min = an.plant.j_max;

@@ -424,21 +424,21 @@ pub fn psi_below(ctx: &AuditContext, index: usize, bound: f64) -> Outcome {
 }
 
 /// Sec. 7.3.1 psi-below-1.
-pub fn psi_below_1_7_3_1(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_3_1_psi_below_1(ctx: &AuditContext) -> Outcome {
     psi_below(ctx, 0, 1.0)
 }
 /// Sec. 7.3.2 psi-below-1.
-pub fn psi_below_1_7_3_2(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_3_2_psi_below_1(ctx: &AuditContext) -> Outcome {
     psi_below(ctx, 1, 1.0)
 }
 /// Sec. 7.3.3 psi-below-1.
-pub fn psi_below_1_7_3_3(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_3_3_psi_below_1(ctx: &AuditContext) -> Outcome {
     psi_below(ctx, 2, 1.0)
 }
 
 /// Sec. 7.3.1: "actuator saturation is not invoked; the control inputs remain well within the
 /// saturation limits": the commanded thrusts (before the saturation block) against `max_thrust`.
-pub fn no_saturation_7_3_1(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_3_1_no_saturation(ctx: &AuditContext) -> Outcome {
     no_saturation_with(ctx, None)
 }
 
@@ -489,7 +489,7 @@ const PSI0_TOLERANCE: f64 = 0.0005;
 
 /// Sec. 7.3.3: "an initial attitude error function value of approximately 0.985", against Ψ(0) of the
 /// simulated manoeuvre (R(0) = R_X(89°), R_d(0) from the controller), to ±0.0005 (the printed rounding).
-pub fn psi0_7_3_3(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_3_3_psi0_0_985(ctx: &AuditContext) -> Outcome {
     let m = match thesis_runs(ctx) {
         Ok(m) => m,
         Err(o) => return o,
@@ -527,7 +527,7 @@ pub fn psi0_7_3_3(ctx: &AuditContext) -> Outcome {
 const SIGNIFICANT_FRACTION: f64 = 0.10;
 
 /// Sec. 7.3.2: "the inputs remain at the saturation limits for a significant portion of the manoeuvre".
-pub fn saturation_significant_7_3_2(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_3_2_saturation_significant(ctx: &AuditContext) -> Outcome {
     saturation_significant_with(ctx, SIGNIFICANT_FRACTION)
 }
 
@@ -574,7 +574,7 @@ const PROJECTION_TOLERANCE: f64 = 0.05;
 
 /// Sec. 7.3.2 / Fig. 7.16: the projection f̂_r·R_r e1 peaks "close to 0.6" and later becomes negative,
 /// "approximately −0.2", to ±0.05 (the printed rounding), the peak before the minimum.
-pub fn heading_projection_7_3_2(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_3_2_projection_0_6_then_minus_0_2(ctx: &AuditContext) -> Outcome {
     let m = match thesis_runs(ctx) {
         Ok(m) => m,
         Err(o) => return o,
@@ -613,7 +613,7 @@ pub fn heading_projection_7_3_2(ctx: &AuditContext) -> Outcome {
 
 /// Sec. 7.3.3 / Fig. 7.22: "the control inputs remain within actuator saturation limits, except for
 /// rotors 2 and 3, which are initially switched off": which rotors start clamped at zero thrust.
-pub fn rotors_off_7_3_3(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_3_3_rotors_2_3_off(ctx: &AuditContext) -> Outcome {
     let m = match thesis_runs(ctx) {
         Ok(m) => m,
         Err(o) => return o,
@@ -681,25 +681,29 @@ mod tests {
             ("(5.23)", eq_5_23, Verdict::Inconsistent),
             ("(7.7)", eq_7_7, Verdict::Verified),
             ("(7.8)", eq_7_8, Verdict::Verified),
-            ("7.3.1 psi", psi_below_1_7_3_1, Verdict::HoldsOnSamples),
-            ("7.3.2 psi", psi_below_1_7_3_2, Verdict::HoldsOnSamples),
-            ("7.3.3 psi", psi_below_1_7_3_3, Verdict::HoldsOnSamples),
-            ("7.3.1 sat", no_saturation_7_3_1, Verdict::Violated),
-            ("7.3.3 psi0", psi0_7_3_3, Verdict::Inconsistent),
-            ("7.3.2 sat", saturation_significant_7_3_2, Verdict::Violated),
+            ("7.3.1 psi", sec_7_3_1_psi_below_1, Verdict::HoldsOnSamples),
+            ("7.3.2 psi", sec_7_3_2_psi_below_1, Verdict::HoldsOnSamples),
+            ("7.3.3 psi", sec_7_3_3_psi_below_1, Verdict::HoldsOnSamples),
+            ("7.3.1 sat", sec_7_3_1_no_saturation, Verdict::Violated),
+            ("7.3.3 psi0", sec_7_3_3_psi0_0_985, Verdict::Inconsistent),
+            (
+                "7.3.2 sat",
+                sec_7_3_2_saturation_significant,
+                Verdict::Violated,
+            ),
             (
                 "7.3.2 projection",
-                heading_projection_7_3_2,
+                sec_7_3_2_projection_0_6_then_minus_0_2,
                 Verdict::Verified,
             ),
-            ("7.3.3 rotors", rotors_off_7_3_3, Verdict::Verified),
+            ("7.3.3 rotors", sec_7_3_3_rotors_2_3_off, Verdict::Verified),
         ] {
             let o = f(&c);
             assert_eq!(o.verdict, want, "{name}: {}", o.summary);
         }
         let mut other = c.clone();
         other.thesis_platform = false;
-        assert_eq!(psi_below_1_7_3_1(&other).verdict, Verdict::NotChecked);
+        assert_eq!(sec_7_3_1_psi_below_1(&other).verdict, Verdict::NotChecked);
         assert_eq!(
             eq_5_1(&other).verdict,
             Verdict::Verified,

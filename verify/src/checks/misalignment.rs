@@ -57,12 +57,12 @@ pub fn eq_5_20(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec. 6.3.1: (d⋆ᵀR_dᵀR d⋆) R d⋆ − R_d d⋆ = f̂_c × (f̂_c × f̂_r).
-pub fn triple_product(ctx: &AuditContext) -> Outcome {
-    triple_product_with(ctx, |fc, fr| fc.cross(&fc.cross(fr)))
+pub fn sec_6_3_1_misalignment_triple_product(ctx: &AuditContext) -> Outcome {
+    sec_6_3_1_misalignment_triple_product_with(ctx, |fc, fr| fc.cross(&fc.cross(fr)))
 }
 
 /// The triple-product claim with the right-hand side supplied.
-pub fn triple_product_with(
+pub fn sec_6_3_1_misalignment_triple_product_with(
     ctx: &AuditContext,
     rhs: impl Fn(&Vector3<f64>, &Vector3<f64>) -> Vector3<f64>,
 ) -> Outcome {
@@ -86,7 +86,7 @@ pub fn triple_product_with(
 ///
 /// The first equality (the norm is sin of the angle β between f̂_c and f̂_r) is checked on samples;
 /// the second is false: a rotation about d⋆ leaves f̂_c = f̂_r (norm 0) while ‖e_R‖ = sin θ > 0.
-pub fn norm_equals_er(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_3_1_misalignment_norm_equals_er(ctx: &AuditContext) -> Outcome {
     let mut rng = ctx.rng("Sec 6.3.1 misalignment-norm-equals-eR");
     let n = ctx.budget.max(1);
     let (mut worst_sin_beta, mut unequal) = (0.0f64, 0usize);
@@ -132,12 +132,12 @@ pub fn norm_equals_er(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec. 6.3.1 (what (6.27) actually needs): ‖(d⋆ᵀR_dᵀR d⋆) R d⋆ − R_d d⋆‖ ≤ ‖e_R‖ when Ψ ≤ 1.
-pub fn norm_le_er(ctx: &AuditContext) -> Outcome {
-    norm_le_er_on(ctx, 1.0)
+pub fn sec_6_3_1_misalignment_norm_le_er(ctx: &AuditContext) -> Outcome {
+    sec_6_3_1_misalignment_norm_le_er_on(ctx, 1.0)
 }
 
 /// The inequality on {Ψ ≤ psi_max} (the negative control takes psi_max > 1, where it fails).
-pub fn norm_le_er_on(ctx: &AuditContext, psi_max: f64) -> Outcome {
+pub fn sec_6_3_1_misalignment_norm_le_er_on(ctx: &AuditContext, psi_max: f64) -> Outcome {
     let max_angle = angle_for_psi(psi_max);
     let sampler = format!(
         "R_d Haar, R_dᵀR by an angle in [0, {max_angle:.4}] (Ψ ≤ {psi_max}), d⋆ uniform on S²"
@@ -159,7 +159,7 @@ pub fn norm_le_er_on(ctx: &AuditContext, psi_max: f64) -> Outcome {
 ///
 /// e_R = 0 at angle 0 (where X = 0) and also at every half turn (Ψ = 2), where X need not vanish:
 /// a half turn about an axis at 45° to d⋆ sends f̂_c ⊥ f̂_r and X = −f_r.
-pub fn footnote_equilibrium(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_1_footnote_equilibrium(ctx: &AuditContext) -> Outcome {
     let mut rng = ctx.rng("Sec 6.1 footnote-equilibrium");
     let n = ctx.budget.max(1);
     let weight = ctx.platform.mass * ctx.platform.gravity;
@@ -199,7 +199,7 @@ pub fn footnote_equilibrium(ctx: &AuditContext) -> Outcome {
 }
 
 /// Footnote 2 of Ch. 6: P⋆⊥ = I − R d⋆ (R d⋆)ᵀ has eigenvalues {0, 1, 1}, so ‖P⋆⊥‖₂ = 1.
-pub fn p_perp_norm(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_3_1_p_perp_norm_1(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
         "Sec 6.3.1 p-perp-norm-1",
@@ -242,19 +242,25 @@ mod tests {
     fn verdicts() {
         let c = ctx();
         assert_eq!(eq_5_20(&c).verdict, Verdict::Verified);
-        assert_eq!(triple_product(&c).verdict, Verdict::Verified);
-        assert_eq!(p_perp_norm(&c).verdict, Verdict::Verified);
-        assert_eq!(norm_le_er(&c).verdict, Verdict::HoldsOnSamples);
-        let eq = norm_equals_er(&c);
+        assert_eq!(
+            sec_6_3_1_misalignment_triple_product(&c).verdict,
+            Verdict::Verified
+        );
+        assert_eq!(sec_6_3_1_p_perp_norm_1(&c).verdict, Verdict::Verified);
+        assert_eq!(
+            sec_6_3_1_misalignment_norm_le_er(&c).verdict,
+            Verdict::HoldsOnSamples
+        );
+        let eq = sec_6_3_1_misalignment_norm_equals_er(&c);
         assert_eq!(eq.verdict, Verdict::Violated);
         assert_eq!(eq.evidence["first_equality_norm_is_sin_beta"], true);
-        assert_eq!(footnote_equilibrium(&c).verdict, Verdict::Violated);
+        assert_eq!(sec_6_1_footnote_equilibrium(&c).verdict, Verdict::Violated);
     }
 
     #[test]
     fn counterexamples_reproduce() {
         let c = ctx();
-        let o = footnote_equilibrium(&c);
+        let o = sec_6_1_footnote_equilibrium(&c);
         let cex = o.counterexample.unwrap();
         let r: Vec<Vec<f64>> = serde_json::from_value(cex["R"].clone()).unwrap();
         let r = Matrix3::from_fn(|i, j| r[i][j]);
@@ -273,11 +279,12 @@ mod tests {
     fn negative_controls_are_flagged() {
         let c = ctx();
         assert_eq!(
-            triple_product_with(&c, |fc, fr| fr.cross(&fc.cross(fr))).verdict,
+            sec_6_3_1_misalignment_triple_product_with(&c, |fc, fr| fr.cross(&fc.cross(fr)))
+                .verdict,
             Verdict::Violated
         );
         assert_eq!(
-            norm_le_er_on(&c, 1.9).verdict,
+            sec_6_3_1_misalignment_norm_le_er_on(&c, 1.9).verdict,
             Verdict::Violated,
             "beyond Ψ = 1 the bound must fail"
         );

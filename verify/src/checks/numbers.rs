@@ -70,7 +70,7 @@ pub fn table_7_1(ctx: &AuditContext) -> Outcome {
 ///
 /// The thesis does not say how amplitude and frequency factor combine; with the diffusion
 /// σ = amplitude × factor, dx = −s x dt + σ dW has stationary std σ / sqrt(2 s).
-pub fn noise_std(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_2_noise_std_0_89(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
     }
@@ -103,7 +103,7 @@ pub fn noise_std(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec. 7.3.3: the printed R(0) is a rotation of 89° about x_B.
-pub fn r0_89deg(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_3_3_r0_89deg(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
     }
@@ -162,8 +162,8 @@ mod tests {
     fn verdicts() {
         let c = AuditContext::thesis_default();
         assert_eq!(table_7_1(&c).verdict, Verdict::Verified);
-        assert_eq!(noise_std(&c).verdict, Verdict::Unstated);
-        assert_eq!(r0_89deg(&c).verdict, Verdict::Verified);
+        assert_eq!(sec_7_2_noise_std_0_89(&c).verdict, Verdict::Unstated);
+        assert_eq!(sec_7_3_3_r0_89deg(&c).verdict, Verdict::Verified);
         assert_eq!(psi0(&c).verdict, Verdict::Inconsistent);
         let mut other = c.clone();
         other.thesis_platform = false;

@@ -55,28 +55,28 @@ pub fn linearisation(_: &AuditContext) -> Outcome {
 }
 
 /// A modelling assumption: a choice of the model, not an assertion code can test.
-pub fn modelling_assumption(_: &AuditContext) -> Outcome {
+pub fn sec_2_4_propeller_inertia_neglected(_: &AuditContext) -> Outcome {
     Outcome::not_checked(
         "modelling assumption, adopted by the model; not an assertion code can falsify",
     )
 }
 
 /// A textbook definition quoted in App. B.
-pub fn background_definition(_: &AuditContext) -> Outcome {
+pub fn eq_b_1(_: &AuditContext) -> Outcome {
     Outcome::background(
         "a standard definition of nonlinear stability theory (Khalil [20]) quoted for reference; the audit checks where the thesis applies it",
     )
 }
 
 /// A textbook theorem quoted in App. B.
-pub fn background_theorem(_: &AuditContext) -> Outcome {
+pub fn thm_b_1(_: &AuditContext) -> Outcome {
     Outcome::background(
         "a standard result of Lyapunov theory (Khalil [20]) quoted for reference; its use in Ch. 6 is audited under (6.1), the Sec. 6.5 claims and Prop 6.1",
     )
 }
 
 /// Theorem B.2 as printed concludes global asymptotic stability from V defined only on I_δ.
-pub fn background_theorem_b2(_: &AuditContext) -> Outcome {
+pub fn thm_b_2(_: &AuditContext) -> Outcome {
     Outcome::background(
         "Khalil's exponential-stability theorem quoted for reference; as printed it concludes global asymptotic stability from V on a ball I_δ only — Prop 6.1 uses just the local exponential part",
     )

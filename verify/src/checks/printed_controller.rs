@@ -47,7 +47,7 @@ pub fn eq_5_5(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec. 5.3.1: R_w e3 = f̂_r (third column w3), for the printed and the normalised R_w.
-pub fn rw_maps(ctx: &AuditContext) -> Outcome {
+pub fn sec_5_3_1_rw_maps_e3_to_fr(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
         "Sec 5.3.1 Rw-maps-e3-to-fr",
@@ -64,7 +64,7 @@ pub fn rw_maps(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec. 5.3.1: "the rotation R_b is such that R_b d⋆ = e3" (printed R_b).
-pub fn rb_maps(ctx: &AuditContext) -> Outcome {
+pub fn sec_5_3_1_rb_maps_dstar_to_e3(ctx: &AuditContext) -> Outcome {
     identity_on_samples(ctx, "Sec 5.3.1 Rb-maps-dstar-to-e3", "d⋆ uniform on S²", |rng| {
         let d = unit_vector(rng);
         let rb = rb_printed(&d);
@@ -75,7 +75,7 @@ pub fn rb_maps(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec. 5.3.1: R_d = R_w R_b (5.6) is such that f̂_r = R_d d⋆ (printed R_b, R_w).
-pub fn rd_maps(ctx: &AuditContext) -> Outcome {
+pub fn sec_5_3_1_rd_maps_dstar_to_fr(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
         "Sec 5.3.1 Rd-maps-dstar-to-fr",
@@ -110,7 +110,7 @@ pub fn eq_5_17(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec. 5.3.3: R F1 u_r = P⋆ f_r + P⋆⊥ R F1 F2† τ_r (the derivation before (5.19)).
-pub fn closed_loop_force(ctx: &AuditContext) -> Outcome {
+pub fn sec_5_3_3_closed_loop_force(ctx: &AuditContext) -> Outcome {
     identity_on_samples(ctx, "Sec 5.3.3 closed-loop-force", "as (5.17)", |rng| {
         let w = wrench_setup(rng);
         let fc = w.r * w.d_star();
@@ -288,7 +288,7 @@ fn f_r(ctx: &AuditContext, ep: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> 
 }
 
 /// Sec. 6.3.1: ‖f_r‖ ≤ k_p‖e_p‖ + k_v‖v‖ + mg.
-pub fn fr_norm_bound(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_3_1_fr_norm_bound(ctx: &AuditContext) -> Outcome {
     inequality_on_samples(
         ctx,
         "Sec 6.3.1 fr-norm-bound",
@@ -307,7 +307,7 @@ pub fn fr_norm_bound(ctx: &AuditContext) -> Outcome {
 
 /// App. D: "assuming ‖f_r‖ ≥ f_r^min := mg" — not implied by 𝒟 (6.12): e_p = (0, 0, e_p^max/2), v = 0,
 /// R = R_d, ω = 0 is in 𝒟 and has ‖f_r‖ = mg − k_p e_p^max/2.
-pub fn fr_min_premise(ctx: &AuditContext) -> Outcome {
+pub fn app_d_fr_min_mg_premise(ctx: &AuditContext) -> Outcome {
     let mg = ctx.platform.mass * ctx.platform.gravity;
     let ep = Vector3::new(0.0, 0.0, 0.5 * ctx.params.ep_max);
     let v = Vector3::zeros();
@@ -331,7 +331,7 @@ pub fn fr_min_premise(ctx: &AuditContext) -> Outcome {
 
 /// App. D: |r̂1ᵀ f̂_r| ≤ δ < 1 for all t — an extra premise: 𝒟 does not bound v, and v = (−V, 0, 0)
 /// drives f̂_r towards the heading r̂1 = R_r e1 = e1 (Sec. 7.3).
-pub fn heading_premise(ctx: &AuditContext) -> Outcome {
+pub fn app_d_heading_delta_premise(ctx: &AuditContext) -> Outcome {
     let r1 = Vector3::x();
     let mg = ctx.platform.mass * ctx.platform.gravity;
     // The smallest speed along −r̂1 for which the projection exceeds δ, doubled.
@@ -357,7 +357,7 @@ pub fn heading_premise(ctx: &AuditContext) -> Outcome {
 }
 
 /// (D.4): with ẇ3 = ω_w × w3, ω_w = w3 × ẇ3 + (w3ᵀω_w) w3.
-pub fn d4(ctx: &AuditContext) -> Outcome {
+pub fn eq_d_4(ctx: &AuditContext) -> Outcome {
     identity_on_samples(ctx, "(D.4)", "w3 uniform on S², ω_w ~ N(0, I3)", |rng| {
         let (w3, ww) = (unit_vector(rng), vector(rng, 1.0));
         let w3dot = ww.cross(&w3);
@@ -370,7 +370,7 @@ pub fn d4(ctx: &AuditContext) -> Outcome {
 }
 
 /// (D.10): d/dt (f/‖f‖) = (I − f̂f̂ᵀ) ḟ / ‖f‖, checked with forward-mode dual numbers.
-pub fn d10(ctx: &AuditContext) -> Outcome {
+pub fn eq_d_10(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
         "(D.10)",
@@ -392,7 +392,7 @@ pub fn d10(ctx: &AuditContext) -> Outcome {
 
 /// Sec. 5.4: P⋆⊥ R F1 F2† τ̃_r = 0 ⇔ τ̃_r → 0 — the "⇒" fails: P⋆⊥ has rank 2, so P⋆⊥ R F1 F2† has a
 /// non-trivial kernel (computed on the printed (7.3), R = I, d⋆ = e3).
-pub fn spurious_iff_tau_zero(ctx: &AuditContext) -> Outcome {
+pub fn sec_5_4_spurious_iff_tau_zero(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
     }
@@ -432,7 +432,7 @@ pub fn spurious_iff_tau_zero(ctx: &AuditContext) -> Outcome {
 
 /// Sec. 6.1: 𝒟_a ⊂ 𝒟 (6.14). True by the set-builder ("∈ 𝒟 : …"); inside L1 the condition
 /// ‖e_R(0)‖ < e_R^max is equivalent to Ψ(0) < ψ; on its own it admits Ψ(0) ≈ 2.
-pub fn da_subset_d(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_1_d_a_subset_d(ctx: &AuditContext) -> Outcome {
     let er_max = ctx.er_max();
     let psi_bound = ctx.params.psi;
     let mut rng = ctx.rng("Sec 6.1 D-a-subset-D");
@@ -477,7 +477,7 @@ pub fn da_subset_d(ctx: &AuditContext) -> Outcome {
 
 /// Sec. 6.4.2: "the projection of f_r along the preferential direction has to be positive, namely
 /// Ψ ≤ ψ < 1": Ψ < 1 implies (R d⋆)ᵀ(R_d d⋆) > 0 but not conversely.
-pub fn projection_namely_psi(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_4_2_projection_positive_namely_psi(ctx: &AuditContext) -> Outcome {
     let implication = inequality_on_samples(
         ctx,
         "Sec 6.4.2 projection-positive-namely-psi",
@@ -535,7 +535,7 @@ fn v1_sides(ctx: &AuditContext, a: f64, b: f64, e: f64, w: f64, c1: f64, gamma: 
 
 /// Sec. 6.3.1: the step from the first to the second unnumbered bound on V̇1 (using ‖e_R‖ ≤ e_R^max and
 /// ‖e_p‖ ≤ e_p^max) never decreases the right-hand side.
-pub fn v1_after_emax(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_3_1_v1_bound_after_emax(ctx: &AuditContext) -> Outcome {
     let kv = ctx.gains.kv;
     let (ermax, epmax, wmax) = (ctx.er_max(), ctx.params.ep_max, ctx.params.omega_max);
     let gamma_note = "γ ~ 10^U(−2,1) (its value does not matter for this step)";
@@ -602,7 +602,7 @@ pub fn sqrt_comparison(ctx: &AuditContext) -> Outcome {
 
 /// Sec. 7.3.2: the reported projection of f̂_r on the heading (≈ 0.6, Fig. 7.16) against the δ of (D.8)
 /// with which the gains were admitted.
-pub fn heading_projection_vs_delta(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_3_2_heading_projection_vs_delta(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
     }
@@ -622,7 +622,7 @@ pub fn heading_projection_vs_delta(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec. 7.3.3: Ψ(0) of the reorienting manoeuvre against the ψ for which c1^max was computed.
-pub fn psi0_within_design(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_3_3_psi0_within_design_psi(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
     }
@@ -656,24 +656,27 @@ mod tests {
     fn verdicts() {
         let c = ctx();
         assert_eq!(eq_5_5(&c).verdict, Verdict::Violated);
-        assert_eq!(rw_maps(&c).verdict, Verdict::Verified);
-        assert_eq!(rb_maps(&c).verdict, Verdict::Violated);
-        assert_eq!(rd_maps(&c).verdict, Verdict::Violated);
+        assert_eq!(sec_5_3_1_rw_maps_e3_to_fr(&c).verdict, Verdict::Verified);
+        assert_eq!(sec_5_3_1_rb_maps_dstar_to_e3(&c).verdict, Verdict::Violated);
+        assert_eq!(sec_5_3_1_rd_maps_dstar_to_fr(&c).verdict, Verdict::Violated);
         for (n, f) in [
             ("5.17", eq_5_17 as fn(&AuditContext) -> Outcome),
-            ("clf", closed_loop_force),
+            ("clf", sec_5_3_3_closed_loop_force),
             ("5.19", eq_5_19),
             ("6.5", eq_6_5),
-            ("D.4", d4),
-            ("D.10", d10),
-            ("Da", da_subset_d),
+            ("D.4", eq_d_4),
+            ("D.10", eq_d_10),
+            ("Da", sec_6_1_d_a_subset_d),
         ] {
             assert_eq!(f(&c).verdict, Verdict::Verified, "{n}: {}", f(&c).summary);
         }
         assert_eq!(eq_6_20(&c).verdict, Verdict::Inconsistent);
         for (n, f) in [
-            ("fr", fr_norm_bound as fn(&AuditContext) -> Outcome),
-            ("v1", v1_after_emax),
+            (
+                "fr",
+                sec_6_3_1_fr_norm_bound as fn(&AuditContext) -> Outcome,
+            ),
+            ("v1", sec_6_3_1_v1_bound_after_emax),
             ("sqrt", sqrt_comparison),
         ] {
             assert_eq!(
@@ -684,8 +687,11 @@ mod tests {
             );
         }
         for (n, f) in [
-            ("frmin", fr_min_premise as fn(&AuditContext) -> Outcome),
-            ("heading", heading_premise),
+            (
+                "frmin",
+                app_d_fr_min_mg_premise as fn(&AuditContext) -> Outcome,
+            ),
+            ("heading", app_d_heading_delta_premise),
         ] {
             assert_eq!(
                 f(&c).verdict,
@@ -695,10 +701,13 @@ mod tests {
             );
         }
         for (n, f) in [
-            ("iff", spurious_iff_tau_zero as fn(&AuditContext) -> Outcome),
-            ("namely", projection_namely_psi),
-            ("proj", heading_projection_vs_delta),
-            ("psi0", psi0_within_design),
+            (
+                "iff",
+                sec_5_4_spurious_iff_tau_zero as fn(&AuditContext) -> Outcome,
+            ),
+            ("namely", sec_6_4_2_projection_positive_namely_psi),
+            ("proj", sec_7_3_2_heading_projection_vs_delta),
+            ("psi0", sec_7_3_3_psi0_within_design_psi),
         ] {
             assert_eq!(f(&c).verdict, Verdict::Violated, "{n}: {}", f(&c).summary);
         }
@@ -744,14 +753,14 @@ mod tests {
         let mut big_psi = c.clone();
         big_psi.params.psi = 0.99;
         assert_eq!(
-            psi0_within_design(&big_psi).verdict,
+            sec_7_3_3_psi0_within_design_psi(&big_psi).verdict,
             Verdict::HoldsOnSamples,
             "Ψ(0) ≈ 0.98 is inside ψ = 0.99"
         );
         let mut wide = c.clone();
         wide.params.delta = 0.9;
         assert_eq!(
-            heading_projection_vs_delta(&wide).verdict,
+            sec_7_3_2_heading_projection_vs_delta(&wide).verdict,
             Verdict::HoldsOnSamples
         );
     }

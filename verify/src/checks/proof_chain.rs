@@ -53,5 +53,5 @@ sampled_checks! {
     /// Sec. 6.5: V ≤ λ_max(M12)‖z1‖² + λ_max(M22)‖z2‖².
     v_upper_bound => "Sec 6.5 v-upper-bound";
     /// (D.8): ‖I + (r̂1ᵀw3)/‖w3 × r̂1‖² w3 r̂1ᵀ‖ ≤ 1 + δ/(1 − δ²) under |r̂1ᵀw3| ≤ δ.
-    d8 => "(D.8)";
+    eq_d_8 => "(D.8)";
 }

@@ -89,7 +89,7 @@ pub fn eq_7_2_with(ctx: &AuditContext, orthogonal: bool) -> Outcome {
 /// "If" is checked on samples (F1F2† = 0 gives P⋆⊥ R F1 F2† τ = 0). "Only if" is false: a collinear
 /// quadrotor (3.9)–(3.10) with unequal thrust coefficients has F1 F2† ≠ 0, yet every column of F1 is
 /// along d⋆ = e3, so P⋆⊥ R F1 = R (I − d⋆d⋆ᵀ) F1 = 0 and the spurious force vanishes for every τ and R.
-pub fn spurious_iff(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_1_spurious_iff(ctx: &AuditContext) -> Outcome {
     let n = ctx.budget.max(1);
     let mut rng = ctx.rng("Sec 7.1 spurious-iff");
     let mut worst_if = 0.0f64;
@@ -203,7 +203,7 @@ const PRINTED_HALF_ULP: f64 = 0.5e-4;
 
 /// Sec. 7.2: rank(F1) = 3, rank(F2) = 3, rank(F) = 4 — on the printed (7.3) (singular values
 /// compared with the printing error); the model's F is compared with (7.3) under that label.
-pub fn ranks(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_2_ranks(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
     }
@@ -339,7 +339,7 @@ pub fn table_3_1(ctx: &AuditContext) -> Outcome {
 
 /// Sec. 4.1: "(4.6) is equivalent to (4.5)": (4.6) asks for any b̂ ∈ ker F2 with F1 b̂ ≠ 0, (4.5) for
 /// one with nonnegative entries (u ∈ 𝒰). A kernel direction of mixed sign satisfies (4.6) but not (4.5).
-pub fn d1_equivalent_4_5(ctx: &AuditContext) -> Outcome {
+pub fn sec_4_1_4_6_equivalent_4_5(ctx: &AuditContext) -> Outcome {
     // n = 4, ker F2 = span{(1, −1, 1, −2)}: F2 has rows orthogonal to it.
     let k = DVector::from_row_slice(&[1.0, -1.0, 1.0, -2.0]);
     let f2 = DMatrix::from_row_slice(
@@ -371,7 +371,7 @@ pub fn d1_equivalent_4_5(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec. 2.4: no column of F1 or F2 is zero (rank F1 ≥ 1, rank F2 ≥ 1 by construction): ‖ν_2i‖ ≥ c_τ > 0.
-pub fn columns_nonzero(ctx: &AuditContext) -> Outcome {
+pub fn sec_2_4_rank_ge_1(ctx: &AuditContext) -> Outcome {
     super::inequality_on_samples(
         ctx,
         "Sec 2.4 rank-ge-1",
@@ -406,19 +406,19 @@ mod tests {
             Verdict::Violated,
             "generic F1 must break the rank sum"
         );
-        assert_eq!(spurious_iff(&c).verdict, Verdict::Violated);
-        assert_eq!(ranks(&c).verdict, Verdict::Verified);
+        assert_eq!(sec_7_1_spurious_iff(&c).verdict, Verdict::Violated);
+        assert_eq!(sec_7_2_ranks(&c).verdict, Verdict::Verified);
         assert_eq!(eq_7_4(&c).verdict, Verdict::Verified);
         assert_eq!(eq_7_5(&c).verdict, Verdict::Verified);
         let mut other = c.clone();
         other.thesis_platform = false;
-        assert_eq!(ranks(&other).verdict, Verdict::NotChecked);
+        assert_eq!(sec_7_2_ranks(&other).verdict, Verdict::NotChecked);
     }
 
     #[test]
     fn the_collinear_counterexample_reproduces() {
         let c = AuditContext::thesis_default().with_budget(50);
-        let cex = spurious_iff(&c).counterexample.unwrap();
+        let cex = sec_7_1_spurious_iff(&c).counterexample.unwrap();
         assert!(cex["norm_F1_F2_pinv"].as_f64().unwrap() > 1e-4);
         assert_eq!(cex["rank_F2"], 3);
         let b: Vec<f64> = serde_json::from_value(cex["b_hat_in_ker_F2"].clone()).unwrap();

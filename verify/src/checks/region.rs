@@ -35,12 +35,12 @@ pub fn fuzz_claim(ctx: &AuditContext, id: &str, weakened: bool) -> Outcome {
 }
 
 /// (D.9): ‖ω_d‖ ≤ (1 + δ/(1 − δ²)) ‖ḟ̂_r‖ (premise |r̂1ᵀf̂_r| ≤ δ).
-pub fn d9(ctx: &AuditContext) -> Outcome {
+pub fn eq_d_9(ctx: &AuditContext) -> Outcome {
     fuzz_claim(ctx, "(D.9)", false).annotate("(D.9) is read with the rate of the unit vector f̂_r, as the line above it (‖w3 × ẇ3‖ ≤ ‖ẇ3‖ = ‖ḟ̂_r‖) and (D.10) require; the OCR shows ḟ_r")
 }
 
 /// (D.11): the bound on ‖ω_d‖ through ḟ_r (premises |r̂1ᵀf̂_r| ≤ δ and ‖f_r‖ ≥ mg).
-pub fn d11(ctx: &AuditContext) -> Outcome {
+pub fn eq_d_11(ctx: &AuditContext) -> Outcome {
     fuzz_claim(ctx, "(D.11)", false)
 }
 
@@ -80,12 +80,12 @@ fn printed_d_sample(setup: &Setup, rng: &mut ChaCha8Rng, k: usize) -> ErrorState
 const PRINTED_D: &str = "D (6.12) as printed: |e_p| < e_p^max, R_d'R Haar on Psi < 1, |w| < w_max, |v| < v_max = 12 m/s (sampler bound); radii uniform or within 0.1% of the boundary, alternately";
 
 /// Sec. 6.3.1: the bound on V̇1 before e_p^max and e_R^max are used (exact V̇1 by dual numbers).
-pub fn v1_bound_before_emax(ctx: &AuditContext) -> Outcome {
-    v1_bound_before_emax_with(ctx, true)
+pub fn sec_6_3_1_v1_bound_before_emax(ctx: &AuditContext) -> Outcome {
+    sec_6_3_1_v1_bound_before_emax_with(ctx, true)
 }
 
 /// The same bound, with or without its misalignment (X) term (dropping it is the negative control).
-pub fn v1_bound_before_emax_with(ctx: &AuditContext, keep_x_term: bool) -> Outcome {
+pub fn sec_6_3_1_v1_bound_before_emax_with(ctx: &AuditContext, keep_x_term: bool) -> Outcome {
     let setup = setup_or_return!(ctx);
     let a = setup.analysis;
     let (m, mg) = (a.plant.mass, a.plant.weight());
@@ -452,13 +452,13 @@ pub fn eq_6_50_with(ctx: &AuditContext, bound: f64) -> Outcome {
 }
 
 /// Sec. 6.3.1: ‖ω(t)‖ ≤ ω^max along solutions ("uniformly globally bounded") — assumed.
-pub fn omega_max_premise(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_3_1_omega_max_premise(ctx: &AuditContext) -> Outcome {
     let w = ctx.params.omega_max;
-    omega_max_premise_with(ctx, w)
+    sec_6_3_1_omega_max_premise_with(ctx, w)
 }
 
 /// The ω premise with the bound given.
-pub fn omega_max_premise_with(ctx: &AuditContext, bound: f64) -> Outcome {
+pub fn sec_6_3_1_omega_max_premise_with(ctx: &AuditContext, bound: f64) -> Outcome {
     let setup = setup_or_return!(ctx);
     let mut trials = vec![(
         "attitude step (Psi(0) = 0.9 psi, at rest)",
@@ -482,13 +482,13 @@ pub fn omega_max_premise_with(ctx: &AuditContext, bound: f64) -> Outcome {
 }
 
 /// Sec. 6.3.1: ‖e_p(t)‖ ≤ e_p^max imposed as a design parameter — assumed along solutions.
-pub fn ep_max_premise(ctx: &AuditContext) -> Outcome {
+pub fn sec_6_3_1_ep_max_premise(ctx: &AuditContext) -> Outcome {
     let e = ctx.params.ep_max;
-    ep_max_premise_with(ctx, e)
+    sec_6_3_1_ep_max_premise_with(ctx, e)
 }
 
 /// The e_p premise with the bound given.
-pub fn ep_max_premise_with(ctx: &AuditContext, bound: f64) -> Outcome {
+pub fn sec_6_3_1_ep_max_premise_with(ctx: &AuditContext, bound: f64) -> Outcome {
     let setup = setup_or_return!(ctx);
     let mut trials = vec![(
         "outward drift (|e_p(0)| = 0.9 e_p^max, v(0) = 3 m/s outward)",
@@ -849,9 +849,12 @@ mod tests {
     #[test]
     fn v1_bound_before_emax_holds_and_needs_its_x_term() {
         let c = ctx();
-        assert_eq!(v1_bound_before_emax(&c).verdict, Verdict::HoldsOnSamples);
         assert_eq!(
-            v1_bound_before_emax_with(&c, false).verdict,
+            sec_6_3_1_v1_bound_before_emax(&c).verdict,
+            Verdict::HoldsOnSamples
+        );
+        assert_eq!(
+            sec_6_3_1_v1_bound_before_emax_with(&c, false).verdict,
             Verdict::Violated
         );
     }
@@ -870,8 +873,8 @@ mod tests {
         for (name, o) in [
             ("6.7", eq_6_7(&c)),
             ("6.50", eq_6_50(&c)),
-            ("omega", omega_max_premise(&c)),
-            ("ep", ep_max_premise(&c)),
+            ("omega", sec_6_3_1_omega_max_premise(&c)),
+            ("ep", sec_6_3_1_ep_max_premise(&c)),
         ] {
             // Verdict rule 3: an explicit assumption broken along a solution is undischarged,
             // never violated.
@@ -883,11 +886,11 @@ mod tests {
         assert_eq!(eq_6_7_with(&c, 3.0).verdict, Verdict::HoldsOnSamples);
         assert_eq!(eq_6_50_with(&c, 2.5 + psi).verdict, Verdict::HoldsOnSamples);
         assert_eq!(
-            omega_max_premise_with(&c, 1e3).verdict,
+            sec_6_3_1_omega_max_premise_with(&c, 1e3).verdict,
             Verdict::HoldsOnSamples
         );
         assert_eq!(
-            ep_max_premise_with(&c, 1e3).verdict,
+            sec_6_3_1_ep_max_premise_with(&c, 1e3).verdict,
             Verdict::HoldsOnSamples
         );
     }
@@ -911,7 +914,7 @@ mod tests {
     #[test]
     fn premise_counterexample_reproduces() {
         let c = ctx();
-        let o = omega_max_premise(&c);
+        let o = sec_6_3_1_omega_max_premise(&c);
         let cx = o.counterexample.unwrap();
         let x: ErrorState = serde_json::from_value(cx["initial_error_state"].clone()).unwrap();
         let setup = setup_for(&c).unwrap();

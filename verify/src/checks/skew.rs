@@ -26,12 +26,12 @@ pub fn vee_printed(m: &Matrix3<f64>) -> Vector3<f64> {
 }
 
 /// (A.1): S(v) w = v × w for all v, w (the property that defines S).
-pub fn a1(ctx: &AuditContext) -> Outcome {
-    a1_with(ctx, |v, w| v.cross(w)).promised("S(v) w = v × w")
+pub fn eq_a_1(ctx: &AuditContext) -> Outcome {
+    eq_a_1_with(ctx, |v, w| v.cross(w)).promised("S(v) w = v × w")
 }
 
 /// (A.1) with the right-hand side supplied.
-pub fn a1_with(
+pub fn eq_a_1_with(
     ctx: &AuditContext,
     rhs: impl Fn(&Vector3<f64>, &Vector3<f64>) -> Vector3<f64>,
 ) -> Outcome {
@@ -47,12 +47,12 @@ pub fn a1_with(
 }
 
 /// (A.2): S(v + w) = S(v) + S(w).
-pub fn a2(ctx: &AuditContext) -> Outcome {
-    a2_with(ctx, |v, w| skew_printed(v) + skew_printed(w))
+pub fn eq_a_2(ctx: &AuditContext) -> Outcome {
+    eq_a_2_with(ctx, |v, w| skew_printed(v) + skew_printed(w))
 }
 
 /// (A.2) with the right-hand side supplied.
-pub fn a2_with(
+pub fn eq_a_2_with(
     ctx: &AuditContext,
     rhs: impl Fn(&Vector3<f64>, &Vector3<f64>) -> Matrix3<f64>,
 ) -> Outcome {
@@ -67,12 +67,12 @@ pub fn a2_with(
 }
 
 /// (A.3): S(v) w = v × w = −w × v = −S(w) v (every member of the chain against the first).
-pub fn a3(ctx: &AuditContext) -> Outcome {
-    a3_with(ctx, |v, w| -skew_printed(w) * v)
+pub fn eq_a_3(ctx: &AuditContext) -> Outcome {
+    eq_a_3_with(ctx, |v, w| -skew_printed(w) * v)
 }
 
 /// (A.3) with the last member of the chain supplied.
-pub fn a3_with(
+pub fn eq_a_3_with(
     ctx: &AuditContext,
     last: impl Fn(&Vector3<f64>, &Vector3<f64>) -> Vector3<f64>,
 ) -> Outcome {
@@ -89,12 +89,15 @@ pub fn a3_with(
 }
 
 /// (A.4): −½ Tr[S(v) S(w)] = vᵀ w.
-pub fn a4(ctx: &AuditContext) -> Outcome {
-    a4_with(ctx, |v, w| v.dot(w))
+pub fn eq_a_4(ctx: &AuditContext) -> Outcome {
+    eq_a_4_with(ctx, |v, w| v.dot(w))
 }
 
 /// (A.4) with the right-hand side supplied.
-pub fn a4_with(ctx: &AuditContext, rhs: impl Fn(&Vector3<f64>, &Vector3<f64>) -> f64) -> Outcome {
+pub fn eq_a_4_with(
+    ctx: &AuditContext,
+    rhs: impl Fn(&Vector3<f64>, &Vector3<f64>) -> f64,
+) -> Outcome {
     identity_on_samples(ctx, "(A.4)", VECTORS, |rng| {
         let (v, w) = (vector(rng, 1.0), vector(rng, 1.0));
         let lhs = -0.5 * (skew_printed(&v) * skew_printed(&w)).trace();
@@ -106,12 +109,15 @@ pub fn a4_with(ctx: &AuditContext, rhs: impl Fn(&Vector3<f64>, &Vector3<f64>) ->
 }
 
 /// (A.5): Tr[S(v)A] = Tr[A S(v)] = ½ Tr[S(v)(A − Aᵀ)] = −vᵀ S⁻¹(A − Aᵀ).
-pub fn a5(ctx: &AuditContext) -> Outcome {
-    a5_with(ctx, |v, a| -v.dot(&vee_printed(&(a - a.transpose()))))
+pub fn eq_a_5(ctx: &AuditContext) -> Outcome {
+    eq_a_5_with(ctx, |v, a| -v.dot(&vee_printed(&(a - a.transpose()))))
 }
 
 /// (A.5) with the last member of the chain supplied.
-pub fn a5_with(ctx: &AuditContext, last: impl Fn(&Vector3<f64>, &Matrix3<f64>) -> f64) -> Outcome {
+pub fn eq_a_5_with(
+    ctx: &AuditContext,
+    last: impl Fn(&Vector3<f64>, &Matrix3<f64>) -> f64,
+) -> Outcome {
     identity_on_samples(ctx, "(A.5)", VECTOR_MATRIX, |rng| {
         let (v, a) = (vector(rng, 1.0), matrix(rng));
         let s = skew_printed(&v);
@@ -130,14 +136,14 @@ pub fn a5_with(ctx: &AuditContext, last: impl Fn(&Vector3<f64>, &Matrix3<f64>) -
 }
 
 /// (A.6): S(v)A + AᵀS(v) = S((Tr[A] I − A) v).
-pub fn a6(ctx: &AuditContext) -> Outcome {
-    a6_with(ctx, |v, a| {
+pub fn eq_a_6(ctx: &AuditContext) -> Outcome {
+    eq_a_6_with(ctx, |v, a| {
         skew_printed(&((Matrix3::identity() * a.trace() - a) * v))
     })
 }
 
 /// (A.6) with the right-hand side supplied.
-pub fn a6_with(
+pub fn eq_a_6_with(
     ctx: &AuditContext,
     rhs: impl Fn(&Vector3<f64>, &Matrix3<f64>) -> Matrix3<f64>,
 ) -> Outcome {
@@ -152,12 +158,12 @@ pub fn a6_with(
 }
 
 /// (A.7): R S(v) Rᵀ = S(R v) for R ∈ SO(3).
-pub fn a7(ctx: &AuditContext) -> Outcome {
-    a7_with(ctx, |v, r| skew_printed(&(r * v)))
+pub fn eq_a_7(ctx: &AuditContext) -> Outcome {
+    eq_a_7_with(ctx, |v, r| skew_printed(&(r * v)))
 }
 
 /// (A.7) with the right-hand side supplied.
-pub fn a7_with(
+pub fn eq_a_7_with(
     ctx: &AuditContext,
     rhs: impl Fn(&Vector3<f64>, &Matrix3<f64>) -> Matrix3<f64>,
 ) -> Outcome {
@@ -172,12 +178,12 @@ pub fn a7_with(
 }
 
 /// (A.8): S(x) x = 0.
-pub fn a8(ctx: &AuditContext) -> Outcome {
-    a8_with(ctx, |x| skew_printed(x) * x)
+pub fn eq_a_8(ctx: &AuditContext) -> Outcome {
+    eq_a_8_with(ctx, |x| skew_printed(x) * x)
 }
 
 /// (A.8) with the left-hand side supplied (the negative control passes a non-zero map).
-pub fn a8_with(ctx: &AuditContext, lhs: impl Fn(&Vector3<f64>) -> Vector3<f64>) -> Outcome {
+pub fn eq_a_8_with(ctx: &AuditContext, lhs: impl Fn(&Vector3<f64>) -> Vector3<f64>) -> Outcome {
     identity_on_samples(ctx, "(A.8)", "x ~ N(0, I3)", |rng| {
         let x = vector(rng, 1.0);
         // Relative to ‖x‖²: S(x)x is quadratic in x.
@@ -199,14 +205,14 @@ mod tests {
     fn printed_properties_are_verified() {
         let c = ctx();
         for (name, f) in [
-            ("A.1", a1 as fn(&AuditContext) -> Outcome),
-            ("A.2", a2),
-            ("A.3", a3),
-            ("A.4", a4),
-            ("A.5", a5),
-            ("A.6", a6),
-            ("A.7", a7),
-            ("A.8", a8),
+            ("A.1", eq_a_1 as fn(&AuditContext) -> Outcome),
+            ("A.2", eq_a_2),
+            ("A.3", eq_a_3),
+            ("A.4", eq_a_4),
+            ("A.5", eq_a_5),
+            ("A.6", eq_a_6),
+            ("A.7", eq_a_7),
+            ("A.8", eq_a_8),
         ] {
             let o = f(&c);
             assert_eq!(o.verdict, Verdict::Verified, "{name}: {}", o.summary);
@@ -217,16 +223,16 @@ mod tests {
     fn negative_controls_are_flagged() {
         let c = ctx();
         let wrong = [
-            a1_with(&c, |v, w| w.cross(v)),
-            a2_with(&c, |v, w| skew_printed(v) - skew_printed(w)),
-            a3_with(&c, |v, w| skew_printed(w) * v),
-            a4_with(&c, |v, w| -v.dot(w)),
-            a5_with(&c, |v, a| v.dot(&vee_printed(&(a - a.transpose())))),
-            a6_with(&c, |v, a| {
+            eq_a_1_with(&c, |v, w| w.cross(v)),
+            eq_a_2_with(&c, |v, w| skew_printed(v) - skew_printed(w)),
+            eq_a_3_with(&c, |v, w| skew_printed(w) * v),
+            eq_a_4_with(&c, |v, w| -v.dot(w)),
+            eq_a_5_with(&c, |v, a| v.dot(&vee_printed(&(a - a.transpose())))),
+            eq_a_6_with(&c, |v, a| {
                 skew_printed(&((a - Matrix3::identity() * a.trace()) * v))
             }),
-            a7_with(&c, |v, r| skew_printed(&(r.transpose() * v))),
-            a8_with(&c, |x| skew_printed(x) * Vector3::new(x.y, x.z, x.x)),
+            eq_a_7_with(&c, |v, r| skew_printed(&(r.transpose() * v))),
+            eq_a_8_with(&c, |x| skew_printed(x) * Vector3::new(x.y, x.z, x.x)),
         ];
         for (i, o) in wrong.iter().enumerate() {
             assert_eq!(

@@ -20,7 +20,7 @@ fn lines_with(text: &str, needle: &str) -> Vec<usize> {
 }
 
 /// Sec. 7.2: g is used (mg in (5.4), α (6.38), the printed c-intervals) but never given a value.
-pub fn g_unstated(ctx: &AuditContext) -> Outcome {
+pub fn sec_7_2_g_unstated(ctx: &AuditContext) -> Outcome {
     let t = match text(ctx) {
         Ok(t) => t,
         Err(o) => return o,
@@ -59,7 +59,7 @@ pub fn g_unstated(ctx: &AuditContext) -> Outcome {
 
 /// Sec. 3.2 calls the platform "un-coupled (UC)" when s(α) = 0, a class Def. 3.1 does not define
 /// (Def. 3.1 has FC, PC, FD; the case meant is FD).
-pub fn uc_undefined(ctx: &AuditContext) -> Outcome {
+pub fn sec_3_2_uc_undefined(ctx: &AuditContext) -> Outcome {
     let t = match text(ctx) {
         Ok(t) => t,
         Err(o) => return o,
@@ -97,16 +97,16 @@ mod tests {
             c.thesis_text.is_some(),
             "thesis text must be found for the audit tests"
         );
-        assert_eq!(g_unstated(&c).verdict, Verdict::Unstated);
-        assert_eq!(uc_undefined(&c).verdict, Verdict::Inconsistent);
+        assert_eq!(sec_7_2_g_unstated(&c).verdict, Verdict::Unstated);
+        assert_eq!(sec_3_2_uc_undefined(&c).verdict, Verdict::Inconsistent);
         let mut stated = c.clone();
         stated.thesis_text = Some("with g = 9.81 m/s^2 the gravity".into());
         assert_eq!(
-            g_unstated(&stated).verdict,
+            sec_7_2_g_unstated(&stated).verdict,
             Verdict::Verified,
             "negative control: a stated g is found"
         );
         stated.thesis_text = None;
-        assert_eq!(uc_undefined(&stated).verdict, Verdict::NotChecked);
+        assert_eq!(sec_3_2_uc_undefined(&stated).verdict, Verdict::NotChecked);
     }
 }

@@ -52,7 +52,7 @@ fn classify(f1: &DMatrix<f64>, f2: &DMatrix<f64>) -> (usize, usize) {
 }
 
 /// The claims of Sec. 3.2 about (3.12)–(3.13) and T, at sampled α and at the special angles.
-pub fn claims(ctx: &AuditContext) -> Outcome {
+pub fn sec_3_2_tilted_quadrotor_claims(ctx: &AuditContext) -> Outcome {
     // How often each special case was examined (rank F2 = 1, rank F2 = 2, s(α) = 0, c(α) = 0): the claims
     // differ there, so a sampler that stopped reaching one would leave that branch unchecked.
     let mut special = [0usize; 4];
@@ -187,7 +187,7 @@ fn check_point(alpha: f64, r: f64, cf: f64, ct: f64) -> Vec<&'static str> {
 
 /// A collinear multirotor (3.9)–(3.10) with n = 2k rotors balanced in pairs (r_i = −r_j,
 /// c_fi = c_fj, c_τi = −c_τj): F2 F1ᵀ = C_f + C_τ with both zero, F1 A2 = 0 (3.11), FD and SD1.
-pub fn collinear_balanced(ctx: &AuditContext) -> Outcome {
+pub fn eq_3_11(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
         "(3.11)",
@@ -212,7 +212,7 @@ pub fn collinear_balanced(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec. 3.1: F2 F1ᵀ = C_f + C_τ with C_f = ((Σ c_fi² r_i) × z_P) z_Pᵀ, C_τ = (Σ c_fi c_τi) z_P z_Pᵀ (any collinear platform).
-pub fn f2f1t_decomposition(ctx: &AuditContext) -> Outcome {
+pub fn sec_3_1_f2f1t_decomposition(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
         "Sec 3.1 F2F1T-decomposition",
@@ -293,15 +293,15 @@ mod tests {
     #[test]
     fn printed_sec_3_2_claims_hold() {
         let c = AuditContext::thesis_default().with_budget(400);
-        let o = claims(&c);
+        let o = sec_3_2_tilted_quadrotor_claims(&c);
         assert_eq!(o.verdict, Verdict::Verified, "{}", o.summary);
         // Every special case of the text was examined, not only the generic α.
         for case in ["rank_f2_1", "rank_f2_2", "sin_alpha_0", "cos_alpha_0"] {
             let hits = o.evidence["special_cases"][case].as_u64().unwrap();
             assert!(hits >= 10, "{case}: {hits} of 400");
         }
-        assert_eq!(collinear_balanced(&c).verdict, Verdict::Verified);
-        assert_eq!(f2f1t_decomposition(&c).verdict, Verdict::Verified);
+        assert_eq!(eq_3_11(&c).verdict, Verdict::Verified);
+        assert_eq!(sec_3_1_f2f1t_decomposition(&c).verdict, Verdict::Verified);
     }
 
     #[test]

@@ -13,7 +13,7 @@ pub(super) fn claims() -> Vec<Claim> {
             COND,
             "1.2",
             "Citing [27]: a modest common tilt of all spinning axes makes a conventional star-shaped hexarotor tolerant to a single rotor failure (still statically hoverable after any one rotor stops).",
-            act::hexarotor_failure_robust,
+            act::sec_1_2_hexarotor_failure_robust,
         ),
         c(
             "Def 2.1",
@@ -48,7 +48,7 @@ pub(super) fn claims() -> Vec<Claim> {
             COND,
             "2.3",
             "Footnote 1: the propeller centres and the centre of mass are imposed to lie in one plane (the (2.3) parametrisation).",
-            geo::coplanar_premise,
+            geo::sec_2_3_coplanar_premise,
         ),
         c(
             "(2.4)",
@@ -83,7 +83,7 @@ pub(super) fn claims() -> Vec<Claim> {
             COND,
             "2.4",
             "The propellers' mass and inertia are neglected against the body's (assumption of the model).",
-            p::modelling_assumption,
+            p::sec_2_4_propeller_inertia_neglected,
         ),
         c(
             "(2.8)",
@@ -154,7 +154,7 @@ pub(super) fn claims() -> Vec<Claim> {
             INEQ,
             "2.4",
             "Since c_fi, c_τi > 0 no column of F1 or F2 is zero, so rank F1 ≥ 1 and rank F2 ≥ 1 by construction.",
-            rank::columns_nonzero,
+            rank::sec_2_4_rank_ge_1,
         ),
         c(
             "(2.18)",

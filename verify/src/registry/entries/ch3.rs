@@ -104,14 +104,14 @@ pub(super) fn claims() -> Vec<Claim> {
             IDENT,
             "3.1",
             "For a collinear multirotor F2 F1ᵀ = C_f + C_τ with C_f = ((Σ c_fi² r_i) × z_P) z_Pᵀ and C_τ = (Σ c_fi c_τi) z_P z_Pᵀ.",
-            tq::f2f1t_decomposition,
+            tq::sec_3_1_f2f1t_decomposition,
         ),
         c(
             "(3.11)",
             IDENT,
             "3.1",
             "For a collinear multirotor balanced in pairs (r_i = −r_j, c_fi = c_fj, c_τi = −c_τj): F1 A2 = 0, hence FD with a single decoupled direction (SD1).",
-            tq::collinear_balanced,
+            tq::eq_3_11,
         ),
         c(
             "(3.12)",
@@ -132,14 +132,14 @@ pub(super) fn claims() -> Vec<Claim> {
             IDENT,
             "3.2",
             "From (3.12)–(3.13): 𝔉 = R³ if s, c ≠ 0, span{e3} if s = 0, span{e1, e2} if c = 0; rank F2 = 3 unless tan α ∈ {−r, 1/r} (rank 2 at 1/r, 1 at −r); F1 T = 2c_f diag-like [[s,0,0,0],[0,−s,0,0],[0,0,0,2c]]; c = 0 ⇒ FC; c ≠ 0 ⇒ SD1 along e3, FD iff s = 0, PC otherwise.",
-            tq::claims,
+            tq::sec_3_2_tilted_quadrotor_claims,
         ),
         c(
             "Sec 3.2 uc-undefined",
             DEF,
             "3.2",
             "Sec. 3.2 names the s(α) = 0 case 'un-coupled (UC)', a class Def 3.1 does not define (its name there is FD).",
-            text::uc_undefined,
+            text::sec_3_2_uc_undefined,
         ),
     ]
 }

@@ -82,7 +82,7 @@ pub(super) fn claims() -> Vec<Claim> {
             IDENT,
             "4.1",
             "'Choosing û ∈ ker F2 ensures τ_c = 0, so (4.6) is equivalent to (4.5).'",
-            rank::d1_equivalent_4_5,
+            rank::sec_4_1_4_6_equivalent_4_5,
         ),
         c(
             "Def 4.4",
@@ -103,7 +103,7 @@ pub(super) fn claims() -> Vec<Claim> {
             IDENT,
             "4.2",
             "u = δ b̂ 'imposes a geometric constraint, defining a line in the input space along which u must lie to maintain hovering' (stated for every GTM).",
-            crate::checks::coverage::hover_input_line,
+            crate::checks::coverage::sec_4_2_hover_input_line,
         ),
         c(
             "(4.8)",

@@ -12,7 +12,7 @@ pub(super) fn claims() -> Vec<Claim> {
             COND,
             "5.1",
             "The class: n ≥ 4, rank F2 = 3 and rank[F1; F2] ≥ 4.",
-            act::platform_class,
+            act::sec_5_1_platform_class,
         ),
         c(
             "(5.1)",
@@ -47,7 +47,7 @@ pub(super) fn claims() -> Vec<Claim> {
             IDENT,
             "5.3.1",
             "R_b = r rᵀ + (I − r rᵀ) cos θ_min + S(r) sin θ_min with r = d⋆ × e3, θ_min = min(θ, π − θ), θ = acos⟨d⋆, e3⟩, is such that R_b d⋆ = e3.",
-            pc::rb_maps,
+            pc::sec_5_3_1_rb_maps_dstar_to_e3,
         ),
         c(
             "(5.5)",
@@ -61,7 +61,7 @@ pub(super) fn claims() -> Vec<Claim> {
             IDENT,
             "5.3.1",
             "R_w e3 = f̂_r.",
-            pc::rw_maps,
+            pc::sec_5_3_1_rw_maps_e3_to_fr,
         ),
         c(
             "(5.6)",
@@ -75,7 +75,7 @@ pub(super) fn claims() -> Vec<Claim> {
             IDENT,
             "5.3.1",
             "R_d = R_w R_b is such that f̂_r = R_d d⋆.",
-            pc::rd_maps,
+            pc::sec_5_3_1_rd_maps_dstar_to_fr,
         ),
         c(
             "(5.7)",
@@ -159,7 +159,7 @@ pub(super) fn claims() -> Vec<Claim> {
             COND,
             "5.3.3",
             "u_r stays feasible at least near the equilibrium, since the hover input lies inside the feasible set (Prop 4.2).",
-            act::feasible_near_equilibrium,
+            act::sec_5_3_3_feasible_near_equilibrium,
         ),
         c(
             "(5.18)",
@@ -173,7 +173,7 @@ pub(super) fn claims() -> Vec<Claim> {
             IDENT,
             "5.3.3",
             "R F1 u_r = P⋆ f_r + P⋆⊥ R F1 F2† τ_r with P⋆ = R d⋆ (R d⋆)ᵀ.",
-            pc::closed_loop_force,
+            pc::sec_5_3_3_closed_loop_force,
         ),
         c(
             "(5.19)",
@@ -229,7 +229,7 @@ pub(super) fn claims() -> Vec<Claim> {
             IDENT,
             "5.4",
             "P⋆⊥ R F1 F2† τ̃_r = 0 ⇔ τ̃_r → 0.",
-            pc::spurious_iff_tau_zero,
+            pc::sec_5_4_spurious_iff_tau_zero,
         ),
     ]
 }
