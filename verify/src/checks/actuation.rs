@@ -482,19 +482,19 @@ pub fn decomposition_with(
     out
 }
 
-/// (3.3).
+/// (3.3): Im(A2) = Im(F2ᵀ) and Im(B2) = ker(F2).
 pub fn eq_3_3(ctx: &AuditContext) -> Outcome {
     decomposition(ctx, Decomposition::Bases)
 }
-/// (3.4).
+/// (3.4): u = T ũ = A2 ũ_A + B2 ũ_B.
 pub fn eq_3_4(ctx: &AuditContext) -> Outcome {
     decomposition(ctx, Decomposition::Input)
 }
-/// (3.5).
+/// (3.5): f_c = F1 A2 ũ_A + F1 B2 ũ_B =: f_c^A + f_c^B.
 pub fn eq_3_5(ctx: &AuditContext) -> Outcome {
     decomposition(ctx, Decomposition::Force)
 }
-/// (3.6).
+/// (3.6): τ_c = F2 A2 ũ_A + F2 B2 ũ_B with τ_c^B = 0 and F2 A2 invertible.
 pub fn eq_3_6(ctx: &AuditContext) -> Outcome {
     decomposition(ctx, Decomposition::Moment)
 }
@@ -700,7 +700,7 @@ fn hover_platform(rng: &mut ChaCha8Rng) -> Platform {
     }
 }
 
-/// Def 4.2 / (4.2) decided by the model agrees with the independent LPs; `model_any_moment` is the
+/// Def 4.2: (4.2) as decided by the model agrees with the independent LPs; `model_any_moment` is the
 /// model-side decision under test.
 pub fn def_4_2(ctx: &AuditContext) -> Outcome {
     def_4_2_with(ctx, |p| Analysis::of(p).hover.any_moment.holds)
@@ -738,7 +738,7 @@ pub fn def_4_2_with(ctx: &AuditContext, model_any_moment: impl Fn(&Platform) -> 
     )
 }
 
-/// (4.2) on the audited platform: every τ_c ∈ ℝ³ is F2 u with u ≥ 0, shown constructively (six certified
+/// (4.2): on the audited platform, every τ_c ∈ ℝ³ is F2 u with u ≥ 0, shown constructively (six certified
 /// LP solutions for ±e_j, their conic combination for N random τ).
 pub fn eq_4_2(ctx: &AuditContext) -> Outcome {
     eq_4_2_on(ctx, &ctx.platform)
@@ -790,7 +790,7 @@ pub fn eq_4_2_on(ctx: &AuditContext, p: &Platform) -> Outcome {
     }
 }
 
-/// (4.3) on the audited platform (a verified u > 0 in ker F2), and [11]'s equivalence (4.2) ⇔ (3.1) ∧ (4.3)
+/// (4.3): on the audited platform (a verified u > 0 in ker F2), and [11]'s equivalence (4.2) ⇔ (3.1) ∧ (4.3)
 /// on random platforms (both sides by independent LPs).
 pub fn eq_4_3(ctx: &AuditContext) -> Outcome {
     eq_4_3_on(ctx, &ctx.platform)
@@ -877,7 +877,7 @@ pub fn def_4_3(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// (4.4) on the audited platform: for N random f_c ∈ 10^U(−3, 3) a u ≥ 0 with F2 u = 0, ‖F1 u‖ = f_c.
+/// (4.4): on the audited platform, for N random f_c ∈ 10^U(−3, 3) a u ≥ 0 with F2 u = 0, ‖F1 u‖ = f_c.
 pub fn eq_4_4(ctx: &AuditContext) -> Outcome {
     eq_4_4_on(ctx, &ctx.platform)
 }
@@ -959,7 +959,7 @@ pub fn prop_4_1(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// (4.5) on the audited platform: a certified u ≥ 0 with F2 u = 0 and F1 u ≠ 0.
+/// (4.5): on the audited platform, a certified u ≥ 0 with F2 u = 0 and F1 u ≠ 0.
 pub fn eq_4_5(ctx: &AuditContext) -> Outcome {
     eq_4_5_on(&ctx.platform)
 }
@@ -985,7 +985,7 @@ pub fn eq_4_5_on(p: &Platform) -> Outcome {
     }
 }
 
-/// (4.6) on the audited platform (a b̂ ∈ ker F2 with F1 b̂ ≠ 0) and, on random platforms with (3.1),
+/// (4.6): on the audited platform (a b̂ ∈ ker F2 with F1 b̂ ≠ 0) and, on random platforms with (3.1),
 /// (4.6) ⇔ rank [F1; F2] ≥ 4.
 pub fn eq_4_6(ctx: &AuditContext) -> Outcome {
     eq_4_6_on(ctx, &ctx.platform)
@@ -1410,7 +1410,7 @@ pub fn prop_4_4_with(ctx: &AuditContext, bound: usize) -> Outcome {
 // Ch. 5
 // ---------------------------------------------------------------------------------------------
 
-/// Sec. 5.1: the class n ≥ 4, rank F2 = 3, rank [F1; F2] ≥ 4 — the audited platform is in it.
+/// Sec 5.1 platform-class: the class n ≥ 4, rank F2 = 3, rank [F1; F2] ≥ 4 — the audited platform is in it.
 pub fn sec_5_1_platform_class(ctx: &AuditContext) -> Outcome {
     sec_5_1_platform_class_on(&ctx.platform)
 }
@@ -1440,7 +1440,7 @@ pub fn sec_5_1_platform_class_on(p: &Platform) -> Outcome {
     }
 }
 
-/// Sec. 5.3.3: u_r stays feasible near the equilibrium because the hover input is inside 𝒰 (Prop 4.2).
+/// Sec 5.3.3 feasible-near-equilibrium: u_r stays feasible near the equilibrium because the hover input is inside 𝒰 (Prop 4.2).
 /// At the equilibrium u_r = δ b̂; at states sampled within a small ball around it (‖e_p‖, ‖v‖ ≤ ε m(/s),
 /// rotation ≤ ε rad, ‖ω‖ ≤ ε rad/s with ε = 0.01) u_r must stay within the actuator limits.
 pub fn sec_5_3_3_feasible_near_equilibrium(ctx: &AuditContext) -> Outcome {
@@ -1674,7 +1674,7 @@ fn witness_search() -> (Option<(Platform, (usize, usize, f64, bool))>, usize) {
     (None, tried)
 }
 
-/// Sec. 1.2 ([27]): "a conventional star-shaped hexarotor can be made tolerant to a single rotor
+/// Sec 1.2 hexarotor-failure-robust: ([27]) "a conventional star-shaped hexarotor can be made tolerant to a single rotor
 /// failure" — an existential claim (verdict rule 2): a witness verifies it, only a proof of
 /// impossibility could violate it, and a failed search is `not_checked` with what was tried.
 /// The witness is searched in the general model (2.15)–(2.17) (per-rotor tilts on a star) and

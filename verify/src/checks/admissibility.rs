@@ -1,4 +1,4 @@
-//! Gain admissibility: App. E ((E.1)–(E.10), Remark 6), the conditions of Prop. 6.1
+//! Gain admissibility: App. E ((E.1)–(E.10), Remark 6), the conditions of Prop 6.1
 //! ((6.8)–(6.11), Sec. 6.5), the Sec. 7.2 numbers and their unstated parameters, and Sec. 8.2's
 //! block criterion and tuning.
 //!
@@ -181,6 +181,7 @@ pub(crate) fn check_e1(ctx: &AuditContext, bound: fn(&Sym) -> f64) -> Outcome {
     )
 }
 
+/// (E.1): M11, M12 positive definite iff k_p > 0 and c1 < sqrt(m k_p).
 pub fn eq_e_1(ctx: &AuditContext) -> Outcome {
     check_e1(ctx, |s| (s.m * s.kp).sqrt())
 }
@@ -203,6 +204,7 @@ pub(crate) fn check_e2(ctx: &AuditContext, cond: fn(&Sym) -> bool) -> Outcome {
     )
 }
 
+/// (E.2): W1 positive definite iff c1 < k_v(1 − e_R^max) and c1 < 4k_pk_vm(e_R^max − 1)²/(k_v²(e_R^max + 1)² + 4k_pm(1 − e_R^max)).
 pub fn eq_e_2(ctx: &AuditContext) -> Outcome {
     let o = check_e2(ctx, |s| s.c1 < s.kv * (1.0 - s.e()) && s.c1 < t3(s));
     let det = exact(ctx, "(E.2): det W1");
@@ -226,6 +228,7 @@ pub(crate) fn check_e3(ctx: &AuditContext, bound: fn(&Sym) -> f64) -> Outcome {
     )
 }
 
+/// (E.3): M21 positive definite iff k_R > 0 and c2 < sqrt(λ_min(J) k_R).
 pub fn eq_e_3(ctx: &AuditContext) -> Outcome {
     check_e3(ctx, |s| (s.jmin * s.kr).sqrt())
 }
@@ -245,6 +248,7 @@ pub(crate) fn check_e4(ctx: &AuditContext, bound: fn(&Sym) -> f64) -> Outcome {
     )
 }
 
+/// (E.4): M22 positive definite iff k_R > 0 and c2 < sqrt(λ_max(J) k_R · 2/(2 − ψ)).
 pub fn eq_e_4(ctx: &AuditContext) -> Outcome {
     check_e4(ctx, |s| (s.jmax * s.kr * 2.0 / (2.0 - s.psi)).sqrt()).annotate(
         "never active after (E.3): √(λ_min k_R) < √(λ_max k_R 2/(2 − ψ)) (App E sqrt-comparison)",
@@ -276,9 +280,10 @@ fn e5_condition(s: &Sym) -> bool {
         && w2_printed(s).determinant() > 0.0
 }
 
+/// (E.5): W2 positive definite iff c2 > k_vλ_max(J)α(mg + k_Rγ), c2 < k_ω/(1 + k_vγα(β + k_ω)) and det W2 > 0.
 pub fn eq_e_5(ctx: &AuditContext) -> Outcome {
     check_e5(ctx, e5_condition).annotate(
-        "for W2 as printed in (6.41); Prop. 6.1's W2 has λ_min(J) in W2[0,0] (see Prop 6.1 W2-statement)",
+        "for W2 as printed in (6.41); Prop 6.1's W2 has λ_min(J) in W2[0,0] (see Prop 6.1 W2-statement)",
     )
 }
 
@@ -332,6 +337,7 @@ pub(crate) fn check_e6(ctx: &AuditContext, variant: W2Variant) -> Outcome {
     }
 }
 
+/// (E.6): det W2 > 0 ⇔ −A c2² + B c2 − C > 0.
 pub fn eq_e_6(ctx: &AuditContext) -> Outcome {
     check_e6(ctx, W2Variant::Printed).annotate(
         "(E.6)–(E.9) expand the printed W2 (6.41); with W2 re-derived from (6.37) the same check fails (Sec 6.3.2 sigma-consistency)",
@@ -363,14 +369,17 @@ pub(crate) fn check_abc(ctx: &AuditContext, id: &str, which: usize, variant: W2V
     })
 }
 
+/// (E.7): A = ¼(k_ω/λ_min(J) + k_vγα(mg + k_Rγ))² + (k_R/λ_max(J))[1 + k_vγα(β + k_ω)].
 pub fn eq_e_7(ctx: &AuditContext) -> Outcome {
     check_abc(ctx, "(E.7)", 0, W2Variant::Printed)
         .annotate("A is the c2² coefficient of −det W2 for the printed W2 (6.41)")
 }
+/// (E.8): B = k_Rk_vα(mg + k_Rγ)[1 + k_vγα(β + k_ω)] + k_Rk_ω/λ_max(J) − ½(k_ω/λ_min(J) + k_vγα(mg + k_Rγ))[k_Rk_vγα(β + k_ω)].
 pub fn eq_e_8(ctx: &AuditContext) -> Outcome {
     check_abc(ctx, "(E.8)", 1, W2Variant::Printed)
         .annotate("B is the c2 coefficient of det W2 for the printed W2 (6.41)")
 }
+/// (E.9): C = k_Rk_vα(¼k_Rk_vγ²α(β + k_ω)² + k_ω(mg + k_Rγ)).
 pub fn eq_e_9(ctx: &AuditContext) -> Outcome {
     check_abc(ctx, "(E.9)", 2, W2Variant::Printed)
         .annotate("C is minus the constant term of det W2 for the printed W2 (6.41)")
@@ -403,6 +412,7 @@ pub(crate) fn check_e10(ctx: &AuditContext, roots: fn(f64, f64, f64) -> (f64, f6
     )
 }
 
+/// (E.10): If B > 0 (and Δ = B² − 4AC > 0), (E.6) holds iff c2 ∈ (c2,−, c2,+) = ((B ∓ sqrt Δ)/(2A)).
 pub fn eq_e_10(ctx: &AuditContext) -> Outcome {
     check_e10(ctx, |a, b, d| ((b - d.sqrt()) / (2.0 * a), (b + d.sqrt()) / (2.0 * a)))
         .annotate("the equivalence needs only Δ > 0 (A > 0 always); B > 0 is what makes the interval positive (Remark 6)")
@@ -468,6 +478,7 @@ pub(crate) fn check_remark6(ctx: &AuditContext, select: fn(f64) -> bool) -> Outc
     )
 }
 
+/// Remark 6: If Δ ≤ 0, W2 cannot be positive definite; B > 0 is needed for both roots to be positive.
 pub fn remark_6(ctx: &AuditContext) -> Outcome {
     check_remark6(ctx, |d| d <= 0.0)
 }
@@ -516,6 +527,7 @@ fn c1_max_text(s: &Sym) -> f64 {
     (s.m * s.kp).sqrt().min(s.kv * (1.0 - s.e())).min(t3(s))
 }
 
+/// (6.8): c1 < min{sqrt(m k_p), k_v(1 − e_R^max), 4k_pk_vm(e_R^max − 1)²/(k_v²(e_R^max + 1)² + 4k_pm(1 − e_R^max))}.
 pub fn eq_6_8(ctx: &AuditContext) -> Outcome {
     check_6_8(ctx, c1_max_text)
 }
@@ -569,12 +581,14 @@ pub(crate) fn check_c2_conditions(
     )
 }
 
+/// (6.9): c2 < min{sqrt(λ_min(J)k_R), k_ω/(1 + k_vγα(β + k_ω)), c2,+}.
 pub fn eq_6_9(ctx: &AuditContext) -> Outcome {
     check_c2_conditions(ctx, "(6.9)", c2_interval_text).annotate(
         "(6.9)'s terms are (E.3), W2[1,1] > 0 and c2 < c2,+; the upper bound of (E.4) is never active",
     )
 }
 
+/// (6.10): c2 > max{k_v λ_max(J) α (mg + k_Rγ), c2,−}.
 pub fn eq_6_10(ctx: &AuditContext) -> Outcome {
     // How often the first term of (6.10) is the active lower bound of a non-empty interval: a
     // symmetric 2×2 matrix with det > 0 and one positive diagonal entry is positive definite, so
@@ -598,11 +612,11 @@ pub fn eq_6_10(ctx: &AuditContext) -> Outcome {
         );
     }
     o.annotate(&format!(
-        "(6.10)'s first term is W2[0,0] > 0 with λ_max(J) as in (6.41) (Prop. 6.1's λ_min(J) would give k_vλ_min(J)α(mg + k_Rγ), see Prop 6.1 W2-statement); it is redundant given (6.9)'s W2[1,1] > 0 and det W2 > 0, and was the active bound in {first_active} of {nonempty} non-empty intervals sampled"
+        "(6.10)'s first term is W2[0,0] > 0 with λ_max(J) as in (6.41) (Prop 6.1's λ_min(J) would give k_vλ_min(J)α(mg + k_Rγ), see Prop 6.1 W2-statement); it is redundant given (6.9)'s W2[1,1] > 0 and det W2 > 0, and was the active bound in {first_active} of {nonempty} non-empty intervals sampled"
     ))
 }
 
-/// (6.11) evaluated two ways at random points: the bounds code's margin 4λ_min(W1)λ_min(W2) − ‖W̃‖²
+/// (6.11): evaluated two ways at random points, the bounds code's margin 4λ_min(W1)λ_min(W2) − ‖W̃‖²
 /// and a closed-form 2×2 computation; and (6.11) ∧ W1, W2 ≻ 0 ⇔ Q ≻ 0 (the Sec. 6.5 use).
 pub fn eq_6_11(ctx: &AuditContext) -> Outcome {
     let closed_min = |m: &Matrix2<f64>| {
@@ -768,17 +782,18 @@ pub(crate) fn check_pd_conditions(
     }
     Outcome::holds_on_samples(
         format!(
-            "M11, M12, M21, M22, W1, W2 (6.41) ≻ 0 at all {used} points satisfying (6.8)–(6.10) (of {tried} drawn; {BROAD}); Prop. 6.1's W2 ≻ 0 at {prop_pd}, the re-derived W2 at {rederived_pd}"
+            "M11, M12, M21, M22, W1, W2 (6.41) ≻ 0 at all {used} points satisfying (6.8)–(6.10) (of {tried} drawn; {BROAD}); Prop 6.1's W2 ≻ 0 at {prop_pd}, the re-derived W2 at {rederived_pd}"
         ),
         json!({
             "samples": used, "points": used, "drawn": tried, "sampler": BROAD, "seed": ctx.seed,
             "w2_proposition_pd": prop_pd, "w2_rederived_pd": rederived_pd,
             "w2_rederived_not_pd_with_gamma_below_1": rederived_fail_gamma_lt_1,
-            "why": "App. E's conditions are Sylvester's criterion for the printed matrices; Prop. 6.1's W2 adds c2k_R(1/λ_min − 1/λ_max) ≥ 0 to W2[0,0]; the re-derived σ is smaller than the printed one only when γ ≥ 1",
+            "why": "App. E's conditions are Sylvester's criterion for the printed matrices; Prop 6.1's W2 adds c2k_R(1/λ_min − 1/λ_max) ≥ 0 to W2[0,0]; the re-derived σ is smaller than the printed one only when γ ≥ 1",
         }),
     )
 }
 
+/// Sec 6.5 pd-conditions: It suffices that M11, M12, M21, M22, W1, W2 be positive definite, which (6.8)–(6.10) ensure (App. E).
 pub fn sec_6_5_pd_conditions(ctx: &AuditContext) -> Outcome {
     check_pd_conditions(ctx, c2_interval_text)
 }
@@ -856,6 +871,7 @@ pub(crate) fn check_gains_admissible(an: &Analysis, what: &str, tuner: Tuner) ->
     }
 }
 
+/// (7.6): Gains k_p = 0.55, k_v = 2.06, k_R = 8.16, k_ω = 0.7 lie in the admissible set 𝒢 ((6.8)–(6.11) satisfiable by some c1, c2).
 pub fn eq_7_6(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
@@ -866,6 +882,7 @@ pub fn eq_7_6(ctx: &AuditContext) -> Outcome {
     }
 }
 
+/// Sec 7.2 gains-sufficient: 'The gains selected in (7.6) are sufficient to guarantee closed-loop stability in accordance with Proposition 6.1' (c1, c2 satisfying (6.11) exist).
 pub fn sec_7_2_gains_sufficient(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
@@ -874,7 +891,7 @@ pub fn sec_7_2_gains_sufficient(ctx: &AuditContext) -> Outcome {
         Ok(a) => a,
         Err(o) => return o,
     };
-    let mut o = check_gains_admissible(&an, "gains (7.6) sufficient by Prop. 6.1", tune_final);
+    let mut o = check_gains_admissible(&an, "gains (7.6) sufficient by Prop 6.1", tune_final);
     let block = an.obstruction(W2Variant::WORKING, Criterion::Block, false);
     let free = an.obstruction(W2Variant::WORKING, Criterion::Final, true);
     if let Value::Object(m) = &mut o.evidence {
@@ -884,7 +901,7 @@ pub fn sec_7_2_gains_sufficient(ctx: &AuditContext) -> Outcome {
     o.annotate("not even Sec. 8.2's block criterion or a weight κ on V2 rescues (6.11) for these gains (certificates in evidence); whether the equilibrium is nonetheless stable is a separate question (linearisation)")
 }
 
-/// Sec. 7.2: c1^max = 0.346885 — reproduced only with an unstated ψ.
+/// Sec 7.2 c1-max: c1^max = 0.346885 — reproduced only with an unstated ψ.
 pub fn sec_7_2_c1_max(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
@@ -945,7 +962,7 @@ fn reproductions_json(rs: &[reproduction::C2Reproduction]) -> Value {
     })).collect::<Vec<_>>())
 }
 
-/// Sec. 7.2: [c2^min, c2^max] = [0.181705, 0.219184] — reproduced only with unstated δ, ω^max.
+/// Sec 7.2 c2-interval: [c2^min, c2^max] = [0.181705, 0.219184] — reproduced only with unstated δ, ω^max.
 pub fn sec_7_2_c2_interval(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
@@ -1005,7 +1022,7 @@ fn text_states_value(text: &str, symbol: &str) -> bool {
     })
 }
 
-/// Sec. 7.2: ψ is not stated; which ψ the printed c1^max needs.
+/// Sec 7.2 psi-unstated: ψ is not stated; which ψ the printed c1^max needs.
 pub fn sec_7_2_psi_unstated(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
@@ -1048,7 +1065,7 @@ pub fn sec_7_2_psi_unstated(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Sec. 7.2: δ and ω^max are not stated; which values the printed c2 interval needs.
+/// Sec 7.2 delta-omega-unstated: δ and ω^max are not stated; which values the printed c2 interval needs.
 pub fn sec_7_2_delta_omega_unstated(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
@@ -1099,7 +1116,7 @@ pub fn sec_7_2_delta_omega_unstated(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// Sec. 7.2 vs 7.3: the gains were designed for Ψ ≤ ψ (ψ from c1^max), but the manoeuvres reach
+/// Sec 7.2 design-psi-vs-simulations: the gains were designed for Ψ ≤ ψ (ψ from c1^max), but the manoeuvres reach
 /// Ψ far above ψ while the text says "(6.7) holds".
 pub fn sec_7_2_design_psi_vs_simulations(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
@@ -1133,7 +1150,7 @@ pub fn sec_7_2_design_psi_vs_simulations(ctx: &AuditContext) -> Outcome {
     if worst > design {
         Outcome::inconsistent(
             format!(
-                "the gains were admitted for Ψ ≤ ψ = {design:.4} (the ψ behind c1^max), but the Sec. 7.3 manoeuvres reach Ψ = {worst:.3} (max over 7.3.1–7.3.3, simulated) while the text cites only (6.7) Ψ < 1 as the condition that holds; Prop. 6.1's bounds with ψ = {design:.2} do not cover those states"
+                "the gains were admitted for Ψ ≤ ψ = {design:.4} (the ψ behind c1^max), but the Sec. 7.3 manoeuvres reach Ψ = {worst:.3} (max over 7.3.1–7.3.3, simulated) while the text cites only (6.7) Ψ < 1 as the condition that holds; Prop 6.1's bounds with ψ = {design:.2} do not cover those states"
             ),
             evidence,
         )
@@ -1263,6 +1280,7 @@ fn block(w1: &Matrix2<f64>, wt: &Matrix2<f64>, w2: &Matrix2<f64>) -> Matrix4<f64
     m
 }
 
+/// Sec 8.2 block-criterion: M = [[W1, −W̃/2], [−W̃ᵀ/2, W2]] ≻ 0 is a single sufficient test for V̇ < 0, less conservative than W1, W2 ≻ 0 with (6.11).
 pub fn sec_8_2_block_criterion(ctx: &AuditContext) -> Outcome {
     check_block(ctx, |final_holds, block_holds| !final_holds || block_holds)
 }
@@ -1334,6 +1352,7 @@ pub(crate) fn check_tuning(
     )
 }
 
+/// Sec 8.2 tuning: c1, c2 can be tuned automatically: maximise the (6.11) margin subject to (6.8)–(6.10); the result is legal and as close as possible to (6.11).
 pub fn sec_8_2_tuning(ctx: &AuditContext) -> Outcome {
     check_tuning(ctx, |an, v| {
         bounds::tuning::tune(an, v, Criterion::Final, false, 9)

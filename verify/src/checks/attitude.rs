@@ -163,7 +163,7 @@ pub fn eq_c_4_with(ctx: &AuditContext, bound: f64) -> Outcome {
     })
 }
 
-/// App. C: C(e^{S(x)}) = ½(2cos‖x‖ I + sin‖x‖ S(x̂) − (1 − cos‖x‖) S²(x̂)) (Rodrigues form before (C.4)).
+/// App C C-rodrigues: C(e^{S(x)}) = ½(2cos‖x‖ I + sin‖x‖ S(x̂) − (1 − cos‖x‖) S²(x̂)) (Rodrigues form before (C.4)).
 pub fn app_c_c_rodrigues(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
@@ -186,7 +186,7 @@ pub fn app_c_c_rodrigues(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// App. C: CᵀC = cos²‖x‖ I − (½ + ½cos‖x‖ − cos²‖x‖) S²(x̂), eigenvalues cos²‖x‖ and ½ + ½cos‖x‖ (twice).
+/// App C CtC-eigenvalues: CᵀC = cos²‖x‖ I − (½ + ½cos‖x‖ − cos²‖x‖) S²(x̂), eigenvalues cos²‖x‖ and ½ + ½cos‖x‖ (twice).
 pub fn app_c_ctc_eigenvalues(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,

@@ -96,7 +96,7 @@ fn certified(
     }
 }
 
-/// Sec 6.5 v-upper-bound, certified.
+/// Sec 6.5 v-upper-bound: V ≤ λ_max(M12)‖z1‖² + λ_max(M22)‖z2‖², certified.
 pub fn sec_6_5_v_upper_bound(ctx: &AuditContext) -> Outcome {
     certified(
         ctx,
@@ -106,12 +106,12 @@ pub fn sec_6_5_v_upper_bound(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// Sec 6.5 v-lower-bound, certified (the control is the bound with 0.1 in front, which must prove).
+/// Sec 6.5 v-lower-bound: λ_min(M11)‖z1‖² + λ_min(M21)‖z2‖² ≤ V, certified (the control is the bound with 0.1 in front, which must prove).
 pub fn sec_6_5_v_lower_bound(ctx: &AuditContext) -> Outcome {
     certified(ctx, "Sec 6.5 v-lower-bound", true, la::v_lower_bound)
 }
 
-/// App E sqrt-comparison at the audited J and ψ, every k_R > 0, certified.
+/// App E sqrt-comparison: sqrt(λ_min(J)k_R) < sqrt(λ_max(J)k_R·2/(2 − ψ)) at the audited J and ψ, every k_R > 0, certified.
 pub fn app_e_sqrt_comparison(ctx: &AuditContext) -> Outcome {
     certified(ctx, "App E sqrt-comparison", false, pc::sqrt_comparison)
 }
@@ -120,7 +120,7 @@ fn lmi_json(v: &LmiVerdict) -> Value {
     serde_json::to_value(v).unwrap_or(Value::Null)
 }
 
-/// Part 5, κ = 1 (the thesis's V, Prop 6.1): does any admissible (c1, c2) make V decrease near
+/// Sec 6.5 thesis-V-near-hover: Part 5, κ = 1 (the thesis's V, Prop 6.1): does any admissible (c1, c2) make V decrease near
 /// hover? Violated with the Farkas certificate when no (c1, c2) does.
 pub fn sec_6_5_thesis_v_near_hover(ctx: &AuditContext) -> Outcome {
     let Some(v) = thesis_v_near_hover(&ctx.platform, &ctx.gains, &ctx.params) else {
@@ -157,7 +157,7 @@ pub fn sec_6_5_thesis_v_near_hover(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Part 5, κ free (Sec 8.2): some admissible (c1, c2) and κ ∈ [1e-4, 1e4] make V decrease near hover.
+/// Sec 8.2 weighted-V-near-hover: Part 5, κ free (Sec 8.2): some admissible (c1, c2) and κ ∈ [1e-4, 1e4] make V decrease near hover.
 /// `holds_on_samples`-grade until the Jacobian enclosure is rigorous (see the evidence).
 pub fn sec_8_2_weighted_v_near_hover(ctx: &AuditContext) -> Outcome {
     let Some(v) = thesis_v_near_hover(&ctx.platform, &ctx.gains, &ctx.params) else {

@@ -39,7 +39,7 @@ fn two_hover_inputs(p: &Platform) -> Option<(DVector<f64>, DVector<f64>, f64)> {
     Some((u1, u2, residual))
 }
 
-/// Sec. 4.2: "[u = δ b̂, (4.7)] … defining a line in the input space along which u must lie to
+/// Sec 4.2 hover-input-line: "[u = δ b̂, (4.7)] … defining a line in the input space along which u must lie to
 /// maintain hovering" — a membership stated for every GTM. The hover inputs are
 /// {u ∈ ker F2 ∩ 𝒰 : ‖F1 u‖ = mg}, of dimension dim ker F2 − 1: a line (span b̂) only when
 /// dim ker F2 = 1 (n = 4 with (3.1)). Checked on the audited platform and on a statically hoverable

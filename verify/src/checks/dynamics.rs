@@ -163,17 +163,17 @@ pub fn eq_2_2(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     kinematics(ctx, false).as_conformance()
 }
-/// (2.20).
+/// (2.20): Linear dynamics m v̇ = −mg e3 + R F1 u.
 pub fn eq_2_20(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     open_loop(ctx, ModelPart::LinearDynamics).as_conformance()
 }
-/// (2.21).
+/// (2.21): Angular dynamics J ω̇ = −ω × Jω + F2 u.
 pub fn eq_2_21(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     open_loop(ctx, ModelPart::AngularDynamics).as_conformance()
 }
-/// (2.22).
+/// (2.22): The GTM model: ṗ = v, m v̇ = −mg e3 + R F1 u, Ṙ = R S(ω), J ω̇ = −ω × Jω + F2 u.
 pub fn eq_2_22(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     open_loop(ctx, ModelPart::Model).as_conformance()
@@ -459,19 +459,19 @@ pub fn closed_loop_form(
     )
 }
 
-/// (5.18).
+/// (5.18): Attitude closed loop J ω̇ = −ω × Jω + τ_r.
 pub fn eq_5_18(ctx: &AuditContext) -> Outcome {
     closed_loop_form(ctx, ClosedLoopForm::Attitude, |t| t)
 }
-/// (5.22).
+/// (5.22): Closed loop: ė_p = v, v̇ = (−mg e3 + f_r + X + P⋆⊥RF1F2†τ_r)/m, ė_R = C e_ω, ω̇ = J⁻¹(−ω × Jω + τ_r).
 pub fn eq_5_22(ctx: &AuditContext) -> Outcome {
     closed_loop_form(ctx, ClosedLoopForm::ErrorCoordinates, |t| t)
 }
-/// (6.2).
+/// (6.2): Closed loop with (5.4), (5.10): m v̇ = −K_p e_p − K_v v + X + P⋆⊥RF1F2†(S(ω)Jω − K_R e_R − K_ω ω), ė_R = C(ω − RᵀR_dω_d), J ω̇ = −K_R e_R − K_ω ω.
 pub fn eq_6_2(ctx: &AuditContext) -> Outcome {
     closed_loop_form(ctx, ClosedLoopForm::Substituted, |t| t)
 }
-/// (7.1).
+/// (7.1): Closed loop of (2.22) under u_r: ṗ = v, m v̇ = −mg e3 + f_r + X + P⋆⊥RF1F2†τ_r, Ṙ = R S(ω), J ω̇ = −ω × Jω + τ_r.
 pub fn eq_7_1(ctx: &AuditContext) -> Outcome {
     closed_loop_form(ctx, ClosedLoopForm::Manifold, |t| t)
 }

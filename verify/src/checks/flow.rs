@@ -429,12 +429,12 @@ impl MovingHeading {
     }
 }
 
-/// (D.7) and Remark 5: ω_d for a time-varying heading, printed term ṙ1ᵀ(w3 × r̂1) w3.
+/// (D.7): ω_d for a time-varying heading (with Remark 5), printed term ṙ1ᵀ(w3 × r̂1) w3.
 pub fn eq_d_7(ctx: &AuditContext) -> Outcome {
     eq_d_7_with(ctx, "(D.7)", HeadingTerm::Printed)
 }
 
-/// Remark 5 asserts (D.7); the same computation.
+/// Remark 5: a time-varying heading gives ω_d of (D.7); the same computation as (D.7).
 pub fn remark_5(ctx: &AuditContext) -> Outcome {
     eq_d_7_with(ctx, "Remark 5", HeadingTerm::Printed)
 }
@@ -691,7 +691,7 @@ pub fn eq_6_6_with(ctx: &AuditContext, reading: RateReading, x_sign: f64) -> Out
     o
 }
 
-/// Sec. 6.1: the origin (e_p, v, e_R, ω) = 0 is an equilibrium of (6.6): the closed-loop field
+/// Sec 6.1 origin-equilibrium: the origin (e_p, v, e_R, ω) = 0 is an equilibrium of (6.6): the closed-loop field
 /// vanishes there, for several reference positions and headings (by `linearize`'s residual and by
 /// evaluating the plant under the law directly).
 pub fn sec_6_1_origin_equilibrium(ctx: &AuditContext) -> Outcome {

@@ -290,7 +290,7 @@ fn layout_json(l: &Layout) -> Value {
     json!({ "n": l.n, "l": l.arm_length, "phi_deg": l.phi_deg, "alpha_deg": l.alpha_deg, "beta_deg": l.beta_deg, "c_f": l.thrust_coefficient, "c_tau": l.drag_coefficient, "directions": l.directions })
 }
 
-/// Sec. 2.3 footnote 1: the propeller centres and the CoM lie in one plane. Checked two ways: every
+/// Sec 2.3 coplanar-premise: the propeller centres and the CoM lie in one plane. Checked two ways: every
 /// (2.3) layout satisfies it (positions in z_B = 0), and the audited platform does (rank of its
 /// position matrix ≤ 2, i.e. a plane through the CoM).
 pub fn sec_2_3_coplanar_premise(ctx: &AuditContext) -> Outcome {
@@ -621,17 +621,17 @@ pub fn sum_check_with(
     })
 }
 
-/// (2.9).
+/// (2.9): Total force f_c = Σ c_fi R_Pi e3 w_i² (from (2.6)).
 pub fn eq_2_9(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     sum_check(ctx, Sum::Force).as_conformance()
 }
-/// (2.10).
+/// (2.10): Total drag moment τ^d = −Σ k_i c_τi R_Pi e3 w_i² (from (2.7)).
 pub fn eq_2_10(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     sum_check(ctx, Sum::Drag).as_conformance()
 }
-/// (2.11).
+/// (2.11): Total thrust moment τ^t = Σ c_fi S(p_i) R_Pi e3 w_i² (from (2.8)).
 pub fn eq_2_11(ctx: &AuditContext) -> Outcome {
     sum_check(ctx, Sum::ThrustMoment).promised("S(p_i) z_Pi = p_i × z_Pi summed over the rotors")
 }
@@ -809,27 +809,27 @@ pub fn matrices_with(
     })
 }
 
-/// (2.14).
+/// (2.14): F1 = [μ_11 … μ_1n] ∈ R^(3×n).
 pub fn eq_2_14(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     matrices(ctx, Matrices::F1Columns).as_conformance()
 }
-/// (2.15).
+/// (2.15): μ_1i = c_fi R_Pi e3.
 pub fn eq_2_15(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     matrices(ctx, Matrices::Mu).as_conformance()
 }
-/// (2.16).
+/// (2.16): F2 = [ν_21 … ν_2n] ∈ R^(3×n).
 pub fn eq_2_16(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     matrices(ctx, Matrices::F2Columns).as_conformance()
 }
-/// (2.17).
+/// (2.17): ν_2i = (c_fi S(p_i) − k_i c_τi I) R_Pi e3.
 pub fn eq_2_17(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     matrices(ctx, Matrices::Nu).as_conformance()
 }
-/// (2.18).
+/// (2.18): F = [F1; F2] ∈ R^(6×n).
 pub fn eq_2_18(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     matrices(ctx, Matrices::Stacked).as_conformance()
@@ -1179,11 +1179,11 @@ pub fn tilted_closed_form_with(
     }
 }
 
-/// (3.12).
+/// (3.12): Tilted quadrotor: F1 = c_f [[0, s, 0, −s], [s, 0, −s, 0], [c, c, c, c]] with s = sin α, c = cos α (to agree with the general construction (2.4) for α_1 = α_3 = α, α_2 = α_4 = −α).
 pub fn eq_3_12(ctx: &AuditContext) -> Outcome {
     tilted_closed_form(ctx, ClosedForm::F1)
 }
-/// (3.13).
+/// (3.13): Tilted quadrotor: F2 = c_τ [[0, s + rc, 0, −s − rc], [−s − rc, 0, s + rc, 0], [−c + rs, c − rs, −c + rs, c − rs]] with r = l c_f/c_τ (against (2.17)).
 pub fn eq_3_13(ctx: &AuditContext) -> Outcome {
     tilted_closed_form(ctx, ClosedForm::F2)
 }
@@ -1192,7 +1192,7 @@ pub fn eq_3_13(ctx: &AuditContext) -> Outcome {
 // Sec 7.1: tilted quadrotors carry a spurious force; (7.3)
 // ---------------------------------------------------------------------------------------------
 
-/// Sec. 7.1: a tilted quadrotor (n = 4, rank F = 4, rank F2 = 3) with rank F1 ≥ 2 is certainly
+/// Sec 7.1 quadrotor-spurious: a tilted quadrotor (n = 4, rank F = 4, rank F2 = 3) with rank F1 ≥ 2 is certainly
 /// subject to the spurious force. Checked in the strong sense: F1 F2† ≠ 0 (what (7.2) gives) and the
 /// spurious force map P⋆⊥ F1 F2† = (I − d⋆d⋆ᵀ) F1 F2† itself is nonzero (so some τ_r produces it).
 pub fn sec_7_1_quadrotor_spurious(ctx: &AuditContext) -> Outcome {

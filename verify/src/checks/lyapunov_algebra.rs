@@ -211,7 +211,7 @@ fn random_sym(rng: &mut ChaCha8Rng) -> Matrix2<f64> {
     a * a.transpose() + Matrix2::identity() * 0.01
 }
 
-/// Sec. 6.5: from (6.43), V̇ ≤ −λ_min(W1)‖z1‖² + ‖W̃‖‖z1‖‖z2‖ − λ_min(W2)‖z2‖² (symmetric PD W1, W2, any W̃).
+/// Sec 6.5 vdot-bound: from (6.43), V̇ ≤ −λ_min(W1)‖z1‖² + ‖W̃‖‖z1‖‖z2‖ − λ_min(W2)‖z2‖² (symmetric PD W1, W2, any W̃).
 pub fn sec_6_5_vdot_bound(ctx: &AuditContext) -> Outcome {
     sec_6_5_vdot_bound_with(ctx, |m| eig2(m).0)
 }
@@ -244,7 +244,7 @@ pub fn sec_6_5_vdot_bound_with(
     )
 }
 
-/// Sec. 6.5: the bound equals −[‖z1‖ ‖z2‖] [[λ_min(W1), −‖W̃‖/2], [−‖W̃‖/2, λ_min(W2)]] [‖z1‖ ‖z2‖]ᵀ, and
+/// Sec 6.5 vdot-quadratic-form: the bound equals −[‖z1‖ ‖z2‖] [[λ_min(W1), −‖W̃‖/2], [−‖W̃‖/2, λ_min(W2)]] [‖z1‖ ‖z2‖]ᵀ, and
 /// that matrix is positive definite iff ‖W̃‖² < 4 λ_min(W1) λ_min(W2) (given λ_min(W1), λ_min(W2) > 0).
 pub fn sec_6_5_vdot_quadratic_form(ctx: &AuditContext) -> Outcome {
     sec_6_5_vdot_quadratic_form_with(ctx, 4.0)

@@ -1,6 +1,6 @@
 //! The matrices and scalars of the Lyapunov analysis, Sec. 6.2–6.4: V (6.15)–(6.17), W1, W12
 //! (6.29)–(6.30), α, β (6.38)–(6.39), W2, W21 (6.41)–(6.42), M11–M22 (6.45)–(6.56), the two
-//! statements of W2 (Prop. 6.1 vs (6.41)), σ_{R,ω} re-derived from (6.36), and the regrouping
+//! statements of W2 (Prop 6.1 vs (6.41)), σ_{R,ω} re-derived from (6.36), and the regrouping
 //! steps (6.28), (6.37), (6.40).
 //!
 //! Every matrix is typed in here a second time, term by term from the printed formula, and
@@ -195,14 +195,14 @@ pub(crate) fn w12_printed(s: &Sym) -> Matrix2<f64> {
     )
 }
 
-/// σ_{R,ω} as printed after (6.42) (and in Prop. 6.1).
+/// σ_{R,ω} as printed after (6.42) (and in Prop 6.1).
 pub(crate) fn sigma_printed(s: &Sym) -> f64 {
     let a = s.alpha();
     s.c2 * (s.kw / s.jmin + s.kv * s.gamma * a * (s.m * s.g + s.kr * s.gamma))
         + s.kr * s.kv * s.gamma * a * (s.beta() + s.kw)
 }
 
-/// W2 with λ(J) in entry (0,0) and σ given: (6.41) with λ_max, Prop. 6.1 with λ_min.
+/// W2 with λ(J) in entry (0,0) and σ given: (6.41) with λ_max, Prop 6.1 with λ_min.
 fn w2_with(s: &Sym, j00: f64, sigma: f64) -> Matrix2<f64> {
     let a = s.alpha();
     Matrix2::new(
@@ -218,7 +218,7 @@ pub(crate) fn w2_printed(s: &Sym) -> Matrix2<f64> {
     w2_with(s, s.jmax, sigma_printed(s))
 }
 
-/// W2 as printed in the statement of Prop. 6.1 (λ_min(J) in entry (0,0)).
+/// W2 as printed in the statement of Prop 6.1 (λ_min(J) in entry (0,0)).
 pub(crate) fn w2_proposition(s: &Sym) -> Matrix2<f64> {
     w2_with(s, s.jmin, sigma_printed(s))
 }
@@ -283,7 +283,7 @@ pub fn eq_6_29(ctx: &AuditContext) -> Outcome {
     (matrix_definition(ctx, "(6.29)", |an, s| an.w1(s.c1), w1_printed)).as_conformance()
 }
 
-/// (6.30): W12 (Prop. 6.1 writes β + k_ω for λ_max(J)ω^max + k_ω: the same matrix by (6.39)).
+/// (6.30): W12 (Prop 6.1 writes β + k_ω for λ_max(J)ω^max + k_ω: the same matrix by (6.39)).
 pub fn eq_6_30(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     (matrix_definition(ctx, "(6.30)", |an, s| an.w12(s.c1), w12_printed)).as_conformance()
@@ -298,7 +298,7 @@ pub fn eq_6_41(ctx: &AuditContext) -> Outcome {
         |an, s| an.w2(s.c2, W2Variant::Printed),
         w2_printed,
     )
-    .annotate("the bounds code computes (6.41) exactly as printed; that the printed σ_{R,ω} does not follow from (6.37) is audited under Sec 6.3.2 sigma-consistency, and Prop. 6.1's different W2[0,0] under Prop 6.1 W2-statement"))
+    .annotate("the bounds code computes (6.41) exactly as printed; that the printed σ_{R,ω} does not follow from (6.37) is audited under Sec 6.3.2 sigma-consistency, and Prop 6.1's different W2[0,0] under Prop 6.1 W2-statement"))
     .as_conformance()
 }
 
@@ -337,7 +337,7 @@ pub fn eq_6_45(ctx: &AuditContext) -> Outcome {
     (matrix_definition(ctx, "(6.45)", |an, s| an.m11(s.c1), m11_printed)).as_conformance()
 }
 
-/// (6.46): M12 (identical in Prop. 6.1).
+/// (6.46): M12 (identical in Prop 6.1).
 pub fn eq_6_46(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     (matrix_definition(ctx, "(6.46)", |an, s| an.m12(s.c1), m12_printed)).as_conformance()
@@ -349,7 +349,7 @@ pub fn eq_6_55(ctx: &AuditContext) -> Outcome {
     (matrix_definition(ctx, "(6.55)", |an, s| an.m21(s.c2), m21_printed)).as_conformance()
 }
 
-/// (6.56): M22 (identical in Prop. 6.1, where the text calls the pair "M12 and M21" but prints M12, M22).
+/// (6.56): M22 (identical in Prop 6.1, where the text calls the pair "M12 and M21" but prints M12, M22).
 pub fn eq_6_56(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     (matrix_definition(ctx, "(6.56)", |an, s| an.m22(s.c2), m22_printed)).as_conformance()
@@ -733,7 +733,7 @@ pub fn eq_6_40(ctx: &AuditContext) -> Outcome {
 
 // ---- The two statements of W2 and σ ------------------------------------------------------------
 
-/// Prop 6.1's W2 (λ_min(J) in entry (0,0)) against (6.41) (λ_max(J)); which one (6.32) supports.
+/// Prop 6.1 W2-statement: Prop 6.1's W2 (λ_min(J) in entry (0,0)) against (6.41) (λ_max(J)); which one (6.32) supports.
 pub fn prop_6_1_w2_statement(ctx: &AuditContext) -> Outcome {
     let an = match audited_analysis(ctx) {
         Ok(a) => a,
@@ -784,7 +784,7 @@ pub(crate) fn check_w2_statement(ctx: &AuditContext, an: &Analysis) -> Outcome {
         },
         "c2_interval_6_41": intervals(W2Variant::Printed),
         "c2_interval_prop_6_1": intervals(W2Variant::Proposition),
-        "note_6_10": "(6.10)'s first term k_vλ_max(J)α(mg + k_Rγ) is W2[0,0] > 0 for the (6.41) entry, not for Prop. 6.1's",
+        "note_6_10": "(6.10)'s first term k_vλ_max(J)α(mg + k_Rγ) is W2[0,0] > 0 for the (6.41) entry, not for Prop 6.1's",
     });
     if !code_ok {
         return Outcome::violated(
@@ -795,14 +795,14 @@ pub(crate) fn check_w2_statement(ctx: &AuditContext, an: &Analysis) -> Outcome {
     }
     if !differ {
         return Outcome::verified(
-            "Prop. 6.1's W2 and (6.41) coincide at this point (λ_min(J) = λ_max(J))",
+            "Prop 6.1's W2 and (6.41) coincide at this point (λ_min(J) = λ_max(J))",
             evidence,
         );
     }
     if max_holds && min_fails {
         Outcome::inconsistent(
             format!(
-                "Prop. 6.1 prints W2[0,0] = c2k_R/λ_min(J) − k_Rk_vα(mg + k_Rγ) = {:.6}, (6.41) prints c2k_R/λ_max(J) − … = {:.6}; the derivation (6.32) supports λ_max (at e_R ∥ J's largest axis −c2k_R e_RᵀJ⁻¹e_R = {lhs:.4e} ≤ {rhs_max:.4e} but > {rhs_min:.4e})",
+                "Prop 6.1 prints W2[0,0] = c2k_R/λ_min(J) − k_Rk_vα(mg + k_Rγ) = {:.6}, (6.41) prints c2k_R/λ_max(J) − … = {:.6}; the derivation (6.32) supports λ_max (at e_R ∥ J's largest axis −c2k_R e_RᵀJ⁻¹e_R = {lhs:.4e} ≤ {rhs_max:.4e} but > {rhs_min:.4e})",
                 wq[(0, 0)],
                 wp[(0, 0)]
             ),
@@ -810,7 +810,7 @@ pub(crate) fn check_w2_statement(ctx: &AuditContext, an: &Analysis) -> Outcome {
         )
     } else {
         Outcome::inconsistent(
-            "Prop. 6.1's W2[0,0] and (6.41)'s differ, and (6.32) does not decide between them at the test point",
+            "Prop 6.1's W2[0,0] and (6.41)'s differ, and (6.32) does not decide between them at the test point",
             evidence,
         )
     }
@@ -835,7 +835,7 @@ fn er_w_coefficient_from_substitution(s: &Sym) -> f64 {
     f(1.0, 1.0) - f(1.0, 0.0) - f(0.0, 1.0) + f(0.0, 0.0)
 }
 
-/// Sec. 6.3.2: σ_{R,ω} as printed vs re-derived from (6.36) → (6.37).
+/// Sec 6.3.2 sigma-consistency: σ_{R,ω} as printed vs re-derived from (6.36) → (6.37).
 pub fn sec_6_3_2_sigma_consistency(ctx: &AuditContext) -> Outcome {
     let an = match audited_analysis(ctx) {
         Ok(a) => a,
@@ -892,7 +892,7 @@ pub(crate) fn check_sigma(ctx: &AuditContext, an: &Analysis) -> Outcome {
     }
     Outcome::inconsistent(
         format!(
-            "σ_R,ω printed (Prop. 6.1, after (6.42), App. E) has k_vγα(mg + k_Rγ) where substituting (6.36) into the display after (6.35) — and (6.37) itself — give k_vα(mg + k_Rγ): {printed:.6} vs {rederived:.6} at c2 = {:.4} (factor γ = {:.4} on the middle term); App. E's A, B, C expand the printed W2 (exact: {}), not the re-derived one ({})",
+            "σ_R,ω printed (Prop 6.1, after (6.42), App. E) has k_vγα(mg + k_Rγ) where substituting (6.36) into the display after (6.35) — and (6.37) itself — give k_vα(mg + k_Rγ): {printed:.6} vs {rederived:.6} at c2 = {:.4} (factor γ = {:.4} on the middle term); App. E's A, B, C expand the printed W2 (exact: {}), not the re-derived one ({})",
             s.c2,
             s.gamma,
             e_printed.holds(),

@@ -296,19 +296,19 @@ fn half_turn_equilibrium(rig: &Rig) -> Option<Value> {
     })
 }
 
-/// (5.1).
+/// (5.1): Control objective: p(t) → p_r and R(t) → R_d(t).
 pub fn eq_5_1(ctx: &AuditContext) -> Outcome {
     objective(ctx, Objective::Pose)
 }
-/// (5.3).
+/// (5.3): Translational task: (p, ṗ, p̈) → (p_r, 0, 0).
 pub fn eq_5_3(ctx: &AuditContext) -> Outcome {
     objective(ctx, Objective::Translation)
 }
-/// (5.7).
+/// (5.7): Attitude objective: (R, ω, ω̇) → (R_d, 0, 0).
 pub fn eq_5_7(ctx: &AuditContext) -> Outcome {
     objective(ctx, Objective::Attitude)
 }
-/// (5.23).
+/// (5.23): Objective: (e_p, v, e_R, ω) → 0.
 pub fn eq_5_23(ctx: &AuditContext) -> Outcome {
     objective(ctx, Objective::Errors)
 }
@@ -423,20 +423,20 @@ pub fn psi_below(ctx: &AuditContext, index: usize, bound: f64) -> Outcome {
     }
 }
 
-/// Sec. 7.3.1 psi-below-1.
+/// Sec 7.3.1 psi-below-1: In the standard manoeuvre Ψ stays below 1 throughout, so (6.7) holds.
 pub fn sec_7_3_1_psi_below_1(ctx: &AuditContext) -> Outcome {
     psi_below(ctx, 0, 1.0)
 }
-/// Sec. 7.3.2 psi-below-1.
+/// Sec 7.3.2 psi-below-1: In the complex manoeuvre Ψ stays below 1 (reaching high values early), so the stability condition holds.
 pub fn sec_7_3_2_psi_below_1(ctx: &AuditContext) -> Outcome {
     psi_below(ctx, 1, 1.0)
 }
-/// Sec. 7.3.3 psi-below-1.
+/// Sec 7.3.3 psi-below-1: In the reorienting manoeuvre (6.7) is respected throughout (Ψ < 1).
 pub fn sec_7_3_3_psi_below_1(ctx: &AuditContext) -> Outcome {
     psi_below(ctx, 2, 1.0)
 }
 
-/// Sec. 7.3.1: "actuator saturation is not invoked; the control inputs remain well within the
+/// Sec 7.3.1 no-saturation: "actuator saturation is not invoked; the control inputs remain well within the
 /// saturation limits": the commanded thrusts (before the saturation block) against `max_thrust`.
 pub fn sec_7_3_1_no_saturation(ctx: &AuditContext) -> Outcome {
     no_saturation_with(ctx, None)
@@ -487,7 +487,7 @@ pub fn no_saturation_with(ctx: &AuditContext, max_thrust: Option<f64>) -> Outcom
 /// Half a unit of the printed last decimal of Ψ(0) ≈ 0.985.
 const PSI0_TOLERANCE: f64 = 0.0005;
 
-/// Sec. 7.3.3: "an initial attitude error function value of approximately 0.985", against Ψ(0) of the
+/// Sec 7.3.3 psi0-0.985: "an initial attitude error function value of approximately 0.985", against Ψ(0) of the
 /// simulated manoeuvre (R(0) = R_X(89°), R_d(0) from the controller), to ±0.0005 (the printed rounding).
 pub fn sec_7_3_3_psi0_0_985(ctx: &AuditContext) -> Outcome {
     let m = match thesis_runs(ctx) {
@@ -526,7 +526,7 @@ pub fn sec_7_3_3_psi0_0_985(ctx: &AuditContext) -> Outcome {
 /// What "a significant portion of the manoeuvre" is taken to mean (the thesis gives no number).
 const SIGNIFICANT_FRACTION: f64 = 0.10;
 
-/// Sec. 7.3.2: "the inputs remain at the saturation limits for a significant portion of the manoeuvre".
+/// Sec 7.3.2 saturation-significant: "the inputs remain at the saturation limits for a significant portion of the manoeuvre".
 pub fn sec_7_3_2_saturation_significant(ctx: &AuditContext) -> Outcome {
     saturation_significant_with(ctx, SIGNIFICANT_FRACTION)
 }
@@ -572,7 +572,7 @@ pub fn saturation_significant_with(ctx: &AuditContext, significant: f64) -> Outc
 /// Half a unit of the printed single decimal of Fig. 7.16's values.
 const PROJECTION_TOLERANCE: f64 = 0.05;
 
-/// Sec. 7.3.2 / Fig. 7.16: the projection f̂_r·R_r e1 peaks "close to 0.6" and later becomes negative,
+/// Sec 7.3.2 projection-0.6-then-minus-0.2: (Fig. 7.16) the projection f̂_r·R_r e1 peaks "close to 0.6" and later becomes negative,
 /// "approximately −0.2", to ±0.05 (the printed rounding), the peak before the minimum.
 pub fn sec_7_3_2_projection_0_6_then_minus_0_2(ctx: &AuditContext) -> Outcome {
     let m = match thesis_runs(ctx) {
@@ -611,7 +611,7 @@ pub fn sec_7_3_2_projection_0_6_then_minus_0_2(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Sec. 7.3.3 / Fig. 7.22: "the control inputs remain within actuator saturation limits, except for
+/// Sec 7.3.3 rotors-2-3-off: (Fig. 7.22) "the control inputs remain within actuator saturation limits, except for
 /// rotors 2 and 3, which are initially switched off": which rotors start clamped at zero thrust.
 pub fn sec_7_3_3_rotors_2_3_off(ctx: &AuditContext) -> Outcome {
     let m = match thesis_runs(ctx) {

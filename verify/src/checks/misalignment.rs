@@ -56,7 +56,7 @@ pub fn eq_5_20(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// Sec. 6.3.1: (d⋆ᵀR_dᵀR d⋆) R d⋆ − R_d d⋆ = f̂_c × (f̂_c × f̂_r).
+/// Sec 6.3.1 misalignment-triple-product: (d⋆ᵀR_dᵀR d⋆) R d⋆ − R_d d⋆ = f̂_c × (f̂_c × f̂_r).
 pub fn sec_6_3_1_misalignment_triple_product(ctx: &AuditContext) -> Outcome {
     sec_6_3_1_misalignment_triple_product_with(ctx, |fc, fr| fc.cross(&fc.cross(fr)))
 }
@@ -82,7 +82,7 @@ pub fn sec_6_3_1_misalignment_triple_product_with(
     )
 }
 
-/// Sec. 6.3.1 (before (6.27)): ‖(d⋆ᵀR_dᵀR d⋆) R d⋆ − R_d d⋆‖ = sin β = ‖e_R‖ = sqrt(Ψ(2 − Ψ)).
+/// Sec 6.3.1 misalignment-norm-equals-eR: (before (6.27)) ‖(d⋆ᵀR_dᵀR d⋆) R d⋆ − R_d d⋆‖ = sin β = ‖e_R‖ = sqrt(Ψ(2 − Ψ)).
 ///
 /// The first equality (the norm is sin of the angle β between f̂_c and f̂_r) is checked on samples;
 /// the second is false: a rotation about d⋆ leaves f̂_c = f̂_r (norm 0) while ‖e_R‖ = sin θ > 0.
@@ -131,7 +131,7 @@ pub fn sec_6_3_1_misalignment_norm_equals_er(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Sec. 6.3.1 (what (6.27) actually needs): ‖(d⋆ᵀR_dᵀR d⋆) R d⋆ − R_d d⋆‖ ≤ ‖e_R‖ when Ψ ≤ 1.
+/// Sec 6.3.1 misalignment-norm-le-eR: (what (6.27) actually needs): ‖(d⋆ᵀR_dᵀR d⋆) R d⋆ − R_d d⋆‖ ≤ ‖e_R‖ when Ψ ≤ 1.
 pub fn sec_6_3_1_misalignment_norm_le_er(ctx: &AuditContext) -> Outcome {
     sec_6_3_1_misalignment_norm_le_er_on(ctx, 1.0)
 }
@@ -155,7 +155,7 @@ pub fn sec_6_3_1_misalignment_norm_le_er_on(ctx: &AuditContext, psi_max: f64) ->
     })
 }
 
-/// Footnote 1 of Ch. 6: "when e_R = 0, also X vanishes".
+/// Sec 6.1 footnote-equilibrium: "when e_R = 0, also X vanishes".
 ///
 /// e_R = 0 at angle 0 (where X = 0) and also at every half turn (Ψ = 2), where X need not vanish:
 /// a half turn about an axis at 45° to d⋆ sends f̂_c ⊥ f̂_r and X = −f_r.
@@ -198,7 +198,7 @@ pub fn sec_6_1_footnote_equilibrium(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Footnote 2 of Ch. 6: P⋆⊥ = I − R d⋆ (R d⋆)ᵀ has eigenvalues {0, 1, 1}, so ‖P⋆⊥‖₂ = 1.
+/// Sec 6.3.1 p-perp-norm-1: P⋆⊥ = I − R d⋆ (R d⋆)ᵀ has eigenvalues {0, 1, 1}, so ‖P⋆⊥‖₂ = 1.
 pub fn sec_6_3_1_p_perp_norm_1(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,

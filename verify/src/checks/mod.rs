@@ -8,6 +8,7 @@
 pub mod actuation;
 pub mod admissibility;
 pub mod attitude;
+pub mod background;
 pub mod certified;
 pub mod controller;
 pub mod coverage;
@@ -19,7 +20,6 @@ pub mod lyapunov_matrices;
 pub mod manoeuvres;
 pub mod misalignment;
 pub mod numbers;
-pub mod pending;
 pub mod printed_controller;
 pub mod proof_chain;
 pub mod rank;

@@ -65,7 +65,7 @@ pub fn table_7_1(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Sec. 7.2: an Ornstein–Uhlenbeck process with decay s = 0.1, amplitude 0.2 and frequency factor 2
+/// Sec 7.2 noise-std-0.89: an Ornstein–Uhlenbeck process with decay s = 0.1, amplitude 0.2 and frequency factor 2
 /// "produces a standard deviation at steady state of 0.89".
 ///
 /// The thesis does not say how amplitude and frequency factor combine; with the diffusion
@@ -102,7 +102,7 @@ pub fn sec_7_2_noise_std_0_89(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Sec. 7.3.3: the printed R(0) is a rotation of 89° about x_B.
+/// Sec 7.3.3 R0-89deg: the printed R(0) is a rotation of 89° about x_B.
 pub fn sec_7_3_3_r0_89deg(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;

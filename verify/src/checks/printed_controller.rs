@@ -46,7 +46,7 @@ pub fn eq_5_5(ctx: &AuditContext) -> Outcome {
     .annotate("printed R_w is in SO(3) only when w1 ⊥ w3 (its columns have norm sin∠(w1, w3)); App. D normalises w2 = w3 × r̂1/‖w3 × r̂1‖")
 }
 
-/// Sec. 5.3.1: R_w e3 = f̂_r (third column w3), for the printed and the normalised R_w.
+/// Sec 5.3.1 Rw-maps-e3-to-fr: R_w e3 = f̂_r (third column w3), for the printed and the normalised R_w.
 pub fn sec_5_3_1_rw_maps_e3_to_fr(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
@@ -63,7 +63,7 @@ pub fn sec_5_3_1_rw_maps_e3_to_fr(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// Sec. 5.3.1: "the rotation R_b is such that R_b d⋆ = e3" (printed R_b).
+/// Sec 5.3.1 Rb-maps-dstar-to-e3: "the rotation R_b is such that R_b d⋆ = e3" (printed R_b).
 pub fn sec_5_3_1_rb_maps_dstar_to_e3(ctx: &AuditContext) -> Outcome {
     identity_on_samples(ctx, "Sec 5.3.1 Rb-maps-dstar-to-e3", "d⋆ uniform on S²", |rng| {
         let d = unit_vector(rng);
@@ -74,7 +74,7 @@ pub fn sec_5_3_1_rb_maps_dstar_to_e3(ctx: &AuditContext) -> Outcome {
     .annotate("with r = d⋆ × e3 unnormalised, R_b d⋆ = e3 sin θ + d⋆ cos θ (1 − sin θ): exact only at θ ∈ {0, π/2}; θ_min = π − θ also breaks it for θ > π/2")
 }
 
-/// Sec. 5.3.1: R_d = R_w R_b (5.6) is such that f̂_r = R_d d⋆ (printed R_b, R_w).
+/// Sec 5.3.1 Rd-maps-dstar-to-fr: R_d = R_w R_b (5.6) is such that f̂_r = R_d d⋆ (printed R_b, R_w).
 pub fn sec_5_3_1_rd_maps_dstar_to_fr(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
@@ -91,7 +91,7 @@ pub fn sec_5_3_1_rd_maps_dstar_to_fr(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// The least-squares problem (5.16) against its closed form (5.17), c = (f_r − R F1 F2† τ_r)ᵀ R d⋆ / ‖F1 b̂‖.
+/// (5.17): the least-squares problem (5.16) against its closed form (5.17), c = (f_r − R F1 F2† τ_r)ᵀ R d⋆ / ‖F1 b̂‖.
 pub fn eq_5_17(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,
@@ -109,7 +109,7 @@ pub fn eq_5_17(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// Sec. 5.3.3: R F1 u_r = P⋆ f_r + P⋆⊥ R F1 F2† τ_r (the derivation before (5.19)).
+/// Sec 5.3.3 closed-loop-force: R F1 u_r = P⋆ f_r + P⋆⊥ R F1 F2† τ_r (the derivation before (5.19)).
 pub fn sec_5_3_3_closed_loop_force(ctx: &AuditContext) -> Outcome {
     identity_on_samples(ctx, "Sec 5.3.3 closed-loop-force", "as (5.17)", |rng| {
         let w = wrench_setup(rng);
@@ -287,7 +287,7 @@ fn f_r(ctx: &AuditContext, ep: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> 
     -ep * ctx.gains.kp - v * ctx.gains.kv + Vector3::z() * ctx.platform.mass * ctx.platform.gravity
 }
 
-/// Sec. 6.3.1: ‖f_r‖ ≤ k_p‖e_p‖ + k_v‖v‖ + mg.
+/// Sec 6.3.1 fr-norm-bound: ‖f_r‖ ≤ k_p‖e_p‖ + k_v‖v‖ + mg.
 pub fn sec_6_3_1_fr_norm_bound(ctx: &AuditContext) -> Outcome {
     inequality_on_samples(
         ctx,
@@ -305,7 +305,7 @@ pub fn sec_6_3_1_fr_norm_bound(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// App. D: "assuming ‖f_r‖ ≥ f_r^min := mg" — not implied by 𝒟 (6.12): e_p = (0, 0, e_p^max/2), v = 0,
+/// App D fr-min-mg-premise: "assuming ‖f_r‖ ≥ f_r^min := mg" — not implied by 𝒟 (6.12): e_p = (0, 0, e_p^max/2), v = 0,
 /// R = R_d, ω = 0 is in 𝒟 and has ‖f_r‖ = mg − k_p e_p^max/2.
 pub fn app_d_fr_min_mg_premise(ctx: &AuditContext) -> Outcome {
     let mg = ctx.platform.mass * ctx.platform.gravity;
@@ -329,7 +329,7 @@ pub fn app_d_fr_min_mg_premise(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// App. D: |r̂1ᵀ f̂_r| ≤ δ < 1 for all t — an extra premise: 𝒟 does not bound v, and v = (−V, 0, 0)
+/// App D heading-delta-premise: |r̂1ᵀ f̂_r| ≤ δ < 1 for all t — an extra premise: 𝒟 does not bound v, and v = (−V, 0, 0)
 /// drives f̂_r towards the heading r̂1 = R_r e1 = e1 (Sec. 7.3).
 pub fn app_d_heading_delta_premise(ctx: &AuditContext) -> Outcome {
     let r1 = Vector3::x();
@@ -390,7 +390,7 @@ pub fn eq_d_10(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// Sec. 5.4: P⋆⊥ R F1 F2† τ̃_r = 0 ⇔ τ̃_r → 0 — the "⇒" fails: P⋆⊥ has rank 2, so P⋆⊥ R F1 F2† has a
+/// Sec 5.4 spurious-iff-tau-zero: P⋆⊥ R F1 F2† τ̃_r = 0 ⇔ τ̃_r → 0 — the "⇒" fails: P⋆⊥ has rank 2, so P⋆⊥ R F1 F2† has a
 /// non-trivial kernel (computed on the printed (7.3), R = I, d⋆ = e3).
 pub fn sec_5_4_spurious_iff_tau_zero(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
@@ -430,7 +430,7 @@ pub fn sec_5_4_spurious_iff_tau_zero(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Sec. 6.1: 𝒟_a ⊂ 𝒟 (6.14). True by the set-builder ("∈ 𝒟 : …"); inside L1 the condition
+/// Sec 6.1 D-a-subset-D: 𝒟_a ⊂ 𝒟 (6.14). True by the set-builder ("∈ 𝒟 : …"); inside L1 the condition
 /// ‖e_R(0)‖ < e_R^max is equivalent to Ψ(0) < ψ; on its own it admits Ψ(0) ≈ 2.
 pub fn sec_6_1_d_a_subset_d(ctx: &AuditContext) -> Outcome {
     let er_max = ctx.er_max();
@@ -475,7 +475,7 @@ pub fn sec_6_1_d_a_subset_d(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Sec. 6.4.2: "the projection of f_r along the preferential direction has to be positive, namely
+/// Sec 6.4.2 projection-positive-namely-psi: "the projection of f_r along the preferential direction has to be positive, namely
 /// Ψ ≤ ψ < 1": Ψ < 1 implies (R d⋆)ᵀ(R_d d⋆) > 0 but not conversely.
 pub fn sec_6_4_2_projection_positive_namely_psi(ctx: &AuditContext) -> Outcome {
     let implication = inequality_on_samples(
@@ -533,7 +533,7 @@ fn v1_sides(ctx: &AuditContext, a: f64, b: f64, e: f64, w: f64, c1: f64, gamma: 
     (before, after)
 }
 
-/// Sec. 6.3.1: the step from the first to the second unnumbered bound on V̇1 (using ‖e_R‖ ≤ e_R^max and
+/// Sec 6.3.1 v1-bound-after-emax: the step from the first to the second unnumbered bound on V̇1 (using ‖e_R‖ ≤ e_R^max and
 /// ‖e_p‖ ≤ e_p^max) never decreases the right-hand side.
 pub fn sec_6_3_1_v1_bound_after_emax(ctx: &AuditContext) -> Outcome {
     let kv = ctx.gains.kv;
@@ -600,7 +600,7 @@ pub fn sqrt_comparison(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// Sec. 7.3.2: the reported projection of f̂_r on the heading (≈ 0.6, Fig. 7.16) against the δ of (D.8)
+/// Sec 7.3.2 heading-projection-vs-delta: the reported projection of f̂_r on the heading (≈ 0.6, Fig. 7.16) against the δ of (D.8)
 /// with which the gains were admitted.
 pub fn sec_7_3_2_heading_projection_vs_delta(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
@@ -621,7 +621,7 @@ pub fn sec_7_3_2_heading_projection_vs_delta(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Sec. 7.3.3: Ψ(0) of the reorienting manoeuvre against the ψ for which c1^max was computed.
+/// Sec 7.3.3 psi0-within-design-psi: Ψ(0) of the reorienting manoeuvre against the ψ for which c1^max was computed.
 pub fn sec_7_3_3_psi0_within_design_psi(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
         return o;
@@ -633,7 +633,7 @@ pub fn sec_7_3_3_psi0_within_design_psi(ctx: &AuditContext) -> Outcome {
     if p0 > design {
         Outcome::violated(
             format!(
-                "Ψ(0) = {p0:.4} > ψ = {design}: the manoeuvre starts outside {{Ψ ≤ ψ}}, the region for which (6.8) gave c1^max, so Prop. 6.1 as applied does not cover it"
+                "Ψ(0) = {p0:.4} > ψ = {design}: the manoeuvre starts outside {{Ψ ≤ ψ}}, the region for which (6.8) gave c1^max, so Prop 6.1 as applied does not cover it"
             ),
             evidence,
             json!({ "R0": mat_json(&r0), "R_d0": "I", "Psi0": p0, "psi": design }),

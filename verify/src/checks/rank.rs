@@ -84,7 +84,7 @@ pub fn eq_7_2_with(ctx: &AuditContext, orthogonal: bool) -> Outcome {
     })
 }
 
-/// Sec. 7.1: "the spurious force is absent from the closed-loop system iff F1 F2† = 0".
+/// Sec 7.1 spurious-iff: "the spurious force is absent from the closed-loop system iff F1 F2† = 0".
 ///
 /// "If" is checked on samples (F1F2† = 0 gives P⋆⊥ R F1 F2† τ = 0). "Only if" is false: a collinear
 /// quadrotor (3.9)–(3.10) with unequal thrust coefficients has F1 F2† ≠ 0, yet every column of F1 is
@@ -201,7 +201,7 @@ pub fn printed_f_7_3() -> DMatrix<f64> {
 /// Half a unit in the last printed place of (7.3).
 const PRINTED_HALF_ULP: f64 = 0.5e-4;
 
-/// Sec. 7.2: rank(F1) = 3, rank(F2) = 3, rank(F) = 4 — on the printed (7.3) (singular values
+/// Sec 7.2 ranks: rank(F1) = 3, rank(F2) = 3, rank(F) = 4 — on the printed (7.3) (singular values
 /// compared with the printing error); the model's F is compared with (7.3) under that label.
 pub fn sec_7_2_ranks(ctx: &AuditContext) -> Outcome {
     if let Some(o) = ctx.require_thesis_platform() {
@@ -337,7 +337,7 @@ pub fn table_3_1(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// Sec. 4.1: "(4.6) is equivalent to (4.5)": (4.6) asks for any b̂ ∈ ker F2 with F1 b̂ ≠ 0, (4.5) for
+/// Sec 4.1 4.6-equivalent-4.5: "(4.6) is equivalent to (4.5)": (4.6) asks for any b̂ ∈ ker F2 with F1 b̂ ≠ 0, (4.5) for
 /// one with nonnegative entries (u ∈ 𝒰). A kernel direction of mixed sign satisfies (4.6) but not (4.5).
 pub fn sec_4_1_4_6_equivalent_4_5(ctx: &AuditContext) -> Outcome {
     // n = 4, ker F2 = span{(1, −1, 1, −2)}: F2 has rows orthogonal to it.
@@ -370,7 +370,7 @@ pub fn sec_4_1_4_6_equivalent_4_5(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Sec. 2.4: no column of F1 or F2 is zero (rank F1 ≥ 1, rank F2 ≥ 1 by construction): ‖ν_2i‖ ≥ c_τ > 0.
+/// Sec 2.4 rank-ge-1: no column of F1 or F2 is zero (rank F1 ≥ 1, rank F2 ≥ 1 by construction): ‖ν_2i‖ ≥ c_τ > 0.
 pub fn sec_2_4_rank_ge_1(ctx: &AuditContext) -> Outcome {
     super::inequality_on_samples(
         ctx,

@@ -79,7 +79,7 @@ fn printed_d_sample(setup: &Setup, rng: &mut ChaCha8Rng, k: usize) -> ErrorState
 
 const PRINTED_D: &str = "D (6.12) as printed: |e_p| < e_p^max, R_d'R Haar on Psi < 1, |w| < w_max, |v| < v_max = 12 m/s (sampler bound); radii uniform or within 0.1% of the boundary, alternately";
 
-/// Sec. 6.3.1: the bound on V̇1 before e_p^max and e_R^max are used (exact V̇1 by dual numbers).
+/// Sec 6.3.1 v1-bound-before-emax: the bound on V̇1 before e_p^max and e_R^max are used (exact V̇1 by dual numbers).
 pub fn sec_6_3_1_v1_bound_before_emax(ctx: &AuditContext) -> Outcome {
     sec_6_3_1_v1_bound_before_emax_with(ctx, true)
 }
@@ -451,7 +451,7 @@ pub fn eq_6_50_with(ctx: &AuditContext, bound: f64) -> Outcome {
     )
 }
 
-/// Sec. 6.3.1: ‖ω(t)‖ ≤ ω^max along solutions ("uniformly globally bounded") — assumed.
+/// Sec 6.3.1 omega-max-premise: ‖ω(t)‖ ≤ ω^max along solutions ("uniformly globally bounded") — assumed.
 pub fn sec_6_3_1_omega_max_premise(ctx: &AuditContext) -> Outcome {
     let w = ctx.params.omega_max;
     sec_6_3_1_omega_max_premise_with(ctx, w)
@@ -481,7 +481,7 @@ pub fn sec_6_3_1_omega_max_premise_with(ctx: &AuditContext, bound: f64) -> Outco
     )
 }
 
-/// Sec. 6.3.1: ‖e_p(t)‖ ≤ e_p^max imposed as a design parameter — assumed along solutions.
+/// Sec 6.3.1 ep-max-premise: ‖e_p(t)‖ ≤ e_p^max imposed as a design parameter — assumed along solutions.
 pub fn sec_6_3_1_ep_max_premise(ctx: &AuditContext) -> Outcome {
     let e = ctx.params.ep_max;
     sec_6_3_1_ep_max_premise_with(ctx, e)

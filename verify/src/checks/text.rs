@@ -19,7 +19,7 @@ fn lines_with(text: &str, needle: &str) -> Vec<usize> {
         .collect()
 }
 
-/// Sec. 7.2: g is used (mg in (5.4), α (6.38), the printed c-intervals) but never given a value.
+/// Sec 7.2 g-unstated: g is used (mg in (5.4), α (6.38), the printed c-intervals) but never given a value.
 pub fn sec_7_2_g_unstated(ctx: &AuditContext) -> Outcome {
     let t = match text(ctx) {
         Ok(t) => t,
@@ -57,7 +57,7 @@ pub fn sec_7_2_g_unstated(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Sec. 3.2 calls the platform "un-coupled (UC)" when s(α) = 0, a class Def. 3.1 does not define
+/// Sec 3.2 uc-undefined: Sec. 3.2 calls the platform "un-coupled (UC)" when s(α) = 0, a class Def. 3.1 does not define
 /// (Def. 3.1 has FC, PC, FD; the case meant is FD).
 pub fn sec_3_2_uc_undefined(ctx: &AuditContext) -> Outcome {
     let t = match text(ctx) {

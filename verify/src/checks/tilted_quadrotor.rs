@@ -51,7 +51,7 @@ fn classify(f1: &DMatrix<f64>, f2: &DMatrix<f64>) -> (usize, usize) {
     )
 }
 
-/// The claims of Sec. 3.2 about (3.12)–(3.13) and T, at sampled α and at the special angles.
+/// Sec 3.2 tilted-quadrotor-claims: The claims of Sec. 3.2 about (3.12)–(3.13) and T, at sampled α and at the special angles.
 pub fn sec_3_2_tilted_quadrotor_claims(ctx: &AuditContext) -> Outcome {
     // How often each special case was examined (rank F2 = 1, rank F2 = 2, s(α) = 0, c(α) = 0): the claims
     // differ there, so a sampler that stopped reaching one would leave that branch unchecked.
@@ -185,7 +185,7 @@ fn check_point(alpha: f64, r: f64, cf: f64, ct: f64) -> Vec<&'static str> {
     failed
 }
 
-/// A collinear multirotor (3.9)–(3.10) with n = 2k rotors balanced in pairs (r_i = −r_j,
+/// (3.11): A collinear multirotor (3.9)–(3.10) with n = 2k rotors balanced in pairs (r_i = −r_j,
 /// c_fi = c_fj, c_τi = −c_τj): F2 F1ᵀ = C_f + C_τ with both zero, F1 A2 = 0 (3.11), FD and SD1.
 pub fn eq_3_11(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
@@ -211,7 +211,7 @@ pub fn eq_3_11(ctx: &AuditContext) -> Outcome {
     )
 }
 
-/// Sec. 3.1: F2 F1ᵀ = C_f + C_τ with C_f = ((Σ c_fi² r_i) × z_P) z_Pᵀ, C_τ = (Σ c_fi c_τi) z_P z_Pᵀ (any collinear platform).
+/// Sec 3.1 F2F1T-decomposition: F2 F1ᵀ = C_f + C_τ with C_f = ((Σ c_fi² r_i) × z_P) z_Pᵀ, C_τ = (Σ c_fi c_τi) z_P z_Pᵀ (any collinear platform).
 pub fn sec_3_1_f2f1t_decomposition(ctx: &AuditContext) -> Outcome {
     identity_on_samples(
         ctx,

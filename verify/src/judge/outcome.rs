@@ -175,11 +175,6 @@ impl Outcome {
         }
     }
 
-    /// `not_checked` because the machinery is not built yet: "check pending: needs <what>".
-    pub fn pending(what: &str) -> Self {
-        Outcome::not_checked(format!("check pending: needs {what}"))
-    }
-
     /// Adds a note explaining the finding: into the evidence (`"note"`), and into the summary unless verified.
     pub fn annotate(mut self, note: &str) -> Self {
         if let Value::Object(map) = &mut self.evidence {

@@ -85,6 +85,23 @@ impl ClaimKind {
     }
 }
 
+/// A check function with the name it is written under (the last path segment), e.g. `eq_d_6`.
+#[derive(Clone, Copy)]
+pub struct Check {
+    /// The function.
+    pub run: CheckFn,
+    /// Its name, derived from the label of the first claim it checks (`(D.6)` → `eq_d_6`).
+    pub name: &'static str,
+}
+
+impl Check {
+    /// A check from a function and its path as written (`stringify!` of `flow::eq_d_6`).
+    pub fn new(run: CheckFn, path: &'static str) -> Self {
+        let name = path.rsplit(':').next().unwrap_or(path).trim();
+        Check { run, name }
+    }
+}
+
 /// One registry entry.
 #[derive(Clone)]
 pub struct Claim {
@@ -98,6 +115,9 @@ pub struct Claim {
     pub statement: &'static str,
     /// The check that computes the verdict.
     pub check: CheckFn,
+    /// The check's function name (`eq_6_28`, `prop_6_1`, `sec_5_3_1_rb_maps_dstar_to_e3`); its `///`
+    /// line starts with this claim's label (`tests/check_names.rs`).
+    pub check_name: &'static str,
 }
 
 impl fmt::Debug for Claim {
@@ -106,6 +126,7 @@ impl fmt::Debug for Claim {
             .field("id", &self.id)
             .field("kind", &self.kind)
             .field("section", &self.section)
+            .field("check", &self.check_name)
             .finish_non_exhaustive()
     }
 }
@@ -117,14 +138,15 @@ impl Claim {
         kind: ClaimKind,
         section: &'static str,
         statement: &'static str,
-        check: CheckFn,
+        check: Check,
     ) -> Self {
         Claim {
             id: ClaimId(id.to_string()),
             kind,
             section,
             statement,
-            check,
+            check: check.run,
+            check_name: check.name,
         }
     }
 

@@ -2,6 +2,14 @@
 //! states them. Every label the thesis prints has an entry (the test `tests/registry.rs` reads the
 //! thesis and checks it), plus the unnumbered claims that carry weight.
 
+/// A check with the name it is written under: `check!(flow::eq_d_6)`. The name lets
+/// `tests/check_names.rs` find the check's `///` line and hold it to the label.
+macro_rules! check {
+    ($($segment:ident)::+) => {
+        $crate::registry::Check::new($($segment)::+, stringify!($($segment)::+))
+    };
+}
+
 mod appendices;
 mod ch2;
 mod ch3;
@@ -10,7 +18,7 @@ mod ch5;
 mod ch6;
 mod ch7;
 
-use super::{CheckFn, Claim, ClaimKind};
+use super::{Check, Claim, ClaimKind};
 
 /// Short names for the kinds, so that each entry reads as one line of a table.
 pub(super) mod kind {
@@ -30,7 +38,7 @@ pub(super) fn c(
     kind: ClaimKind,
     section: &'static str,
     statement: &'static str,
-    check: CheckFn,
+    check: Check,
 ) -> Claim {
     Claim::new(id, kind, section, statement, check)
 }
