@@ -33,34 +33,60 @@ pub fn def_4_2(ctx: &AuditContext) -> Outcome {
 
 /// Def 4.2 with the model's decision supplied.
 pub fn def_4_2_with(ctx: &AuditContext, model_any_moment: impl Fn(&Platform) -> bool) -> Outcome {
-    let mut rng = ctx.rng("Def 4.2");
-    let n = lp_platforms(ctx);
-    let (mut yes, mut no) = (0usize, 0usize);
-    let mut platforms = vec![ctx.platform.clone()];
-    platforms.extend((0..n).map(|_| hover_platform(&mut rng)));
-    for p in &platforms {
-        let a = Allocation::new(p);
-        let independent = rank(&a.f2, 1e-9) == 3 && any_moment(&a.f2).is_ok();
-        if independent {
-            yes += 1
-        } else {
-            no += 1
-        }
-        if independent != model_any_moment(p) {
-            return Outcome::violated(
-                "the model's (4.2) decision differs from an independent LP evaluation",
-                json!({ "platforms": platforms.len() }),
-                json!({ "rotors": platform_json(p), "independent": independent }),
-            );
-        }
-    }
+    let independent = |a: &Allocation| rank(&a.f2, 1e-9) == 3 && any_moment(&a.f2).is_ok();
+    let mismatch = "the model's (4.2) decision differs from an independent LP evaluation";
+    let n = match model_vs_independent(ctx, "Def 4.2", mismatch, independent, model_any_moment) {
+        Ok(n) => n,
+        Err(o) => return o,
+    };
     Outcome::verified(
         format!(
-            "the model's decision of Def 4.2 agrees with an independent evaluation (six certified moment LPs ±e_j, conic combination) on all {} platforms ({yes} realise every moment, {no} do not)",
-            platforms.len()
+            "the model's decision of Def 4.2 agrees with an independent evaluation (six certified moment LPs ±e_j, conic combination) on all {} platforms ({} realise every moment, {} do not)",
+            n.platforms, n.holding, n.failing
         ),
-        json!({ "platforms": platforms.len(), "sampler": "the audited platform + random platforms (n ~ U{1..8}; collinear, planar tilted, generic)", "holding": yes, "failing": no }),
+        json!({ "platforms": n.platforms, "sampler": "the audited platform + random platforms (n ~ U{1..8}; collinear, planar tilted, generic)", "holding": n.holding, "failing": n.failing }),
     )
+}
+
+/// How often a decision held on the platforms where the model and the independent code agreed.
+pub(super) struct Agreement {
+    platforms: usize,
+    holding: usize,
+    failing: usize,
+}
+
+/// The model's decision against an independent one (our LPs, re-verified as certificates) on the
+/// audited platform and `lp_platforms` random ones from the check's own stream `salt`. The first
+/// platform where they differ is the counterexample (`violated`, summary `mismatch`).
+pub(super) fn model_vs_independent(
+    ctx: &AuditContext,
+    salt: &str,
+    mismatch: &str,
+    independent: impl Fn(&Allocation) -> bool,
+    model: impl Fn(&Platform) -> bool,
+) -> Result<Agreement, Outcome> {
+    let mut rng = ctx.rng(salt);
+    let n = lp_platforms(ctx);
+    let mut platforms = vec![ctx.platform.clone()];
+    platforms.extend((0..n).map(|_| hover_platform(&mut rng)));
+    let mut holding = 0;
+    for p in &platforms {
+        let independent = independent(&Allocation::new(p));
+        let model = model(p);
+        holding += usize::from(independent);
+        if independent != model {
+            return Err(Outcome::violated(
+                mismatch,
+                json!({ "platforms": platforms.len() }),
+                json!({ "rotors": platform_json(p), "independent": independent, "model": model }),
+            ));
+        }
+    }
+    Ok(Agreement {
+        platforms: platforms.len(),
+        holding,
+        failing: platforms.len() - holding,
+    })
 }
 
 /// (4.2): on the audited platform, every τ_c ∈ ℝ³ is F2 u with u ≥ 0, shown constructively (six certified
@@ -171,34 +197,22 @@ pub fn eq_4_3_on(ctx: &AuditContext, p: &Platform) -> Outcome {
 
 /// Def 4.3: the model's decision of (4.4) (via (4.5), Prop 4.1) agrees with an independent LP.
 pub fn def_4_3(ctx: &AuditContext) -> Outcome {
-    let mut rng = ctx.rng("Def 4.3");
-    let n = lp_platforms(ctx);
-    let (mut yes, mut no) = (0usize, 0usize);
-    let mut platforms = vec![ctx.platform.clone()];
-    platforms.extend((0..n).map(|_| hover_platform(&mut rng)));
-    for p in &platforms {
-        let a = Allocation::new(p);
-        let independent = kernel_thrust_certificate(&a.f1, &a.f2).is_some();
-        let model = Analysis::of(p).hover.nonnegative_kernel_thrust.holds;
-        if independent {
-            yes += 1
-        } else {
-            no += 1
-        }
-        if independent != model {
-            return Outcome::violated(
-                "the model's (4.4)/(4.5) decision differs from an independent LP",
-                json!({}),
-                json!({ "rotors": platform_json(p), "independent": independent, "model": model }),
-            );
-        }
-    }
+    let n = match model_vs_independent(
+        ctx,
+        "Def 4.3",
+        "the model's (4.4)/(4.5) decision differs from an independent LP",
+        |a| kernel_thrust_certificate(&a.f1, &a.f2).is_some(),
+        |p| Analysis::of(p).hover.nonnegative_kernel_thrust.holds,
+    ) {
+        Ok(n) => n,
+        Err(o) => return o,
+    };
     Outcome::verified(
         format!(
-            "the model's decision of Def 4.3 agrees with independent certified LPs on all {} platforms ({yes} hold, {no} fail)",
-            platforms.len()
+            "the model's decision of Def 4.3 agrees with independent certified LPs on all {} platforms ({} hold, {} fail)",
+            n.platforms, n.holding, n.failing
         ),
-        json!({ "platforms": platforms.len(), "holding": yes, "failing": no }),
+        json!({ "platforms": n.platforms, "holding": n.holding, "failing": n.failing }),
     )
 }
 
@@ -375,36 +389,26 @@ pub fn eq_4_6_on(ctx: &AuditContext, p: &Platform) -> Outcome {
 
 /// Def 4.4: the model's "statically hoverable per Def 4.4" equals (3.1) ∧ (4.2) ∧ (4.4) decided independently.
 pub fn def_4_4(ctx: &AuditContext) -> Outcome {
-    let mut rng = ctx.rng("Def 4.4");
-    let n = lp_platforms(ctx);
-    let mut platforms = vec![ctx.platform.clone()];
-    platforms.extend((0..n).map(|_| hover_platform(&mut rng)));
-    let (mut yes, mut no) = (0usize, 0usize);
-    for p in &platforms {
-        let a = Allocation::new(p);
-        let independent = rank(&a.f2, 1e-9) == 3
-            && any_moment(&a.f2).is_ok()
-            && kernel_thrust_certificate(&a.f1, &a.f2).is_some();
-        let model = Analysis::of(p).hover.definition_4_4;
-        if independent {
-            yes += 1
-        } else {
-            no += 1
-        }
-        if independent != model {
-            return Outcome::violated(
-                "the model's Def 4.4 decision differs from (3.1) ∧ (4.2) ∧ (4.4) decided independently",
-                json!({}),
-                json!({ "rotors": platform_json(p), "independent": independent, "model": model }),
-            );
-        }
-    }
+    let n = match model_vs_independent(
+        ctx,
+        "Def 4.4",
+        "the model's Def 4.4 decision differs from (3.1) ∧ (4.2) ∧ (4.4) decided independently",
+        |a| {
+            rank(&a.f2, 1e-9) == 3
+                && any_moment(&a.f2).is_ok()
+                && kernel_thrust_certificate(&a.f1, &a.f2).is_some()
+        },
+        |p| Analysis::of(p).hover.definition_4_4,
+    ) {
+        Ok(n) => n,
+        Err(o) => return o,
+    };
     Outcome::verified(
         format!(
-            "the model's Def 4.4 decision equals (3.1) ∧ (4.2) ∧ (4.4) (independent LPs) on all {} platforms ({yes} hoverable, {no} not)",
-            platforms.len()
+            "the model's Def 4.4 decision equals (3.1) ∧ (4.2) ∧ (4.4) (independent LPs) on all {} platforms ({} hoverable, {} not)",
+            n.platforms, n.holding, n.failing
         ),
-        json!({ "platforms": platforms.len(), "hoverable": yes, "not": no }),
+        json!({ "platforms": n.platforms, "hoverable": n.holding, "not": n.failing }),
     )
 }
 
