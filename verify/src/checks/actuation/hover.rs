@@ -744,34 +744,12 @@ mod tests {
         AuditContext::thesis_default().with_budget(120)
     }
 
+    /// (4.8)'s evidence names the largest margin fraction of ℋ that holds δ b̂, and δ (the verdicts of
+    /// Ch. 4 are pinned by the audit snapshot and reviewed_verdicts.tsv).
     #[test]
-    fn chapter_4_verdicts() {
+    fn eq_4_8_reports_margin_and_delta() {
         let c = ctx();
-        for (name, o) in [
-            ("Def 4.2", def_4_2(&c)),
-            ("(4.2)", eq_4_2(&c)),
-            ("(4.3)", eq_4_3(&c)),
-            ("Def 4.3", def_4_3(&c)),
-            ("(4.4)", eq_4_4(&c)),
-            ("Prop 4.1", prop_4_1(&c)),
-            ("(4.5)", eq_4_5(&c)),
-            ("(4.6)", eq_4_6(&c)),
-            ("Def 4.4", def_4_4(&c)),
-            ("Prop 4.3", prop_4_3(&c)),
-            ("Prop 4.4", prop_4_4(&c)),
-            ("Sec 5.1", sec_5_1_platform_class(&c)),
-        ] {
-            assert_eq!(o.verdict, Verdict::Verified, "{name}: {}", o.summary);
-        }
-        // (4.9) is a transcription: conformance (verdict rule 4).
-        assert_eq!(eq_4_9(&c).verdict, Verdict::Conformance);
-        assert_eq!(prop_4_2(&c).verdict, Verdict::HoldsOnSamples);
-        assert_eq!(
-            sec_5_3_3_feasible_near_equilibrium(&c).verdict,
-            Verdict::HoldsOnSamples
-        );
         let o = eq_4_8(&c);
-        assert_eq!(o.verdict, Verdict::Unstated);
         assert!(
             (o.evidence["margin"].as_f64().unwrap() - 0.339).abs() < 1e-3,
             "{}",

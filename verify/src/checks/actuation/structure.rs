@@ -454,22 +454,10 @@ mod tests {
     }
 
     #[test]
-    fn chapter_3_verdicts_and_negative_controls() {
+    /// Each (3.x) check and Def 3.1–3.2 flags a deliberately wrong structure or definition (their
+    /// verdicts on the audited platform are pinned by the audit snapshot and reviewed_verdicts.tsv).
+    fn chapter_3_negative_controls() {
         let c = ctx();
-        for (name, o) in [
-            ("(3.1)", eq_3_1(&c)),
-            ("(3.2)", eq_3_2(&c)),
-            ("(3.3)", eq_3_3(&c)),
-            ("(3.4)", eq_3_4(&c)),
-            ("(3.5)", eq_3_5(&c)),
-            ("(3.6)", eq_3_6(&c)),
-            ("Def 3.1", def_3_1(&c)),
-            ("Def 3.2", def_3_2(&c)),
-            ("(3.7)", eq_3_7(&c)),
-            ("(3.8)", eq_3_8(&c)),
-        ] {
-            assert_eq!(o.verdict, Verdict::Verified, "{name}: {}", o.summary);
-        }
         let v = Verdict::Violated;
         // (3.1): collinear quadrotor with spins (1, 1, −1, −1) has rank F2 = 2.
         let mut q = Platform::thesis_quadrotor();
