@@ -175,30 +175,29 @@ fn equation_numbers(line: &str) -> Vec<String> {
     // `\tag{6.37}`
     for (pos, _) in line.match_indices("\\tag{") {
         let rest = &line[pos + 5..];
-        if let Some(end) = rest.find('}') {
-            if is_equation_number(rest[..end].trim()) {
-                found.push((pos, rest[..end].trim().to_string()));
-            }
+        if let Some(end) = rest.find('}')
+            && is_equation_number(rest[..end].trim())
+        {
+            found.push((pos, rest[..end].trim().to_string()));
         }
     }
     // `(\text{A.1})`, with or without a preceding `\quad`
     for (pos, _) in line.match_indices("(\\text{") {
         let rest = &line[pos + 7..];
-        if let Some(end) = rest.find("})") {
-            if is_equation_number(rest[..end].trim()) {
-                found.push((pos, rest[..end].trim().to_string()));
-            }
+        if let Some(end) = rest.find("})")
+            && is_equation_number(rest[..end].trim())
+        {
+            found.push((pos, rest[..end].trim().to_string()));
         }
     }
     // `\quad (2.3)` (also `\qquad (2.3)`)
     for (pos, _) in line.match_indices("quad") {
         let rest = line[pos + 4..].trim_start();
-        if let Some(inner) = rest.strip_prefix('(') {
-            if let Some(end) = inner.find(')') {
-                if is_equation_number(inner[..end].trim()) {
-                    found.push((pos, inner[..end].trim().to_string()));
-                }
-            }
+        if let Some(inner) = rest.strip_prefix('(')
+            && let Some(end) = inner.find(')')
+            && is_equation_number(inner[..end].trim())
+        {
+            found.push((pos, inner[..end].trim().to_string()));
         }
     }
     found.sort_by_key(|(p, _)| *p);
@@ -243,6 +242,23 @@ fn environment_label(line: &str, line_no: usize) -> Option<Label> {
         }
     }
     None
+}
+
+/// Replaces control characters (and the Unicode bidi overrides) of user-supplied text by escapes, so
+/// a platform or scenario name cannot move the cursor, clear the terminal or fake a line.
+pub fn escape_controls(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        if c.is_control()
+            || ('\u{202a}'..='\u{202e}').contains(&c)
+            || ('\u{2066}'..='\u{2069}').contains(&c)
+        {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -314,21 +330,4 @@ mod tests {
         assert_eq!(l[0].id, "Theorem B.1");
         assert_eq!(l[0].chapter, "B");
     }
-}
-
-/// Replaces control characters (and the Unicode bidi overrides) of user-supplied text by escapes, so
-/// a platform or scenario name cannot move the cursor, clear the terminal or fake a line.
-pub fn escape_controls(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        if c.is_control()
-            || ('\u{202a}'..='\u{202e}').contains(&c)
-            || ('\u{2066}'..='\u{2069}').contains(&c)
-        {
-            out.extend(c.escape_default());
-        } else {
-            out.push(c);
-        }
-    }
-    out
 }

@@ -102,10 +102,10 @@ pub fn random_platform(rng: &mut ChaCha8Rng, gains: &Gains) -> Rig {
         if s.len() < 3 || s[2] < 1e-2 * s[0] {
             continue;
         }
-        if let Some(rig) = Rig::new(&p, gains) {
-            if rig.hover.f1_b_norm > 1e-3 * rig.alloc.f1.norm() {
-                return rig;
-            }
+        if let Some(rig) = Rig::new(&p, gains)
+            && rig.hover.f1_b_norm > 1e-3 * rig.alloc.f1.norm()
+        {
+            return rig;
         }
     }
 }

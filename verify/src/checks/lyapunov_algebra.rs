@@ -293,10 +293,8 @@ mod tests {
     fn true_bounds_hold() {
         let c = ctx();
         // (6.23)–(6.57) and Sec 6.5 v-upper-bound are the fuzz claims' (checks::proof_chain).
-        for (name, f) in [("vdot", sec_6_5_vdot_bound)] {
-            let o = f(&c);
-            assert_eq!(o.verdict, Verdict::HoldsOnSamples, "{name}: {}", o.summary);
-        }
+        let o = sec_6_5_vdot_bound(&c);
+        assert_eq!(o.verdict, Verdict::HoldsOnSamples, "vdot: {}", o.summary);
         for (name, f) in [
             ("6.43", eq_6_43 as fn(&AuditContext) -> Outcome),
             ("R4", remark_4),

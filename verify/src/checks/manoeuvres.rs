@@ -5,6 +5,7 @@
 //! `Section73Evidence` lines the printed numbers up with the computed ones and these checks judge them,
 //! each with its tolerance stated. Claims about the thesis's own simulations need the thesis platform.
 
+use std::cmp::Ordering;
 use std::sync::OnceLock;
 
 use nalgebra::Vector3;
@@ -217,7 +218,10 @@ pub fn objective(ctx: &AuditContext, which: Objective) -> Outcome {
                         ));
                     }
                     for (name, v, tol) in &checks {
-                        if !(v <= tol) {
+                        // A NaN is a failure too: only v ≤ tol passes.
+                        let within =
+                            matches!(v.partial_cmp(tol), Some(Ordering::Less | Ordering::Equal));
+                        if !within {
                             failures.push(json!({ "scenario": s.scenario, "quantity": name, "value": v, "tolerance": tol }));
                         }
                     }
@@ -250,20 +254,20 @@ pub fn objective(ctx: &AuditContext, which: Objective) -> Outcome {
             json!(failures),
         );
     }
-    if which == Objective::Errors {
-        if let Some(half_turn) = half_turn_equilibrium(&rig) {
-            evidence["half_turn_equilibrium"] = half_turn.clone();
-            return Outcome::inconsistent(
-                format!(
-                    "(5.23) is said to formalise (5.3) and (5.7), but its target {{e_R = 0}} also contains R = R_d exp(π S(d⋆)) (Ψ = 2, R ≠ R_d), itself a closed-loop equilibrium \
+    if which == Objective::Errors
+        && let Some(half_turn) = half_turn_equilibrium(&rig)
+    {
+        evidence["half_turn_equilibrium"] = half_turn.clone();
+        return Outcome::inconsistent(
+            format!(
+                "(5.23) is said to formalise (5.3) and (5.7), but its target {{e_R = 0}} also contains R = R_d exp(π S(d⋆)) (Ψ = 2, R ≠ R_d), itself a closed-loop equilibrium \
                      (‖ẋ‖ = {:.1e}); on {{Ψ < 2}} (e.g. L_1 of Ch. 6) the two agree; objective point an equilibrium, {attained}",
-                    half_turn["closed_loop_derivative_norm"]
-                        .as_f64()
-                        .unwrap_or(f64::NAN)
-                ),
-                evidence,
-            );
-        }
+                half_turn["closed_loop_derivative_norm"]
+                    .as_f64()
+                    .unwrap_or(f64::NAN)
+            ),
+            evidence,
+        );
     }
     Outcome::verified(
         format!(

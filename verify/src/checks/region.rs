@@ -61,7 +61,7 @@ pub fn eq_6_36(ctx: &AuditContext) -> Outcome {
 fn printed_d_sample(setup: &Setup, rng: &mut ChaCha8Rng, k: usize) -> ErrorState {
     let p = setup.analysis.params;
     let r = |rng: &mut ChaCha8Rng, radius: f64| {
-        if k % 2 == 0 {
+        if k.is_multiple_of(2) {
             radius * rng.random::<f64>().cbrt()
         } else {
             radius * (1.0 - 1e-3 * rng.random::<f64>())
@@ -326,6 +326,10 @@ fn in_region(setup: &Setup, x0: &ErrorState, in_da: bool) -> bool {
 /// quantity stays within `bound` (strict for `strict`). A premise that fails along a solution from
 /// inside the stated region is `violated` (it is assumed, not implied); otherwise `holds_on_samples`
 /// on the simulated solutions.
+#[expect(
+    clippy::too_many_arguments,
+    reason = "one call per premise, each argument a different part of the premise's statement"
+)]
 fn premise_along_solutions(
     ctx: &AuditContext,
     setup: &Setup,

@@ -473,14 +473,14 @@ pub fn eq_4_8_on(p: &Platform) -> Outcome {
         );
     };
     let independent = unique_hover_input(p);
-    if let Some((u, m)) = &independent {
-        if (m - s.margin).abs() > 1e-6 || (u - &s.hover_input).norm() > 1e-6 * u.norm() {
-            return Outcome::violated(
-                "the model's hover input or margin differs from an independent computation",
-                json!({ "model_margin": s.margin, "independent_margin": m }),
-                json!({ "model_u": s.hover_input.as_slice(), "independent_u": u.as_slice() }),
-            );
-        }
+    if let Some((u, m)) = &independent
+        && ((m - s.margin).abs() > 1e-6 || (u - &s.hover_input).norm() > 1e-6 * u.norm())
+    {
+        return Outcome::violated(
+            "the model's hover input or margin differs from an independent computation",
+            json!({ "model_margin": s.margin, "independent_margin": m }),
+            json!({ "model_u": s.hover_input.as_slice(), "independent_u": u.as_slice() }),
+        );
     }
     let limits: Vec<(f64, f64)> = p.rotors.iter().map(Rotor::input_limits).collect();
     let evidence = json!({
@@ -689,7 +689,7 @@ pub fn prop_4_4(ctx: &AuditContext) -> Outcome {
 /// Prop 4.4 with the bound supplied ("never hoverable with fewer than `bound` rotors").
 pub fn prop_4_4_with(ctx: &AuditContext, bound: usize) -> Outcome {
     let mut rng = ctx.rng("Prop 4.4");
-    let n = ctx.budget.max(1).min(500);
+    let n = ctx.budget.clamp(1, 500);
     let mut platforms: Vec<Platform> = (0..n)
         .map(|_| random_platform(&mut rng, 1, bound - 1))
         .collect();

@@ -53,7 +53,10 @@ pub fn common_tilt_hexarotor(alpha_deg: f64, k: [i8; 6]) -> Platform {
 
 /// One design's single-failure record: (failures survived (Prop 4.2 hoverable), failures keeping (4.3),
 /// worst margin, hoverable with all rotors).
-pub(super) fn failure_record(p: &Platform) -> (usize, usize, f64, bool) {
+pub(super) type FailureRecord = (usize, usize, f64, bool);
+
+/// The [`FailureRecord`] of one design.
+pub(super) fn failure_record(p: &Platform) -> FailureRecord {
     let opts = HoverOptions::default();
     let rows = failure_table(p, 1, &opts).unwrap_or_default();
     let survived = rows
@@ -102,7 +105,7 @@ pub fn general_tilt_hexarotor(tilt: [(f64, f64); 6], k: [i8; 6]) -> Platform {
 
 /// The ordered search of the general model for a failure-tolerant star hexarotor: for each spin
 /// pattern, tilt about the arm or the tangent, and tilt size, every sign pattern of the six tilts.
-pub(super) fn witness_search() -> (Option<(Platform, (usize, usize, f64, bool))>, usize) {
+pub(super) fn witness_search() -> (Option<(Platform, FailureRecord)>, usize) {
     let spins: [[i8; 6]; 2] = [[1, -1, 1, -1, 1, -1], [1, 1, -1, -1, 1, -1]];
     let mut tried = 0;
     for k in spins {

@@ -169,7 +169,7 @@ pub(crate) const SAMPLER: &str = "alternately (a) D (6.12) under (6.50) by fuzz:
 
 /// A state drawn inside 𝒟 (even k) or beyond it (odd k); `None` if degenerate (the caller redraws).
 fn draw_once(base: &Setup, rng: &mut ChaCha8Rng, k: usize) -> Option<At> {
-    if k % 2 == 0 {
+    if k.is_multiple_of(2) {
         let mode = [Mode::Uniform, Mode::Boundary, Mode::Premises][(k / 2) % 3];
         let x = sample(base, Domain::Region, mode, rng);
         let s = x.to_state(base);

@@ -175,7 +175,7 @@ fn rot(axis: Vector3<f64>, angle: f64) -> Matrix3<f64> {
 
 /// θ_i := (i − 1) 2π/n − ½(1 + (−1)^i) φ of (2.3), as printed (i is 1-based).
 pub fn theta_printed(i: usize, n: usize, phi: f64) -> f64 {
-    let minus_one_pow_i = if i % 2 == 0 { 1.0 } else { -1.0 };
+    let minus_one_pow_i = if i.is_multiple_of(2) { 1.0 } else { -1.0 };
     (i as f64 - 1.0) * 2.0 * PI / n as f64 - 0.5 * (1.0 + minus_one_pow_i) * phi
 }
 

@@ -271,10 +271,8 @@ mod tests {
     #[test]
     fn definitions_are_verified_or_conformance() {
         let c = ctx();
-        for (id, f) in [("(6.42)", eq_6_42 as fn(&AuditContext) -> Outcome)] {
-            let o = f(&c);
-            assert_eq!(o.verdict, Verdict::Verified, "{id}: {}", o.summary);
-        }
+        let o = eq_6_42(&c);
+        assert_eq!(o.verdict, Verdict::Verified, "(6.42): {}", o.summary);
         // Pure transcriptions: conformance, never counted as verified (their negative controls are
         // in wrong_printed_matrix_is_flagged).
         for (id, f) in [
