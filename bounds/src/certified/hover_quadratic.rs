@@ -14,11 +14,17 @@
 //! structure above and against finite differences of V in the tests.
 //! Near hover V̇ = ∇V·f = xᵀ P_V A x + O(‖x‖³) = ½ xᵀ(AᵀP_V + P_V A)x + O(‖x‖³).
 
+use inari::Interval;
+use model::chart::cayley;
 use model::controller::{ControlFlags, Reference, attitude_error, attitude_error_function};
+use model::interval::{IvDual, certified};
 use model::so3::exp_so3;
 use model::{HoverController, Real, State, lift};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use num_dual::HyperDual64;
+
+use super::ilinalg::IMat;
+use super::scalar::point;
 
 /// 12 × 12 real matrix in the linearisation's state order.
 pub type M12 = SMatrix<f64, 12, 12>;
@@ -97,6 +103,119 @@ pub fn piece_hessians(
     h
 }
 
+/// (6.15)–(6.17) at hover, rigorously: enclosures of the four Hessians of [`v_pieces`] at x = 0 and
+/// the measured size of the derivation's premises.
+#[derive(Clone, Debug)]
+pub struct HessianEnclosure {
+    /// Enclosures of H0, H1, H2, H3.
+    pub h: [IMat; 4],
+    /// sup |R_d(0)ᵀR_d(0) − I| over the entries (premise R_d ∈ SO(3); 0 in exact arithmetic).
+    pub orthogonality_defect: f64,
+    /// sup |R_d(0) − R_eq| over the entries (premise: the chart's base point is R_d at rest).
+    pub base_point_defect: f64,
+}
+
+/// (6.16)–(6.17), rigorous Hessians at hover by the second-order derivation of the module doc,
+/// evaluated in interval arithmetic. With z = log(R_dᵀR), R = R_eq exp(S(ξ)) and R_d(x) =
+/// R_d(0) exp(S(Gx) + O(‖x‖²)): z = Dx + O(‖x‖²), D = [0, 0, I, 0] − G (BCH); Ψ = 1 − cos‖z‖ =
+/// ½‖z‖² + O(‖z‖⁴) and e_R = sin‖z‖ ẑ = z + O(‖z‖³), so — the O(‖x‖²) part of z entering only at
+/// third order — Hess(½ωᵀJω + k_RΨ) = k_R DᵀD + diag(0, 0, 0, ½(J + Jᵀ)) and Hess(e_Rᵀω) =
+/// DᵀE_ω + E_ωᵀD (E_ω = [0, 0, 0, I]); H0 = diag(k_p I, m I, 0, 0), H1 = [[0, I], [I, 0]] are exact.
+/// G (column k: vee of the skew part of R_d(0)ᵀ ∂R_d/∂x_k) comes from one evaluation of the model's
+/// own `desired_attitude` in the interval dual numbers at the point x = 0 (R = R_eq cay(ξ/2), equal
+/// to R_eq exp(S(ξ)) to second order). Premises: R_d(x) ∈ SO(3) and R_d(0) = R_eq — true of
+/// (5.5)–(5.6) in exact arithmetic; their defects on the f64 data are measured and returned.
+/// `None` when the interval evaluation is voided (an undecided branch or a domain event).
+pub fn rigorous_piece_hessians(
+    c: &HoverController<f64>,
+    reference: &Reference<f64>,
+    r_eq: &Matrix3<f64>,
+) -> Option<HessianEnclosure> {
+    type D = IvDual<12>;
+    let cd: HoverController<D> = c.cast();
+    let rd: Reference<D> = reference.cast();
+    let req = r_eq.map(lift::<D>);
+    let x = SVector::<D, 12>::from_fn(|i, _| D::variable(point(0.0), i));
+    let r_d = certified(|| {
+        let s = State {
+            p: rd.position + Vector3::new(x[0], x[1], x[2]),
+            v: Vector3::new(x[3], x[4], x[5]),
+            r: req * cayley(&(Vector3::new(x[6], x[7], x[8]) * lift::<D>(0.5))),
+            omega: Vector3::new(x[9], x[10], x[11]),
+        };
+        let mut flags = ControlFlags::default();
+        cd.desired_attitude(&s, &rd, &mut flags).1
+    })
+    .ok()?;
+    let zero = point(0.0);
+    let r0 = |i: usize, j: usize| r_d[(i, j)].re;
+    // m(k, i, j) = (R_d(0)ᵀ ∂_k R_d)_ij.
+    let m = |k: usize, i: usize, j: usize| {
+        (0..3).fold(zero, |acc, l| acc + r0(l, i) * r_d[(l, j)].d[k])
+    };
+    let half = point(0.5);
+    let g = |a: usize, k: usize| match a {
+        0 => (m(k, 2, 1) - m(k, 1, 2)) * half,
+        1 => (m(k, 0, 2) - m(k, 2, 0)) * half,
+        _ => (m(k, 1, 0) - m(k, 0, 1)) * half,
+    };
+    let dm: Vec<Interval> = (0..3)
+        .flat_map(|a| (0..12).map(move |k| (a, k)))
+        .map(|(a, k)| point(if k == 6 + a { 1.0 } else { 0.0 }) - g(a, k))
+        .collect();
+    let d = |a: usize, k: usize| dm[a * 12 + k];
+    let (kp, mass, kr) = (c.gains.kp, c.plant.mass, c.gains.kr);
+    let j = c.plant.inertia;
+    let h0 = IMat::from_fn(12, |i, l| match (i == l, i) {
+        (true, 0..=2) => point(kp),
+        (true, 3..=5) => point(mass),
+        _ => zero,
+    });
+    let h1 = IMat::from_fn(12, |i, l| {
+        point(if i < 6 && l < 6 && i.abs_diff(l) == 3 {
+            1.0
+        } else {
+            0.0
+        })
+    });
+    let h2 = IMat::from_fn(12, |i, l| {
+        let dtd = (0..3).fold(zero, |acc, a| acc + d(a, i) * d(a, l));
+        let inertia = if i >= 9 && l >= 9 {
+            (point(j[(i - 9, l - 9)]) + point(j[(l - 9, i - 9)])) * half
+        } else {
+            zero
+        };
+        point(kr) * dtd + inertia
+    });
+    let h3 = IMat::from_fn(12, |i, l| {
+        (0..3).fold(zero, |acc, a| {
+            let mut t = acc;
+            if l == 9 + a {
+                t += d(a, i);
+            }
+            if i == 9 + a {
+                t += d(a, l);
+            }
+            t
+        })
+    });
+    let mut orthogonality_defect = 0.0f64;
+    let mut base_point_defect = 0.0f64;
+    for i in 0..3 {
+        for l in 0..3 {
+            let rtr = (0..3).fold(zero, |acc, q| acc + r0(q, i) * r0(q, l));
+            let e = rtr - point(if i == l { 1.0 } else { 0.0 });
+            orthogonality_defect = orthogonality_defect.max(e.mag());
+            base_point_defect = base_point_defect.max((r0(i, l) - point(r_eq[(i, l)])).mag());
+        }
+    }
+    Some(HessianEnclosure {
+        h: [h0, h1, h2, h3],
+        orthogonality_defect,
+        base_point_defect,
+    })
+}
+
 /// P_V(y) = H0 + c1 H1 + κ H2 + (κc2) H3 for y = (c1, κ, κc2).
 pub fn p_of(h: &[M12; 4], y: [f64; 3]) -> M12 {
     h[0] + h[1] * y[0] + h[2] * y[1] + h[3] * y[2]
@@ -150,6 +269,30 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The rigorous enclosures agree with the hyper-dual Hessians (an independent computation
+    /// through exp_so3, Ψ and e_R themselves) to rounding; the premises' defects are at rounding.
+    #[test]
+    fn rigorous_hessians_agree_with_the_hyper_dual_ones() {
+        let (c, r, req) = setup();
+        let h = piece_hessians(&c, &r, &req);
+        let enc = rigorous_piece_hessians(&c, &r, &req).expect("interval evaluation");
+        for k in 0..4 {
+            for i in 0..12 {
+                for j in 0..12 {
+                    let e = enc.h[k].at(i, j);
+                    let tol = 1e-9 * (1.0 + h[k][(i, j)].abs());
+                    assert!(
+                        e.inf() - tol <= h[k][(i, j)] && h[k][(i, j)] <= e.sup() + tol,
+                        "H{k}({i},{j}): {e:?} vs {}",
+                        h[k][(i, j)]
+                    );
+                    assert!(e.wid() < 1e-9, "H{k}({i},{j}) too wide: {e:?}");
+                }
+            }
+        }
+        assert!(enc.orthogonality_defect < 1e-12 && enc.base_point_defect < 1e-12);
     }
 
     /// The structure derived in the module doc: H0, H1 exact, H2 ⪰ 0 with J on the ω block,

@@ -23,15 +23,15 @@ use model::{Allocation, Gains, HoverController, HoverDirection, Platform, Refere
 use nalgebra::{SVector, Vector3};
 use serde::Serialize;
 
-use super::hover_quadratic::{M12, lyapunov_form, p_of, piece_hessians};
+use super::hover_quadratic::{M12, lyapunov_form, p_of, piece_hessians, rigorous_piece_hessians};
 use super::ilinalg::{IMat, prove_pd};
 use super::scalar::{ball, point};
 use crate::params::AnalysisParams;
 use crate::plant::PlantConstants;
 use crate::quantities::{Analysis, W2Variant};
 
-/// Relative radius put around each f64 entry of A and of the Hessians until i14a's rigorous
-/// interval enclosure of the closed-loop Jacobian is wired in (PENDING: replace by that API).
+/// Relative radius put around each f64 entry of A and of the Hessians when a rigorous enclosure is
+/// unavailable (the fallback: the verdict's `enclosure` then says PENDING).
 pub const PENDING_RELATIVE_RADIUS: f64 = 1e-9;
 
 /// The κ range searched (the Sec. 8.2 tuning range of `crate::tuning`).
@@ -114,7 +114,7 @@ pub struct ThesisVVerdict {
     /// max Re λ(A) (A Hurwitz means the equilibrium is LES whatever V does).
     pub spectral_abscissa: f64,
     /// How A and the Hessians were enclosed.
-    pub enclosure: &'static str,
+    pub enclosure: String,
 }
 
 /// What the LMI needs: the Hessians of the four pieces of V and A, as f64 and as enclosures.
@@ -125,9 +125,9 @@ pub struct HoverLmi {
     pub a_enc: IMat,
 }
 
-/// ADAPTER (pending i14a): encloses an f64 matrix entrywise with relative radius
-/// [`PENDING_RELATIVE_RADIUS`] of its largest entry. Replace by the rigorous enclosure of the
-/// closed-loop Jacobian when its API lands; the rest of the certificate takes any [`IMat`].
+/// The fallback enclosure: an f64 matrix entrywise with relative radius
+/// [`PENDING_RELATIVE_RADIUS`] of its largest entry (not rigorous; used only when the interval
+/// evaluations are voided, and then said so).
 pub fn enclose_pending(m: &M12) -> IMat {
     let r = PENDING_RELATIVE_RADIUS * (m.amax() + f64::MIN_POSITIVE);
     IMat::from_fn(12, |i, j| ball(m[(i, j)], r))
@@ -158,6 +158,26 @@ impl HoverLmi {
         let contains = (0..12).all(|i| (0..12).all(|j| a_enc.at(i, j).contains(self.a[(i, j)])));
         (a_enc.n == 12 && contains).then(|| {
             self.a_enc = a_enc;
+            self
+        })
+    }
+
+    /// Swaps in rigorous enclosures of the four Hessians ([`rigorous_piece_hessians`]). Returns
+    /// `None` unless each agrees with the f64 hyper-dual Hessian (an independent computation through
+    /// exp_so3, Ψ and e_R) to 1e-9 relative — a wrong derivation, order or chart must not certify.
+    pub fn with_hessian_enclosures(mut self, h_enc: [IMat; 4]) -> Option<Self> {
+        let agrees = (0..4).all(|k| {
+            h_enc[k].n == 12
+                && (0..12).all(|i| {
+                    (0..12).all(|j| {
+                        let (e, h) = (h_enc[k].at(i, j), self.h[k][(i, j)]);
+                        let tol = 1e-9 * (1.0 + h.abs());
+                        e.inf() - tol <= h && h <= e.sup() + tol
+                    })
+                })
+        });
+        agrees.then(|| {
+            self.h_enc = h_enc;
             self
         })
     }
@@ -447,13 +467,14 @@ pub fn thesis_v_near_hover(
     let an = Analysis::new(plant, *gains, *params);
     let (lmi, abscissa) = HoverLmi::new(&controller);
     // (6.15)–(6.17) near hover: A from the interval-dual closed loop of `model::chart` when it
-    // encloses the f64 Jacobian (same state order and chart), else the pending radius.
+    // encloses the f64 Jacobian (same state order and chart), the Hessians from
+    // `rigorous_piece_hessians` when they agree with the hyper-dual ones; else the pending radius.
     let (lmi, enclosure) = match rigorous_jacobian(&controller) {
         Some(a_enc) => match lmi.with_jacobian_enclosure(a_enc) {
-            Some(l) => (l, RIGOROUS_A),
-            None => (HoverLmi::new(&controller).0, PENDING_ALL),
+            Some(l) => with_rigorous_hessians(l, &controller),
+            None => (HoverLmi::new(&controller).0, PENDING_ALL.into()),
         },
-        None => (lmi, PENDING_ALL),
+        None => (lmi, PENDING_ALL.into()),
     };
     let free = admissible_box(&an, KAPPA_RANGE);
     let one = AdmissibleBox {
@@ -469,7 +490,33 @@ pub fn thesis_v_near_hover(
     })
 }
 
-const RIGOROUS_A: &str = "A: rigorous (interval dual numbers over the model's own closed loop, model::chart, Cayley chart η mapped to ξ = 2η by the exact similarity diag(I, I, 2I, I)); the Hessians of V's pieces: f64 (hyper-dual) with relative radius 1e-9 (PENDING a rigorous enclosure)";
+const RIGOROUS_A: &str = "A: rigorous (interval dual numbers over the model's own closed loop, model::chart, Cayley chart η mapped to ξ = 2η by the exact similarity diag(I, I, 2I, I)); the Hessians of V's pieces: f64 (hyper-dual) with relative radius 1e-9 (PENDING: their interval evaluation was voided or disagreed with the hyper-dual one)";
+const RIGOROUS_ALL: &str = "A: rigorous (interval dual numbers over the model's own closed loop, model::chart, Cayley chart η mapped to ξ = 2η by the exact similarity diag(I, I, 2I, I)); the Hessians of V's pieces: rigorous (second-order expansion Ψ = ½‖z‖² + O(‖z‖⁴), e_R = z + O(‖z‖³), z = Dx + O(‖x‖²), with D from interval dual numbers over the model's own R_d; premises R_d ∈ SO(3), R_d(0) = R_eq";
+
+/// Swaps the rigorous Hessians into `lmi` when they are available and agree with the hyper-dual
+/// ones; the enclosure's description names the premises' measured defects.
+fn with_rigorous_hessians(lmi: HoverLmi, controller: &HoverController<f64>) -> (HoverLmi, String) {
+    let reference = Reference::hover_at(Vector3::zeros());
+    let r_eq = linearize(controller, &reference).equilibrium_attitude;
+    let Some(enc) = rigorous_piece_hessians(controller, &reference, &r_eq) else {
+        return (lmi, RIGOROUS_A.into());
+    };
+    let text = format!(
+        "{RIGOROUS_ALL}, measured defects on the f64 data ≤ {:.1e}, {:.1e})",
+        enc.orthogonality_defect, enc.base_point_defect
+    );
+    let a_enc = lmi.a_enc.clone();
+    match lmi.with_hessian_enclosures(enc.h) {
+        Some(l) => (l, text),
+        None => {
+            let (fallback, _) = HoverLmi::new(controller);
+            let l = fallback
+                .with_jacobian_enclosure(a_enc)
+                .expect("the same enclosure was accepted above");
+            (l, RIGOROUS_A.into())
+        }
+    }
+}
 const PENDING_ALL: &str = "PENDING: f64 Jacobian (dual numbers) and Hessians (hyper-dual) with relative radius 1e-9 (the interval enclosure of model::chart was unavailable or did not contain the f64 Jacobian)";
 
 /// The closed-loop Jacobian at hover enclosed by `model::chart::ChartLoop` (Cayley chart
@@ -503,6 +550,44 @@ mod tests {
         let unmapped = IMat::from_fn(12, |i, j| raw[i][j]);
         let (lmi, _) = HoverLmi::new(&c);
         assert!(lmi.with_jacobian_enclosure(unmapped).is_none());
+    }
+
+    /// The rigorous Hessians are accepted; negative control: the same derivation without the
+    /// coupling through R_d (D = [0, 0, I, 0], i.e. G = 0) is refused, as is a k_R off by 1 %.
+    #[test]
+    fn the_rigorous_hessians_are_accepted_and_a_wrong_derivation_is_refused() {
+        let c = HoverController::thesis();
+        let reference = Reference::hover_at(Vector3::zeros());
+        let r_eq = linearize(&c, &reference).equilibrium_attitude;
+        let enc = rigorous_piece_hessians(&c, &reference, &r_eq).unwrap();
+        let (lmi, _) = HoverLmi::new(&c);
+        assert!(lmi.with_hessian_enclosures(enc.h.clone()).is_some());
+        let mut no_coupling = enc.h.clone();
+        no_coupling[2] = IMat::from_fn(12, |i, j| {
+            let kr = Gains::THESIS.kr;
+            match (i, j) {
+                (6..=8, 6..=8) if i == j => point(kr),
+                (9.., 9..) => {
+                    point(0.5)
+                        * (point(c.plant.inertia[(i - 9, j - 9)])
+                            + point(c.plant.inertia[(j - 9, i - 9)]))
+                }
+                _ => point(0.0),
+            }
+        });
+        let (lmi, _) = HoverLmi::new(&c);
+        assert!(lmi.with_hessian_enclosures(no_coupling).is_none());
+        let mut scaled = enc.h.clone();
+        scaled[2] = scaled[2].scale(point(1.01));
+        let (lmi, _) = HoverLmi::new(&c);
+        assert!(lmi.with_hessian_enclosures(scaled).is_none());
+        let v = thesis_v_near_hover(
+            &Platform::thesis_quadrotor(),
+            &Gains::THESIS,
+            &AnalysisParams::thesis_reproduction(),
+        )
+        .unwrap();
+        assert!(!v.enclosure.contains("PENDING"), "{}", v.enclosure);
     }
 
     fn thesis() -> (HoverLmi, AdmissibleBox) {
