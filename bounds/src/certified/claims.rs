@@ -238,15 +238,35 @@ fn vdot_region(c: &Consts) -> Vec<Vec<(f64, f64)>> {
     }
 }
 
-/// (6.57) lower side in the reduced variables: ½z1ᵀM11z1 + ½z2ᵀM21z2 ≤ V (weakened: the ½ on the
-/// z1 term dropped).
-fn v657_lower<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
+/// (6.57) lower side in the reduced variables: ½z1ᵀM11z1 + ½z2ᵀM21z2 ≤ V, as printed (lhs, V).
+fn v657_lower_printed<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
     let (ep, v, er, w, c1, c2) = (x[0], x[1], x[2], x[3], x[4], x[5]);
     let (h, two) = (T::cst(0.5), T::cst(2.0));
     let q1 = T::cst(c.kp) * ep.sqr() - two * c1 * ep * v + T::cst(c.m) * v.sqr();
     let q2 = T::cst(c.kr) * er.sqr() - two * c2 * er * w + T::cst(c.j_min) * w.sqr();
     let f1 = if WEAK { T::cst(1.0) } else { h };
     (f1 * q1 + h * q2, v_reduced(c, x))
+}
+
+/// (6.57) lower side, V − ½z1ᵀM11z1 − ½z2ᵀM21z2 factored: = c1(1 + s1)‖e_p‖‖v‖ +
+/// ½(j − λ_min(J))‖ω‖² + k_R(φ − ½)‖e_R‖² + c2(1 + s2)‖e_R‖‖ω‖ (expand (6.15)–(6.17) in the reduced
+/// variables: the ½k_p‖e_p‖², ½m‖v‖² terms cancel; an identity, tested at random points). The margin
+/// is exactly zero where s1 = s2 = −1, j = λ_min(J), φ = ½ (the bound is tight there), which interval
+/// evaluation of V − lhs as a difference cannot close (both sides carry the same rounding-width
+/// terms); as a sum of products of non-negative factors it encloses with lower end ≥ 0 on every box.
+/// Returned as (0, V − lhs). The weakened control stays in the printed form (it must be refuted).
+fn v657_lower<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
+    if WEAK {
+        return v657_lower_printed::<T, true>(c, x);
+    }
+    let (ep, v, er, w, c1, c2) = (x[0], x[1], x[2], x[3], x[4], x[5]);
+    let (s1, s2, j, phi) = (x[6], x[7], x[8], x[9]);
+    let (one, h) = (T::cst(1.0), T::cst(0.5));
+    let margin = c1 * (one + s1) * ep * v
+        + h * (j - T::cst(c.j_min)) * w.sqr()
+        + T::cst(c.kr) * (phi - h) * er.sqr()
+        + c2 * (one + s2) * er * w;
+    (T::cst(0.0), margin)
 }
 
 macro_rules! form {
@@ -327,7 +347,7 @@ pub fn certified_claims() -> Vec<CertifiedClaim> {
         CertifiedClaim {
             form: form!(
                 "(6.57)",
-                "lower side: 1/2 z1'M11 z1 + 1/2 z2'M21 z2 <= V.",
+                "lower side: 1/2 z1'M11 z1 + 1/2 z2'M21 z2 <= V, proved as 0 <= V - lhs = c1 (1 + s1)|e_p||v| + 1/2 (j - lmin(J))|omega|^2 + kR (phi - 1/2)|e_R|^2 + c2 (1 + s2)|e_R||omega| (the expansion in the reduced variables; tight at s1 = s2 = -1, j = lmin(J), phi = 1/2).",
                 V_NAMES,
                 false,
                 v_region,
@@ -496,6 +516,35 @@ mod tests {
         );
         assert!(cert.proof.proved(), "{:?}", cert.proof.outcome);
         assert!(cert.control.refuted(), "{:?}", cert.control.outcome);
+    }
+
+    /// (6.57) lower side: proved in the factored form; its control (½ dropped) refuted; and the
+    /// factored margin is V − lhs of the printed form (the identity, at random points of the region
+    /// in f64, and enclosed by the printed form's interval evaluation at point boxes).
+    #[test]
+    fn eq_6_57_lower_side_is_proved_in_the_factored_form() {
+        let an = thesis_analysis();
+        let cert = certify(&certified_claim("(6.57)").unwrap(), &an, budget());
+        assert!(cert.proof.proved(), "{:?}", cert.proof.outcome);
+        assert!(cert.control.refuted(), "{:?}", cert.control.outcome);
+        let c = Consts::from_analysis(&an);
+        let mut rng = ChaCha8Rng::seed_from_u64(57);
+        for b in v_region(&c) {
+            for _ in 0..200 {
+                let x: Vec<f64> = b
+                    .iter()
+                    .map(|&(lo, hi)| rng.random_range(lo..=hi))
+                    .collect();
+                let (lhs, v) = v657_lower_printed::<f64, false>(&c, &x);
+                let (zero, margin) = v657_lower::<f64, false>(&c, &x);
+                assert_eq!(zero, 0.0);
+                assert!((v - lhs - margin).abs() <= 1e-12 * (1.0 + v.abs()), "{x:?}");
+                let xi: Vec<inari::Interval> = x.iter().map(|&t| span(t, t)).collect();
+                let (li, vi) = v657_lower_printed::<inari::Interval, false>(&c, &xi);
+                let (_, mi) = v657_lower::<inari::Interval, false>(&c, &xi);
+                assert!(!(vi - li).intersection(mi).is_empty(), "{x:?}");
+            }
+        }
     }
 
     /// Every weakened form is refuted (a prover that always says "proved" fails here).
