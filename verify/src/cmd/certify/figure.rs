@@ -284,6 +284,18 @@ fn draw(
     Ok(())
 }
 
+/// A tick label: 0 at the centre (not a rounding residue), fixed notation on the wide spans,
+/// scientific on the zoomed ones.
+fn tick(v: f64, half_width: f64) -> String {
+    if v.abs() <= 1e-9 * half_width {
+        "0".into()
+    } else if half_width >= 1.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.1e}")
+    }
+}
+
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     set: &CertifiedSet,
@@ -310,6 +322,7 @@ where
     let mut chart = ChartBuilder::on(area)
         .caption(caption, ("sans-serif", 13))
         .margin(10)
+        .margin_right(28)
         .x_label_area_size(38)
         .y_label_area_size(70)
         .build_cartesian_2d(-hx..hx, -hy..hy)?;
@@ -318,8 +331,8 @@ where
         .configure_mesh()
         .x_desc(xd)
         .y_desc(yd)
-        .x_label_formatter(&|v| format!("{v:.3e}"))
-        .y_label_formatter(&|v| format!("{v:.3e}"))
+        .x_label_formatter(&|v| tick(*v, hx))
+        .y_label_formatter(&|v| tick(*v, hy))
         .x_labels(5)
         .y_labels(5)
         .draw()?;
