@@ -18,7 +18,13 @@ pub struct CheckArgs {
 
 /// Runs the command.
 pub fn run(args: &CheckArgs) -> Result<(), CliError> {
-    match check_file(&args.cert) {
+    // `verify::checker` reports no progress of its own: a spinner with the elapsed time (on a
+    // terminal only) says the run is alive; a per-box bar needs a callback in the checker.
+    let bar = super::certify::progress_bar(None, "check {spinner} [{elapsed_precise}] {msg}");
+    bar.set_message(format!("re-verifying {}", args.cert.display()));
+    let result = check_file(&args.cert);
+    bar.finish_and_clear();
+    match result {
         Ok(v) => {
             println!(
                 "certificate holds: c = {:e}, λ = {:e}, {} boxes ({} decreasing, {} outside), LES proved",
