@@ -108,7 +108,8 @@ pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
     let mut opts = CertifyOptions::default();
     opts.region.max_boxes = args.max_boxes;
     opts.lambda_fraction = args.lambda_fraction;
-    // One bar per level of the bisection on c, up to the box budget; the callback only reads and
+    // One bar per level of the bisection on c, up to the box budget (a count that does not grow
+    // starts a new level: within a level it grows); the callback only reads and
     // writes atomics and the (Sync) bar, so it also serves a parallel branch-and-bound.
     let bar = progress_bar(
         Some(args.max_boxes as u64),
@@ -117,7 +118,7 @@ pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
     let (level, last) = (AtomicUsize::new(1), AtomicUsize::new(0));
     bar.set_message("level 1");
     let tick = |n: usize| {
-        if n < last.swap(n, Ordering::Relaxed) {
+        if n <= last.swap(n, Ordering::Relaxed) {
             let k = level.fetch_add(1, Ordering::Relaxed) + 1;
             bar.set_message(format!("level {k}"));
         }
