@@ -58,10 +58,21 @@ pub fn v_decreases_answer(ctx: &AuditContext) -> Option<Answer> {
             "{}; with a weight κ on V2 (Sec. 8.2): {} — {}",
             kappa_one_text(&v),
             free_kappa_text(&v),
-            v.enclosure
+            enclosure_words(&v)
         ),
         evidence: serde_json::to_value(&v).unwrap_or_default(),
     })
+}
+
+/// How A and V's Hessians were enclosed, in a few words when both are rigorous (the full text, with
+/// the premises and their measured defects, is in the evidence); the whole text when not (it then
+/// says PENDING).
+fn enclosure_words(v: &ThesisVVerdict) -> String {
+    if v.enclosure.contains("PENDING") {
+        v.enclosure.clone()
+    } else {
+        "A and V's Hessians enclosed rigorously (interval dual numbers over the model's closed loop and its R_d)".into()
+    }
 }
 
 fn kappa_one_text(v: &ThesisVVerdict) -> String {

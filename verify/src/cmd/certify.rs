@@ -202,6 +202,12 @@ fn simulate_and_draw(
     let set = flight::CertifiedSet::from_certificate(cert).map_err(invalid)?;
     let sim =
         model::simulation::Simulator::new(&flight::hover_scenario(&set, platform, args.duration))?;
+    // On a platform whose simulator picks another hover direction (dim ker F2 ≥ 2, Sec. 4.2) the
+    // simulator does not fly the certified loop: nothing to compare, said so.
+    if let Err(why) = set.matches(&sim) {
+        println!("simulation test and figure skipped: {why}");
+        return Ok(());
+    }
     let bar = progress_bar(
         Some((args.flights + 4 * args.mc_samples) as u64),
         "simulate [{elapsed_precise}] {wide_bar} {pos}/{len} runs",
