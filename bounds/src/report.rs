@@ -3,8 +3,6 @@
 //! certificates of impossibility, the implied rate, and on request the Sec. 7.2 reproduction,
 //! the gain synthesis and the App. E exact checks.
 
-use std::fmt::Write as _;
-
 use serde::Serialize;
 
 use crate::conditions::{C1Empty, C1Interval, C2Empty, C2Interval};
@@ -15,6 +13,9 @@ use crate::region::{Criterion, ExponentialRate};
 use crate::reproduction::{ThesisReproduction, reproduce_sec72};
 use crate::synthesis::{SynthesisConfig, SynthesisResult, synthesize};
 use crate::tuning::{Tuning, tune};
+
+pub mod json;
+pub mod text;
 
 /// What to compute beyond the intervals and the tuned verdicts.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -131,205 +132,84 @@ pub fn report(an: &Analysis, opts: &ReportOptions) -> GainsReport {
 }
 
 impl GainsReport {
-    /// Human-readable text.
+    /// Human-readable text: the verdict first, then each condition with its label (see
+    /// [`text`]).
     pub fn render_text(&self) -> String {
-        let mut s = String::new();
-        let a = &self.analysis;
-        let (p, g, k) = (a.plant, a.gains, a.params);
-        let _ = writeln!(s, "Gain admissibility (Prop. 6.1, App. E, Sec. 8.2)");
-        let _ = writeln!(
-            s,
-            "plant: m = {}, g = {}, λmin(J) = {}, λmax(J) = {}, γ (6.26) = {:.9}",
-            p.mass, p.gravity, p.j_min, p.j_max, p.gamma
-        );
-        let _ = writeln!(
-            s,
-            "gains: kp = {}, kv = {}, kR = {}, kω = {}",
-            g.kp, g.kv, g.kr, g.kw
-        );
-        let _ = writeln!(
-            s,
-            "params: ψ = {}, δ = {}, ω^max = {}, e_p^max = {}",
-            k.psi, k.delta, k.omega_max, k.ep_max
-        );
-        let _ = writeln!(
-            s,
-            "e_R^max (6.53) = {:.9}, α (6.38) = {:.9}, β (6.39) = {:.9}",
-            self.attitude_error_max, self.alpha, self.beta
-        );
-        match &self.c1_interval {
-            Ok(iv) => {
-                let _ = writeln!(
-                    s,
-                    "c1 interval (6.8): (0, {:.6}), active bound {:?}",
-                    iv.upper, iv.active
-                );
-            }
-            Err(e) => {
-                let _ = writeln!(s, "c1 interval (6.8): EMPTY ({e:?})");
-            }
+        text::render(self, "this platform")
+    }
+
+    /// [`Self::render_text`] naming the platform in the verdict line.
+    pub fn render_text_for(&self, platform: &str) -> String {
+        text::render(self, platform)
+    }
+
+    /// The one-line overall verdict (the first line of the text).
+    pub fn verdict_line(&self, platform: &str) -> String {
+        text::verdict_line(self, platform)
+    }
+
+    /// The report as plain JSON objects with named fields (docs/gains-json.md).
+    pub fn to_json_view(&self) -> json::GainsJson {
+        json::GainsJson::new(self)
+    }
+
+    /// The criterion verdict of `statement` for (criterion, κ free).
+    pub fn verdict_of(
+        &self,
+        statement: W2Variant,
+        criterion: Criterion,
+        kappa_free: bool,
+    ) -> Option<&CriterionVerdict> {
+        self.variants
+            .iter()
+            .find(|v| v.variant == statement)?
+            .verdicts
+            .iter()
+            .find(|c| c.criterion == criterion && c.kappa_free == kappa_free)
+    }
+
+    /// The overall verdict on the gains, under the working statement of W2
+    /// ([`W2Variant::WORKING`]): whether some (c1, c2) meets (6.8)–(6.11), i.e. the gains are in 𝒢.
+    pub fn admissibility(&self) -> Admissibility {
+        if self.c1_interval.is_err() {
+            return Admissibility::NoC1;
         }
-        for v in &self.variants {
-            let _ = writeln!(s, "\nW2 statement {:?}:", v.variant);
-            match &v.c2_interval {
-                Ok(iv) => {
-                    let _ = writeln!(
-                        s,
-                        "  c2 interval (6.9)-(6.10): ({:.6}, {:.6}), active {:?} / {:?}; Δ = {:.6e}, B = {:.6e}",
-                        iv.lower,
-                        iv.upper,
-                        iv.lower_active,
-                        iv.upper_active,
-                        iv.quadratic.discriminant,
-                        iv.quadratic.b
-                    );
-                }
-                Err(e) => {
-                    let _ = writeln!(s, "  c2 interval (6.9)-(6.10): EMPTY ({e:?})");
-                }
-            }
-            for c in &v.verdicts {
-                let name = match c.criterion {
-                    Criterion::Final => "(6.11)",
-                    Criterion::Block => "block M ≻ 0 (Sec. 8.2 i)",
-                };
-                let kappa = if c.kappa_free {
-                    ", V1 + κV2 with κ free"
-                } else {
-                    ""
-                };
-                match &c.tuned {
-                    Some(t) => {
-                        let _ = writeln!(
-                            s,
-                            "  {name}{kappa}: {} — best at c1 = {:.6e}, c2 = {:.6}, κ = {:.4e}, objective = {:.6e}",
-                            if t.holds { "HOLDS" } else { "fails" },
-                            t.c1,
-                            t.c2,
-                            t.kappa,
-                            t.objective
-                        );
-                    }
-                    None => {
-                        let _ =
-                            writeln!(s, "  {name}{kappa}: not applicable (empty multiplier box)");
-                    }
-                }
-                if let Some(o) = &c.obstruction
-                    && o.impossible
-                {
-                    let _ = writeln!(
-                        s,
-                        "    certified impossible for every admissible (c1, c2{}): bound {:.6e} ≤ {:.6e}",
-                        if c.kappa_free { ", κ" } else { "" },
-                        o.good_upper,
-                        o.bad_lower
-                    );
-                }
-                if let Some(r) = &c.rate
-                    && r.certified
-                {
-                    let _ = writeln!(
-                        s,
-                        "    exponential rate: V decays at {:.6e}/s, ‖z‖ at {:.6e}/s",
-                        r.v_rate, r.state_rate
-                    );
-                }
-            }
+        let Some(v) = self.variants.iter().find(|v| v.variant == W2Variant::WORKING) else {
+            return Admissibility::NotFound;
+        };
+        if v.c2_interval.is_err() {
+            return Admissibility::NoC2;
         }
-        if let Some(r) = &self.reproduction {
-            let _ = writeln!(
-                s,
-                "\nSec. 7.2 reproduction (c1^max = 0.346885, c2 ∈ [0.181705, 0.219184]):"
-            );
-            let _ = writeln!(
-                s,
-                "  ψ roots: {:?} (rounding interval {:?})",
-                r.psi.roots, r.psi.rounding_interval
-            );
-            for c in &r.c2 {
-                let sols: Vec<String> = c
-                    .solutions
-                    .iter()
-                    .map(|x| {
-                        format!(
-                            "δ = {:.9}, ω^max = {:.9} ({}{})",
-                            x.delta,
-                            x.omega_max,
-                            if x.admissible {
-                                "admissible"
-                            } else {
-                                "δ < 0: inadmissible"
-                            },
-                            if x.rounds_to_target {
-                                ", reproduces"
-                            } else {
-                                ""
-                            }
-                        )
-                    })
-                    .collect();
-                let _ = writeln!(
-                    s,
-                    "  {:?}: {}",
-                    c.variant,
-                    if sols.is_empty() {
-                        "no solution".into()
-                    } else {
-                        sols.join("; ")
-                    }
-                );
+        match self.verdict_of(W2Variant::WORKING, Criterion::Final, false) {
+            Some(c) if c.tuned.is_some_and(|t| t.holds) => Admissibility::Admissible,
+            Some(c) if c.obstruction.is_some_and(|o| o.impossible) => {
+                Admissibility::CertifiedNot
             }
+            _ => Admissibility::NotFound,
         }
-        for r in &self.synthesis {
-            let _ = writeln!(
-                s,
-                "\nsynthesis {:?}{} over [{:?}, {:?}], {} restarts, seed {}: {}",
-                r.config.criterion,
-                if r.config.free_kappa {
-                    " (κ free)"
-                } else {
-                    ""
-                },
-                r.config.lower,
-                r.config.upper,
-                r.config.restarts,
-                r.config.seed,
-                if r.found {
-                    "ADMISSIBLE GAINS FOUND"
-                } else {
-                    "no admissible gains found in this box"
-                }
-            );
-            let _ = writeln!(
-                s,
-                "  best: kp = {:.6}, kv = {:.6}, kR = {:.6}, kω = {:.6}; c1 = {:.4e}, c2 = {:.4e}, κ = {:.4e}; score {:.6e}",
-                r.best_gains.kp,
-                r.best_gains.kv,
-                r.best_gains.kr,
-                r.best_gains.kw,
-                r.best.c1,
-                r.best.c2,
-                r.best.kappa,
-                r.best.score
-            );
-        }
-        if !self.appendix_e.is_empty() {
-            let _ = writeln!(s, "\nApp. E in exact rational arithmetic:");
-            for c in &self.appendix_e {
-                let _ = writeln!(
-                    s,
-                    "  {} at {} points: {}",
-                    c.claim,
-                    c.points,
-                    if c.holds() { "verified" } else { "MISMATCH" }
-                );
-                if let Some(m) = &c.mismatch {
-                    let _ = writeln!(s, "    at {:?}", m.values);
-                }
-            }
-        }
-        s
+    }
+}
+
+/// Whether the gains are admissible (in 𝒢 of Sec. 7.2: some c1, c2 meet (6.8)–(6.11)).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Admissibility {
+    /// (6.8)–(6.11) hold at the tuned (c1, c2).
+    Admissible,
+    /// (6.8) leaves no c1.
+    NoC1,
+    /// (6.9)–(6.10) leave no c2.
+    NoC2,
+    /// (6.11) fails for every admissible (c1, c2): an optimiser-free certificate.
+    CertifiedNot,
+    /// The tuner found no (c1, c2) and no certificate rules one out: a failed search, not a proof.
+    NotFound,
+}
+
+impl Admissibility {
+    /// True only for [`Admissibility::Admissible`].
+    pub fn is_admissible(self) -> bool {
+        self == Admissibility::Admissible
     }
 }
 
@@ -357,5 +237,61 @@ mod tests {
             assert!(!fin.tuned.unwrap().holds && fin.obstruction.unwrap().impossible);
         }
         assert!(r.appendix_e.iter().all(|c| c.holds()));
+        // The overall verdict comes first and is computed: certified not admissible.
+        assert_eq!(r.admissibility(), Admissibility::CertifiedNot);
+        assert!(
+            text.starts_with("gains (7.6) on this platform: NOT admissible — (6.11) fails"),
+            "{text}"
+        );
+    }
+
+    /// Issue 18: no Rust names in the text, no Ok/Err/Some wrappers or PascalCase enums in the JSON.
+    #[test]
+    fn text_and_json_speak_the_fields_words() {
+        let r = report(&thesis_analysis(), &ReportOptions::default());
+        let text = r.render_text();
+        for rust in ["DetW1", "RootMinus", "RootPlus", "Printed", "Rederived", "Some(", "Ok("] {
+            assert!(!text.contains(rust), "{rust} in\n{text}");
+        }
+        for unit in ["N/m", "N·s/m", "N·m/rad", "N·m·s/rad", "kg/s", "1/m"] {
+            assert!(text.contains(unit), "{unit} missing in\n{text}");
+        }
+        let json = serde_json::to_string(&r.to_json_view()).unwrap();
+        for wrapper in ["\"Ok\"", "\"Err\"", "\"Some\"", "\"Final\"", "\"Block\"", "\"Printed\""] {
+            assert!(!json.contains(wrapper), "{wrapper} in {json}");
+        }
+        assert!(json.contains("\"status\":\"nonempty\"") && json.contains("\"admissibility\":\"certified_not\""));
+    }
+
+    /// Negative controls of the verdict: the same report with (6.11) holding, with no certificate,
+    /// and with an empty c1 interval must each get its own verdict (the verdict is computed).
+    #[test]
+    fn the_verdict_follows_the_conditions() {
+        let base = report(&thesis_analysis(), &ReportOptions::default());
+        fn working(r: &mut GainsReport) -> &mut CriterionVerdict {
+            let v = r
+                .variants
+                .iter_mut()
+                .find(|v| v.variant == W2Variant::WORKING)
+                .unwrap();
+            &mut v.verdicts[0]
+        }
+        let mut holds = base.clone();
+        if let Some(t) = working(&mut holds).tuned.as_mut() {
+            t.holds = true;
+        }
+        assert_eq!(holds.admissibility(), Admissibility::Admissible);
+        assert!(holds.render_text().contains(": ADMISSIBLE — (6.8)–(6.11) hold at c1 ="));
+        let mut uncertified = base.clone();
+        working(&mut uncertified).obstruction = None;
+        assert_eq!(uncertified.admissibility(), Admissibility::NotFound);
+        assert!(uncertified.render_text().contains("NOT SHOWN admissible"));
+        let mut no_c1 = base.clone();
+        no_c1.c1_interval = Err(C1Empty::NonPositiveUpperBound {
+            bound: crate::conditions::C1Bound::DetW1,
+            value: -1.0,
+        });
+        assert_eq!(no_c1.admissibility(), Admissibility::NoC1);
+        assert!(no_c1.render_text().contains("(6.8) leaves no multiplier c1"));
     }
 }
