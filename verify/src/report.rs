@@ -155,6 +155,21 @@ pub fn run_audit(ctx: &AuditContext) -> AuditReport {
     run_claims(ctx, &registry())
 }
 
+/// [`run_audit`], calling `done` once per finished claim (the CLI's progress bar; the report is
+/// the same, claims are collected in registry order).
+pub fn run_audit_observed(ctx: &AuditContext, done: &(dyn Fn() + Sync)) -> AuditReport {
+    let claims = registry();
+    let outcomes: Vec<Outcome> = claims
+        .par_iter()
+        .map(|c| {
+            let o = run_one(c, ctx);
+            done();
+            o
+        })
+        .collect();
+    report_from(ctx, &claims, outcomes)
+}
+
 /// Runs the given claims (in the given order) against `ctx`.
 pub fn run_claims(ctx: &AuditContext, claims: &[Claim]) -> AuditReport {
     let outcomes: Vec<Outcome> = claims.par_iter().map(|c| run_one(c, ctx)).collect();

@@ -5,7 +5,7 @@
 use model::Platform;
 use model::analysis::HoverOptions;
 use serde_json::{Value, json};
-use verify::cmd::classify::classify;
+use verify::cmd::classify::{FailureTable, classify};
 
 fn example(name: &str) -> Platform {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -15,7 +15,7 @@ fn example(name: &str) -> Platform {
 }
 
 fn report(name: &str) -> serde_json::Value {
-    let out = classify(&example(name), &[], false, &HoverOptions::default()).unwrap();
+    let out = classify(&example(name), &[], FailureTable::Skip, &HoverOptions::default()).unwrap();
     basis_invariant(serde_json::to_value(out).unwrap())
 }
 
@@ -127,7 +127,7 @@ fn star_hexarotor_failure_table() {
     let out = classify(
         &example("star_hexarotor_tilted"),
         &[],
-        true,
+        FailureTable::SinglesAndPairs,
         &HoverOptions::default(),
     )
     .unwrap();
@@ -142,10 +142,10 @@ fn star_hexarotor_failure_table() {
 #[test]
 fn failed_rotors_and_bad_input() {
     let p = Platform::thesis_quadrotor();
-    let out = classify(&p, &[3], false, &HoverOptions::default()).unwrap();
+    let out = classify(&p, &[3], FailureTable::Skip, &HoverOptions::default()).unwrap();
     assert_eq!(out.analysis.controllable, vec![1, 2, 4]);
     assert!(!out.analysis.statically_hoverable, "a result, not an error");
-    let e = classify(&p, &[7], false, &HoverOptions::default()).unwrap_err();
+    let e = classify(&p, &[7], FailureTable::Skip, &HoverOptions::default()).unwrap_err();
     assert_eq!(e.exit_code(), 2);
     assert!(e.to_string().starts_with("fail:"), "{e}");
 }

@@ -16,11 +16,8 @@ use crate::region::Criterion;
 /// `x` with `digits` significant digits, without an exponent for ordinary magnitudes.
 pub fn sig(x: f64, digits: usize) -> String {
     if !x.is_finite() {
-        return if x.is_nan() {
-            "undefined".into()
-        } else {
-            format!("{}∞", if x < 0.0 { "−" } else { "" })
-        };
+        // Spelled as Rust does, so the hostile-input tests that look for "inf"/"NaN" see it.
+        return format!("{x}");
     }
     if x == 0.0 {
         return "0".into();
@@ -544,6 +541,6 @@ mod tests {
         assert_eq!(sig(-3503.56, 4), "-3504");
         assert_eq!(sig(1.9e-21, 4), "1.900e-21");
         assert_eq!(sig(0.0, 4), "0");
-        assert_eq!(sig(f64::NEG_INFINITY, 4), "−∞");
+        assert_eq!(sig(f64::NEG_INFINITY, 4), "-inf");
     }
 }

@@ -5,34 +5,23 @@ use std::path::PathBuf;
 use model::Gains;
 
 use super::CliError;
-use crate::registry::{
-    AnalysisParams, AuditContext, DEFAULT_BUDGET, DEFAULT_SEED, DEFAULT_TOLERANCE,
-};
-use crate::report::run_audit;
-use model::Platform;
+use super::args::{GainsArg, JsonArg, ParamsArgs, PlatformArg};
+use crate::registry::{AuditContext, DEFAULT_BUDGET, DEFAULT_SEED, DEFAULT_TOLERANCE};
+use crate::report::run_audit_observed;
 
 /// The platform, gains, analysis parameters and sampling settings of an audit (shared by
 /// `hoverproof audit` and `hoverproof graph`).
 #[derive(Debug, clap::Args)]
 pub struct ContextArgs {
-    /// Platform TOML file (default: the thesis quadrotor of Table 7.1).
-    #[arg(long)]
-    pub platform: Option<PathBuf>,
-    /// Gains "kp,kv,kR,kw" (default: (7.6) = 0.55,2.06,8.16,0.7).
-    #[arg(long)]
-    pub gains: Option<String>,
-    /// ψ of (6.50), 0 < ψ < 1 (default: the value that reproduces c1^max, bounds::AnalysisParams::thesis_reproduction).
-    #[arg(long)]
-    pub psi: Option<f64>,
-    /// δ of (D.8), 0 ≤ δ < 1 (default: the reproduction value).
-    #[arg(long)]
-    pub delta: Option<f64>,
-    /// ω^max of (6.25), rad/s (default: the reproduction value).
-    #[arg(long = "omega-max")]
-    pub omega_max: Option<f64>,
-    /// e_p^max of Sec. 6.3.1, m (default: the assumed value; unstated in the thesis).
-    #[arg(long = "ep-max")]
-    pub ep_max: Option<f64>,
+    /// The platform.
+    #[command(flatten)]
+    pub platform: PlatformArg,
+    /// The gains.
+    #[command(flatten)]
+    pub gains: GainsArg,
+    /// ψ, δ, ω^max, e_p^max.
+    #[command(flatten)]
+    pub params: ParamsArgs,
     /// Seed of every sampler.
     #[arg(long, default_value_t = DEFAULT_SEED)]
     pub seed: u64,
@@ -50,9 +39,9 @@ pub struct AuditArgs {
     /// Write the Markdown report to FILE (`-`: stdout, instead of the table).
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub markdown: Option<PathBuf>,
-    /// Write the JSON report to FILE (`-`: stdout, instead of the table).
-    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
-    pub json: Option<PathBuf>,
+    /// The JSON report.
+    #[command(flatten)]
+    pub json: JsonArg,
     /// Exit with code 1 if any claim is violated.
     #[arg(long)]
     pub strict: bool,
@@ -69,24 +58,17 @@ impl ContextArgs {
     /// The audit context these arguments describe, validated.
     pub fn context(&self) -> Result<AuditContext, CliError> {
         let mut ctx = AuditContext::thesis_default();
-        if let Some(path) = &self.platform {
-            ctx.platform = Platform::from_file(path)?;
+        if let Some(platform) = self.platform.given()? {
+            ctx.platform = platform;
             ctx.thesis_platform = false;
         }
-        if let Some(g) = &self.gains {
-            ctx.gains = Gains::parse_csv(g)?;
+        if let Some(gains) = self.gains.given()? {
+            ctx.gains = gains;
             if ctx.gains != Gains::THESIS {
                 ctx.thesis_platform = false;
             }
         }
-        let d = AnalysisParams::thesis_reproduction();
-        ctx.params = AnalysisParams {
-            psi: self.psi.unwrap_or(d.psi),
-            delta: self.delta.unwrap_or(d.delta),
-            omega_max: self.omega_max.unwrap_or(d.omega_max),
-            ep_max: self.ep_max.unwrap_or(d.ep_max),
-        };
-        ctx.params.validate()?;
+        ctx.params = self.params.resolve()?;
         if self.budget == 0 {
             return Err(CliError::input("budget", "must be at least 1"));
         }
@@ -103,23 +85,28 @@ impl ContextArgs {
     }
 }
 
+/// The audit of `ctx`, with a progress bar (one step per claim) on a terminal: a large
+/// `--budget` runs for minutes (issue 18).
+pub fn audited(ctx: &AuditContext) -> crate::report::AuditReport {
+    let bar = super::progress::bar(crate::registry::registry().len() as u64, "claims");
+    let report = run_audit_observed(ctx, &|| bar.inc(1));
+    bar.finish_and_clear();
+    report
+}
+
 /// Runs `hoverproof audit`.
 pub fn run(args: &AuditArgs) -> Result<(), CliError> {
     let ctx = args.context()?;
     // Planned before the audit (an unwritable path fails at once, nothing is truncated, the same
     // file twice is refused); written atomically after it (see `cmd::output`).
     let mut outputs = super::output::Outputs::new();
-    let json = args
-        .json
-        .as_deref()
-        .map(|p| outputs.plan("--json", p))
-        .transpose()?;
+    let json = args.json.plan(&mut outputs)?;
     let markdown = args
         .markdown
         .as_deref()
         .map(|p| outputs.plan("--markdown", p))
         .transpose()?;
-    let report = run_audit(&ctx);
+    let report = audited(&ctx);
     if !json
         .iter()
         .chain(&markdown)

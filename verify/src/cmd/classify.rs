@@ -2,7 +2,8 @@
 //! included (see `model::analysis`). A platform that cannot hover is a result (exit 0); a malformed
 //! platform file or option is an error (exit 2, the field named).
 //!
-//! `--json` prints one JSON object (`model::analysis::report`, documented in docs/classify-json.md).
+//! `--json [FILE]` writes one JSON object (`model::analysis::report`, documented in
+//! docs/classify-json.md) to stdout or FILE, as every command's `--json` does.
 //! `--all-failures --markdown` prints the failure table as Markdown; docs/failure-table.md is
 //! regenerated with
 //! `hoverproof classify --platform examples/platforms/star_hexarotor_tilted.toml --all-failures --markdown > docs/failure-table.md`.
@@ -14,13 +15,14 @@ use model::analysis::report::{AnalysisReport, FailureReport};
 use model::analysis::{Analysis, HoverOptions, failure_table};
 
 use super::CliError;
+use super::args::{JsonArg, PlatformArg};
 
 /// Arguments of `hoverproof classify`.
 #[derive(Debug, clap::Args)]
 pub struct ClassifyArgs {
-    /// Platform TOML file (default: the thesis quadrotor of Sec. 7.2).
-    #[arg(long, value_name = "FILE")]
-    pub platform: Option<std::path::PathBuf>,
+    /// The platform.
+    #[command(flatten)]
+    pub platform: PlatformArg,
     /// Rotors (1-based) failed, i.e. stuck at zero, e.g. `--fail 3,5`.
     #[arg(
         long,
@@ -35,11 +37,11 @@ pub struct ClassifyArgs {
     /// Margin fraction of the hover set ℋ (4.8), in [0, 0.5).
     #[arg(long, default_value_t = model::analysis::DEFAULT_MARGIN_FRACTION)]
     pub margin: f64,
-    /// One JSON object on stdout instead of text.
-    #[arg(long, conflicts_with = "markdown")]
-    pub json: bool,
+    /// One JSON object instead of text (docs/classify-json.md).
+    #[command(flatten)]
+    pub json: JsonArg,
     /// With --all-failures: only the failure table, as a Markdown document.
-    #[arg(long, requires = "all_failures")]
+    #[arg(long, requires = "all_failures", conflicts_with = "json")]
     pub markdown: bool,
 }
 
@@ -53,15 +55,24 @@ pub struct ClassifyOutput {
     pub failures: Option<Vec<FailureReport>>,
 }
 
+/// Whether to analyse every single and pair failure too (`--all-failures`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FailureTable {
+    /// Only the platform (with `--fail` applied).
+    Skip,
+    /// Also every single failure and every pair.
+    SinglesAndPairs,
+}
+
 /// Builds the output for a platform (the library call behind `--json`).
 pub fn classify(
     platform: &Platform,
     fail: &[usize],
-    all_failures: bool,
+    table: FailureTable,
     options: &HoverOptions,
 ) -> Result<ClassifyOutput, CliError> {
     let analysis = Analysis::with_failures(platform, fail, options)?;
-    let failures = if all_failures {
+    let failures = if table == FailureTable::SinglesAndPairs {
         Some(
             failure_table(platform, 2, options)?
                 .iter()
@@ -79,16 +90,25 @@ pub fn classify(
 
 /// Runs `hoverproof classify`.
 pub fn run(args: &ClassifyArgs) -> Result<(), CliError> {
-    let platform = match &args.platform {
-        Some(path) => Platform::from_file(path)?,
-        None => Platform::thesis_quadrotor(),
-    };
+    let platform = args.platform.or_thesis()?;
     let options = HoverOptions::new(args.margin)?;
-    let out = classify(&platform, &args.fail, args.all_failures, &options)?;
-    let text = if args.json {
-        serde_json::to_string_pretty(&out).map_err(|e| CliError::input("json", e.to_string()))?
-            + "\n"
-    } else if args.markdown {
+    // Planned before the work (cmd::output): parents created, written atomically.
+    let json = args.json.plan(&mut super::output::Outputs::new())?;
+    let table = if args.all_failures {
+        FailureTable::SinglesAndPairs
+    } else {
+        FailureTable::Skip
+    };
+    let out = classify(&platform, &args.fail, table, &options)?;
+    if let Some(target) = &json {
+        let text = serde_json::to_string_pretty(&out)
+            .map_err(|e| CliError::input("--json", e.to_string()))?;
+        target.write(&format!("{text}\n"))?;
+        if target.is_stdout() {
+            return Ok(());
+        }
+    }
+    let text = if args.markdown {
         markdown_failure_table(&platform, &out)
     } else {
         let mut t = render_text(&out.analysis);

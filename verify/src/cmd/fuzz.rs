@@ -1,25 +1,23 @@
 //! `hoverproof fuzz`: search the stability region 𝒟 for counterexamples to the claims of Ch. 6
 //! and App. C–D (random + adversarial search, shrunk and reproduced counterexamples).
 
-use std::path::PathBuf;
-
 use bounds::AnalysisParams;
 use fuzz::engine::run_claim;
 use fuzz::setup::ParamsProvenance;
 use fuzz::{Budget, CLAIMS, ClaimReport, FuzzError, Setup};
-use model::{Gains, Platform};
 
 use super::CliError;
+use super::args::{GainsArg, JsonArg, ParamsArgs, PlatformArg};
 
 /// Arguments of `hoverproof fuzz`.
 #[derive(Debug, clap::Args)]
 pub struct FuzzArgs {
-    /// Platform TOML file (default: the thesis quadrotor).
-    #[arg(long)]
-    pub platform: Option<PathBuf>,
-    /// Gains kp,kv,kR,kw (default: (7.6)).
-    #[arg(long)]
-    pub gains: Option<String>,
+    /// The platform.
+    #[command(flatten)]
+    pub platform: PlatformArg,
+    /// The gains.
+    #[command(flatten)]
+    pub gains: GainsArg,
     /// One claim label, e.g. "(6.40)" (default: every claim).
     #[arg(long)]
     pub claim: Option<String>,
@@ -32,18 +30,9 @@ pub struct FuzzArgs {
     /// Seed of every random choice.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// ψ of (6.50) (default: the Sec 7.2 reproduction of the bounds crate).
-    #[arg(long)]
-    pub psi: Option<f64>,
-    /// δ of (D.8).
-    #[arg(long)]
-    pub delta: Option<f64>,
-    /// ω^max of (6.25) [rad/s].
-    #[arg(long = "omega-max")]
-    pub omega_max: Option<f64>,
-    /// e_p^max of Sec 6.3.1 [m] (unstated in the thesis; 1 m assumed by default).
-    #[arg(long = "ep-max")]
-    pub ep_max: Option<f64>,
+    /// ψ, δ, ω^max, e_p^max.
+    #[command(flatten)]
+    pub params: ParamsArgs,
     /// Sampler bound on ‖v‖ [m/s] (𝒟 itself does not bound v).
     #[arg(long = "v-max", default_value_t = fuzz::DEFAULT_V_MAX)]
     pub v_max: f64,
@@ -56,9 +45,9 @@ pub struct FuzzArgs {
     /// Run the deliberately weakened copies instead (negative controls: all must be violated).
     #[arg(long = "negative-controls")]
     pub negative_controls: bool,
-    /// The reports as JSON instead of text: on stdout, or with FILE written to FILE (`-`: stdout).
-    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
-    pub json: Option<PathBuf>,
+    /// The reports as JSON.
+    #[command(flatten)]
+    pub json: JsonArg,
     /// Run only shard K of N (0 <= K < N: every N-th chunk of each claim's random phase, from K) and
     /// print its partial result (JSON, needs --json) for `hoverproof merge`.
     #[arg(long, value_name = "K/N", value_parser = fuzz::Shard::parse)]
@@ -77,18 +66,13 @@ fn from_fuzz(e: FuzzError) -> CliError {
 }
 
 fn params(args: &FuzzArgs) -> Result<(AnalysisParams, ParamsProvenance), CliError> {
-    let base = AnalysisParams::thesis_reproduction();
-    let p = AnalysisParams::new(
-        args.psi.unwrap_or(base.psi),
-        args.delta.unwrap_or(base.delta),
-        args.omega_max.unwrap_or(base.omega_max),
-        args.ep_max.unwrap_or(base.ep_max),
-    )?;
+    let a = &args.params;
+    let p = a.resolve()?;
     let mut assumed = Vec::new();
-    if args.ep_max.is_none() {
+    if a.ep_max.is_none() {
         assumed.push("ep_max = 1 m (unstated)".to_string());
     }
-    let given = [args.psi, args.delta, args.omega_max]
+    let given = [a.psi, a.delta, a.omega_max]
         .iter()
         .filter(|x| x.is_some())
         .count();
@@ -180,21 +164,16 @@ pub(crate) struct Prepared {
 /// Validates the command line and builds the setup; `None` (after printing why) when there is
 /// nothing to fuzz. Shared by `fuzz` and `merge`, so a merge rebuilds exactly the shards' setup.
 pub(crate) fn prepare(args: &FuzzArgs) -> Result<Option<Prepared>, CliError> {
-    let platform = match &args.platform {
-        Some(path) => Platform::from_file(path)?,
-        None => Platform::thesis_quadrotor(),
-    };
-    let gains = match &args.gains {
-        Some(s) => Gains::parse_csv(s)?,
-        None => Gains::THESIS,
-    };
+    let platform = args.platform.or_thesis()?;
+    let gains = args.gains.or_thesis()?;
     let (params, provenance) = params(args)?;
     let budget = Budget {
         samples: args.samples,
         seconds: args.seconds,
         local_starts: args.local_starts,
         local_iters: args.local_iters,
-        progress: args.json.is_none(),
+        // Drawn only on a terminal (the engine checks stderr), so pipes and files are unchanged.
+        progress: true,
     };
     budget.validate().map_err(from_fuzz)?;
     let claims: Vec<&fuzz::Claim> = match &args.claim {
@@ -208,9 +187,9 @@ pub(crate) fn prepare(args: &FuzzArgs) -> Result<Option<Prepared>, CliError> {
     };
     let setup = match Setup::new(&platform, &gains, params, args.v_max, provenance) {
         Ok(mut s) => {
-            if args.platform.is_none() {
+            if args.platform.platform.is_none() {
                 s.platform_name = "thesis quadrotor (Table 7.1)".into();
-            } else if let Some(p) = &args.platform {
+            } else if let Some(p) = &args.platform.platform {
                 s.platform_name = super::output::escape_controls(&p.display().to_string());
             }
             s
@@ -242,11 +221,7 @@ pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
     };
     // Planned before the campaign (cmd::output): an unwritable file fails at once.
     let mut outputs = super::output::Outputs::new();
-    let json = args
-        .json
-        .as_deref()
-        .map(|p| outputs.plan("--json", p))
-        .transpose()?;
+    let json = args.json.plan(&mut outputs)?;
     if let Some(shard) = args.shard {
         let Some(target) = &json else {
             return Err(CliError::input(
@@ -258,7 +233,7 @@ pub fn run(args: &FuzzArgs) -> Result<(), CliError> {
         target.write(&format!("{part}\n"))?;
         return Ok(());
     }
-    let human = !json.as_ref().is_some_and(super::output::Target::is_stdout);
+    let human = !super::args::is_stdout(&json);
     if human {
         let s = setup.summary();
         println!(

@@ -1,45 +1,31 @@
 //! `hoverproof gains`: gain admissibility for a platform (default: the thesis quadrotor), gains
 //! (default (7.6)) and analysis parameters (default: those that reproduce Sec. 7.2). A thin
-//! wrapper over `bounds::report`; validation happens here, at the edge.
+//! wrapper over `bounds::report` (text and JSON, docs/gains-json.md); validation happens here, at
+//! the edge. `--map` draws Fig. 7.3/7.4-like heat maps (cmd/gains_map.rs).
 
 use std::path::PathBuf;
 
-use bounds::maps::{c1_map, c2_maps};
+use bounds::PlantConstants;
 use bounds::report::{ReportOptions, report};
 use bounds::synthesis::SynthesisConfig;
-use bounds::{Analysis, AnalysisParams, PlantConstants, W2Variant};
-use model::Gains;
+use bounds::{Analysis, W2Variant};
 
+use super::args::{GainsArg, JsonArg, ParamsArgs, PlatformArg, is_stdout};
+use super::gains_map::{MapKind, write_maps};
 use crate::cmd::CliError;
-
-/// Which Fig. 7.3/7.4-like map to draw.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum MapKind {
-    C1,
-    C2,
-}
 
 /// Arguments of `hoverproof gains`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct GainsArgs {
-    /// Platform TOML file (default: the thesis quadrotor of Table 7.1).
-    #[arg(long, value_name = "FILE")]
-    pub platform: Option<PathBuf>,
-    /// Gains kp,kv,kR,kw (default: (7.6)).
-    #[arg(long, value_name = "KP,KV,KR,KW")]
-    pub gains: Option<String>,
-    /// ψ of (6.50), 0 < ψ < 1.
-    #[arg(long)]
-    pub psi: Option<f64>,
-    /// δ of (D.8), 0 ≤ δ < 1.
-    #[arg(long)]
-    pub delta: Option<f64>,
-    /// ω^max of (6.25), > 0.
-    #[arg(long = "omega-max")]
-    pub omega_max: Option<f64>,
-    /// e_p^max of Sec. 6.3.1, > 0.
-    #[arg(long = "ep-max")]
-    pub ep_max: Option<f64>,
+    /// The platform.
+    #[command(flatten)]
+    pub platform: PlatformArg,
+    /// The gains.
+    #[command(flatten)]
+    pub gains: GainsArg,
+    /// ψ, δ, ω^max, e_p^max.
+    #[command(flatten)]
+    pub params: ParamsArgs,
     /// Also solve for the parameters that reproduce Sec. 7.2 and check App. E exactly.
     #[arg(long)]
     pub tune: bool,
@@ -52,18 +38,9 @@ pub struct GainsArgs {
     /// Output directory for --map.
     #[arg(long, value_name = "DIR", requires = "map")]
     pub out: Option<PathBuf>,
-    /// JSON instead of text: on stdout, or with FILE written to FILE (`-`: stdout).
-    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
-    pub json: Option<PathBuf>,
-}
-
-// The one adaptation point to the CLI error type of `crate::cmd`.
-fn invalid(message: String) -> CliError {
-    CliError::from(anyhow_like(message))
-}
-
-fn anyhow_like(message: String) -> std::io::Error {
-    std::io::Error::new(std::io::ErrorKind::InvalidInput, message)
+    /// The report as JSON (docs/gains-json.md).
+    #[command(flatten)]
+    pub json: JsonArg,
 }
 
 /// The plant constants of Prop. 6.1, or (Err(message)) why the platform is outside the thesis's
@@ -82,41 +59,48 @@ fn plant_constants(platform: &model::Platform) -> Result<Result<PlantConstants, 
         )));
     };
     let [j_min, _, j_max] = platform.inertia_eigenvalues();
-    PlantConstants::new(platform.mass, platform.gravity, j_min, j_max, gamma)
-        .map(Ok)
-        .map_err(|e| invalid(e.to_string()))
+    Ok(Ok(PlantConstants::new(
+        platform.mass,
+        platform.gravity,
+        j_min,
+        j_max,
+        gamma,
+    )?))
 }
 
-/// A spinner on stderr while a long computation runs, drawn only to a terminal.
-fn spinner(message: &str) -> indicatif::ProgressBar {
-    use std::io::IsTerminal as _;
-    if !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let p = indicatif::ProgressBar::new_spinner();
-    p.set_message(message.to_string());
-    p.enable_steady_tick(std::time::Duration::from_millis(120));
-    p
-}
-
-/// What `gains --json` prints: the report's fields plus the tool and the options that produced it.
+/// What `gains --json` prints: the tool, the options that produced it, and the report
+/// (docs/gains-json.md).
 #[derive(serde::Serialize)]
-struct GainsOutput<'a> {
+struct GainsOutput {
     tool: crate::report::ToolInfo,
-    options: &'a ReportOptions,
+    /// The platform's name as the text prints it.
+    platform: String,
+    options: OptionsJson,
     #[serde(flatten)]
-    report: &'a bounds::report::GainsReport,
+    report: bounds::report::json::GainsJson,
+}
+
+/// The options of one `gains` run.
+#[derive(serde::Serialize)]
+struct OptionsJson {
+    /// --tune: the Sec. 7.2 reproduction and the App. E checks.
+    tune: bool,
+    /// --synthesize: the gain search (its settings are in each `synthesis` entry).
+    synthesize: bool,
+    /// App. E points checked (0 = skipped).
+    exact_points: usize,
 }
 
 /// Runs the command.
 pub fn run(args: &GainsArgs) -> Result<(), CliError> {
-    let platform = match &args.platform {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| invalid(format!("platform: {}: {e}", path.display())))?;
-            model::Platform::from_toml(&text).map_err(|e| invalid(e.to_string()))?
-        }
-        None => model::Platform::thesis_quadrotor(),
+    let platform = args.platform.or_thesis()?;
+    let platform_name = if args.platform.platform.is_none() {
+        "the thesis quadrotor (Table 7.1)".to_string()
+    } else {
+        format!(
+            "platform {}",
+            super::output::escape_controls(&platform.name)
+        )
     };
     let plant = match plant_constants(&platform)? {
         Ok(p) => p,
@@ -125,77 +109,64 @@ pub fn run(args: &GainsArgs) -> Result<(), CliError> {
             return Ok(());
         }
     };
-    let gains = match &args.gains {
-        Some(s) => Gains::parse_csv(s).map_err(|e| invalid(e.to_string()))?,
-        None => Gains::THESIS,
-    };
-    let d = AnalysisParams::thesis_reproduction();
-    let params = AnalysisParams::new(
-        args.psi.unwrap_or(d.psi),
-        args.delta.unwrap_or(d.delta),
-        args.omega_max.unwrap_or(d.omega_max),
-        args.ep_max.unwrap_or(d.ep_max),
-    )
-    .map_err(|e| invalid(e.to_string()))?;
-    // Before the work, so that an unwritable --out or --json fails at once (cmd::output).
+    let gains = args.gains.or_thesis()?;
+    let params = args.params.resolve()?;
+    // Before the work, so that an unwritable --out or --json fails at once and the same file is
+    // not named twice (cmd::output).
     let mut outputs = super::output::Outputs::new();
     if let Some(dir) = &args.out {
         outputs.plan_dir("--out", dir)?;
     }
-    let json = args
-        .json
-        .as_deref()
-        .map(|p| outputs.plan("--json", p))
-        .transpose()?;
+    let json = args.json.plan(&mut outputs)?;
+    if let (Some(kind), Some(dir)) = (args.map, &args.out) {
+        for path in super::gains_map::files(kind, dir) {
+            outputs.plan("--map", &path)?;
+        }
+    }
     let an = Analysis::new(plant, gains, params);
     let opts = ReportOptions {
         reproduce: args.tune,
         synthesize: args.synthesize.then(SynthesisConfig::default),
         exact_points: if args.tune { 200 } else { 0 },
     };
-    let progress = spinner(if args.synthesize {
-        "searching the gain box (--synthesize)…"
+    let progress = super::progress::spinner(if args.synthesize {
+        "searching the gain box (--synthesize: 4 × 48 restarts)…"
     } else {
         "checking the gain conditions…"
     });
     let r = report(&an, &opts);
     progress.finish_and_clear();
     if let Some(target) = &json {
+        let mut view = r.to_json_view();
+        view.verdict.text = r.verdict_line(&platform_name);
         let out = GainsOutput {
             tool: crate::report::ToolInfo::current(),
-            options: &opts,
-            report: &r,
+            platform: platform_name.clone(),
+            options: OptionsJson {
+                tune: opts.reproduce,
+                synthesize: opts.synthesize.is_some(),
+                exact_points: opts.exact_points,
+            },
+            report: view,
         };
-        let text = serde_json::to_string_pretty(&out).map_err(|e| invalid(e.to_string()))?;
+        let text = serde_json::to_string_pretty(&out)
+            .map_err(|e| CliError::input("--json", e.to_string()))?;
         target.write(&format!("{text}\n"))?;
     }
-    if !json.as_ref().is_some_and(super::output::Target::is_stdout) {
-        print!("{}", r.render_text());
+    let text_on_stdout = !is_stdout(&json);
+    if text_on_stdout {
+        print!("{}", r.render_text_for(&platform_name));
     }
     if let (Some(kind), Some(dir)) = (args.map, &args.out) {
-        let maps = match kind {
-            MapKind::C1 => vec![c1_map(&an, (0.05, 5.0), (0.05, 5.0), 80)],
-            MapKind::C2 => c2_maps(
-                &an,
-                W2Variant::Printed,
-                (0.05, 5.0),
-                (0.05, 5.0),
-                &[2.0, 4.0, 8.16, 16.0],
-                80,
-            ),
-        };
-        for (i, m) in maps.iter().enumerate() {
-            let stem = dir.join(format!(
-                "{}_{i}",
-                if kind == MapKind::C1 { "c1" } else { "c2" }
-            ));
-            let svg = m.to_svg().map_err(invalid)?;
-            for (ext, text) in [("csv", m.to_csv()), ("svg", svg)] {
-                let path = stem.with_extension(ext);
-                super::output::write_atomic(&path, text.as_bytes())?;
-                if !json.as_ref().is_some_and(super::output::Target::is_stdout) {
-                    println!("wrote {}", path.display());
-                }
+        let progress = super::progress::spinner("computing the map…");
+        let written = write_maps(&an, kind, W2Variant::Printed, dir)?;
+        progress.finish_and_clear();
+        // Say what was written: on stdout with the text, on stderr when stdout is the JSON.
+        for path in written {
+            if text_on_stdout {
+                println!("wrote {}", path.display());
+            } else {
+                eprintln!("hoverproof: wrote {}", path.display());
             }
         }
     }

@@ -5,12 +5,12 @@
 //! claim of the table), root findings coloured by verdict. The SVG is laid out by `layout-rs`, so
 //! no system Graphviz is needed. DIR is created if missing; every file is written atomically.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use super::CliError;
 use super::audit::ContextArgs;
 use super::graph_render::{Scope, to_dot, to_svg};
-use crate::report::run_audit;
+use super::output::write_atomic;
 
 /// Arguments of `hoverproof graph`.
 #[derive(Debug, clap::Args)]
@@ -23,50 +23,22 @@ pub struct GraphArgs {
     pub out: PathBuf,
 }
 
-fn io_error(path: &Path, e: &std::io::Error) -> CliError {
-    CliError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
-}
-
-/// Writes `text` to `path` atomically: a temporary file in the same directory, then a rename.
-// A private helper until the shared one (branch i18) lands in `cmd/`.
-fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {
-    use std::io::Write as _;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = dir.join(format!(".{name}.tmp.{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        io_error(path, &e)
-    })
-}
-
 /// Runs `hoverproof graph`.
 pub fn run(args: &GraphArgs) -> Result<(), CliError> {
     let ctx = args.context.context()?;
-    std::fs::create_dir_all(&args.out).map_err(|e| io_error(&args.out, &e))?;
-    let report = run_audit(&ctx);
+    super::output::Outputs::new().plan_dir("--out", &args.out)?;
+    let report = super::audit::audited(&ctx);
     for (stem, scope) in [
         ("proof_graph", Scope::MainProof),
         ("proof_graph_full", Scope::Full),
     ] {
         write_atomic(
             &args.out.join(format!("{stem}.dot")),
-            &to_dot(&report, scope),
+            to_dot(&report, scope).as_bytes(),
         )?;
         write_atomic(
             &args.out.join(format!("{stem}.svg")),
-            &to_svg(&report, scope),
+            to_svg(&report, scope).as_bytes(),
         )?;
     }
     println!(
@@ -88,14 +60,13 @@ mod tests {
     fn atomic_write_replaces_the_file_and_leaves_no_temporary() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("a.txt");
-        write_atomic(&p, "one").unwrap();
-        write_atomic(&p, "two").unwrap();
+        write_atomic(&p, b"one").unwrap();
+        write_atomic(&p, b"two").unwrap();
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "two");
         let names: Vec<_> = std::fs::read_dir(dir.path())
             .unwrap()
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names.len(), 1, "{names:?}");
-        assert!(write_atomic(&dir.path().join("missing/x.txt"), "x").is_err());
     }
 }

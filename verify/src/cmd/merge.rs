@@ -24,6 +24,8 @@ use serde::{Deserialize, Serialize};
 use super::fuzz::{FuzzArgs, Prepared};
 use super::simulate::monte_carlo::{self, Sample};
 use super::simulate::{Law, SimulateArgs};
+use super::output::{Outputs, Target};
+use super::simulate::figures::Figures;
 use super::{Cli, CliError, Command};
 
 /// Arguments of `hoverproof merge`.
@@ -119,17 +121,17 @@ fn fuzz_argv(a: &FuzzArgs) -> Vec<String> {
     push(
         &mut v,
         "platform",
-        a.platform.as_ref().map(|p| p.display().to_string()),
+        a.platform.platform.as_ref().map(|p| p.display().to_string()),
     );
-    push(&mut v, "gains", a.gains.clone());
+    push(&mut v, "gains", a.gains.gains.clone());
     push(&mut v, "claim", a.claim.clone());
     push(&mut v, "samples", Some(a.samples.to_string()));
     push(&mut v, "seconds", f(a.seconds));
     push(&mut v, "seed", Some(a.seed.to_string()));
-    push(&mut v, "psi", f(a.psi));
-    push(&mut v, "delta", f(a.delta));
-    push(&mut v, "omega-max", f(a.omega_max));
-    push(&mut v, "ep-max", f(a.ep_max));
+    push(&mut v, "psi", f(a.params.psi));
+    push(&mut v, "delta", f(a.params.delta));
+    push(&mut v, "omega-max", f(a.params.omega_max));
+    push(&mut v, "ep-max", f(a.params.ep_max));
     push(&mut v, "v-max", f(Some(a.v_max)));
     push(&mut v, "local-starts", Some(a.local_starts.to_string()));
     push(&mut v, "local-iters", Some(a.local_iters.to_string()));
@@ -145,9 +147,9 @@ fn simulate_argv(a: &SimulateArgs) -> Vec<String> {
     push(
         &mut v,
         "platform",
-        a.platform.as_ref().map(|p| p.display().to_string()),
+        a.platform.platform.as_ref().map(|p| p.display().to_string()),
     );
-    push(&mut v, "gains", a.gains.clone());
+    push(&mut v, "gains", a.gains.gains.clone());
     push(
         &mut v,
         "controller",
@@ -348,11 +350,14 @@ fn check_parts(parts: &[(PathBuf, String, PartHeader)]) -> Result<Vec<usize>, Cl
     Ok(order.into_iter().flatten().collect())
 }
 
-fn write(path: &Path, text: &str) -> Result<(), CliError> {
-    std::fs::write(path, text).map_err(|e| CliError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    })
+/// Plans `--json` (and `--out`) before the merge: parents created, the same file twice refused,
+/// `-` = stdout; written atomically after (cmd::output).
+fn plan(args: &MergeArgs) -> Result<Target, CliError> {
+    let mut outputs = Outputs::new();
+    if let Some(dir) = &args.out {
+        outputs.plan_dir("--out", dir)?;
+    }
+    outputs.plan("--json", &args.json)
 }
 
 fn malformed(e: serde_json::Error) -> CliError {
@@ -402,6 +407,9 @@ fn merge_fuzz(
         .iter()
         .map(|&i| serde_json::from_str(&parts[i].1).map_err(malformed))
         .collect::<Result<_, _>>()?;
+    let target = plan(args)?;
+    // The adversarial phase and shrinking run here, per claim: seconds each on a terminal.
+    let bar = super::progress::bar(claims.len() as u64, "claims");
     let mut reports = Vec::with_capacity(claims.len());
     for (j, c) in claims.iter().enumerate() {
         let mut phase = RandomPhase::default();
@@ -429,8 +437,10 @@ fn merge_fuzz(
         )
         .map_err(|e| CliError::input("fuzz", e.to_string()))?;
         reports.push(r);
+        bar.inc(1);
     }
-    write(&args.json, &(super::fuzz::json_text(&fa, reports)? + "\n"))
+    bar.finish_and_clear();
+    target.write(&(super::fuzz::json_text(&fa, reports)? + "\n"))
 }
 
 fn merge_monte_carlo(
@@ -476,18 +486,13 @@ fn merge_monte_carlo(
     for s in &samples {
         fold.add(s);
     }
+    let target = plan(args)?;
     let campaign = fold.finish(&sim, &sampler);
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir).map_err(|e| CliError::Io {
-            path: dir.display().to_string(),
-            message: e.to_string(),
-        })?;
-        monte_carlo::write_all(dir, &samples, &campaign, true)?;
+        monte_carlo::write_all(dir, &samples, &campaign, Figures::Draw)?;
     }
-    write(
-        &args.json,
-        &serde_json::to_string_pretty(&campaign.report).expect("serialises"),
-    )
+    // As before the shared output: no trailing newline (the bytes of `merge` are pinned).
+    target.write(&serde_json::to_string_pretty(&campaign.report).expect("serialises"))
 }
 
 #[cfg(test)]

@@ -4,16 +4,19 @@
 //! Exit codes: 0 when the command ran (whatever the audit found), 1 for `audit --strict` with a
 //! violated claim, 2 for bad input or usage errors, with a one-line `hoverproof: <msg>`.
 
+pub mod args;
 pub mod audit;
 pub mod certify;
 pub mod check;
 pub mod classify;
 pub mod fuzz;
 pub mod gains;
+pub mod gains_map;
 pub mod graph;
 pub mod graph_render;
 pub mod merge;
 pub mod output;
+pub mod progress;
 pub mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -38,9 +41,6 @@ pub enum CliError {
     /// Invalid input reported as an I/O-style error by a subcommand (message names the field).
     #[error("{0}")]
     Invalid(#[from] std::io::Error),
-    /// The subcommand exists but is not built yet.
-    #[error("{0}: not built yet")]
-    NotBuilt(&'static str),
     /// `check`: the certificate does not hold (names the step).
     #[error("{0}")]
     CertificateRejected(String),

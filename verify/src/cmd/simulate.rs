@@ -8,14 +8,14 @@
 pub mod figures;
 pub mod monte_carlo;
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use model::AttitudeLaw;
 use model::simulation::{Scenario, Simulator, Summary};
-use model::{AttitudeLaw, Gains};
 
+use self::figures::{Figures, Numbering};
 use crate::cmd::CliError;
+use crate::cmd::args::{GainsArg, JsonArg, PlatformArg, is_stdout};
 use crate::cmd::output::{Outputs, Target, write_atomic, write_atomic_with};
 
 /// Arguments of `hoverproof simulate`.
@@ -25,12 +25,12 @@ pub struct SimulateArgs {
     /// default 7.3.1 (7.3.3 with --monte-carlo).
     #[arg(long, value_name = "NAME|FILE")]
     pub scenario: Option<String>,
-    /// Platform TOML file, replacing the scenario's platform.
-    #[arg(long, value_name = "FILE")]
-    pub platform: Option<PathBuf>,
-    /// Gains kp,kv,kR,kw, replacing the scenario's.
-    #[arg(long, value_name = "KP,KV,KR,KW")]
-    pub gains: Option<String>,
+    /// The platform, replacing the scenario's.
+    #[command(flatten)]
+    pub platform: PlatformArg,
+    /// The gains, replacing the scenario's.
+    #[command(flatten)]
+    pub gains: GainsArg,
     /// The attitude law: thesis (5.10) or lee (5.24).
     #[arg(long, value_enum)]
     pub controller: Option<Law>,
@@ -52,10 +52,9 @@ pub struct SimulateArgs {
     /// Skip the figures.
     #[arg(long)]
     pub no_figures: bool,
-    /// The summary (or the Monte-Carlo report) as JSON instead of text: on stdout, or with FILE
-    /// written to FILE (`-`: stdout).
-    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
-    pub json: Option<PathBuf>,
+    /// The summary (or the Monte-Carlo report) as JSON.
+    #[command(flatten)]
+    pub json: JsonArg,
     /// Fly N seeded random initial conditions instead (default base scenario: 7.3.3's hover at the
     /// origin, 30 s).
     #[arg(long, value_name = "N")]
@@ -178,12 +177,12 @@ pub fn scenario_from_args(args: &SimulateArgs) -> Result<Scenario, CliError> {
     if monte_carlo && args.duration.is_none() {
         sc.duration = 30.0;
     }
-    if let Some(p) = &args.platform {
+    if let Some(p) = &args.platform.platform {
         sc.platform = p.display().to_string();
         sc.base_dir = None;
     }
-    if let Some(g) = &args.gains {
-        sc.gains = Gains::parse_csv(g)?;
+    if let Some(g) = args.gains.given()? {
+        sc.gains = g;
     }
     if let Some(law) = args.controller {
         sc.controller = match law {
@@ -285,20 +284,39 @@ pub struct RunRecord<'a> {
     pub failure: Option<model::simulation::FailureSpec>,
 }
 
-/// The output directory (`--out`, else `default_dir`) and the `--json` target, planned together
-/// (cmd::output) so that a bad or repeated path fails before any work.
+/// The output directory (`--out`, else `default_dir`), the `--json` target and the files the run
+/// writes into the directory (`files(dir)`), planned together (cmd::output) so that a bad or
+/// repeated path — `--json` naming one of the run's own files, figures included — fails before
+/// any work.
 fn plan_outputs(
     args: &SimulateArgs,
     default_dir: &Path,
+    files: impl Fn(&Path) -> Vec<PathBuf>,
 ) -> Result<(PathBuf, Option<Target>), CliError> {
     let mut outputs = Outputs::new();
     let dir = outputs.plan_dir("--out", args.out.as_deref().unwrap_or(default_dir))?;
-    let json = args
-        .json
-        .as_deref()
-        .map(|p| outputs.plan("--json", p))
-        .transpose()?;
+    let json = args.json.plan(&mut outputs)?;
+    for f in files(&dir) {
+        outputs.plan("--out", &f)?;
+    }
     Ok((dir, json))
+}
+
+/// Whether `--no-figures` was given.
+fn figures_wanted(args: &SimulateArgs) -> Figures {
+    if args.no_figures {
+        Figures::Skip
+    } else {
+        Figures::Draw
+    }
+}
+
+fn numbering(sc: &Scenario) -> Numbering {
+    if is_thesis_run(sc) {
+        Numbering::Thesis
+    } else {
+        Numbering::Own
+    }
 }
 
 fn run_single(args: &SimulateArgs, sc: Scenario) -> Result<(), CliError> {
@@ -314,7 +332,22 @@ fn run_single(args: &SimulateArgs, sc: Scenario) -> Result<(), CliError> {
         None => Simulator::new(&sc)?,
     };
     // Before the run, so that an unwritable --out fails at once; every file is written atomically.
-    let (dir, json_target) = plan_outputs(args, &Path::new("out").join(&sc.name))?;
+    let figures = figures_wanted(args);
+    let (dir, json_target) = plan_outputs(args, &Path::new("out").join(&sc.name), |dir| {
+        let mut files: Vec<PathBuf> = ["run.json", "log.csv", "summary.json"]
+            .iter()
+            .map(|f| dir.join(f))
+            .collect();
+        if figures == Figures::Draw {
+            files.extend(figures::planned_files(
+                &sc.name,
+                numbering(&sc),
+                failure.is_some(),
+                dir,
+            ));
+        }
+        files
+    })?;
     let sim = simulator.run();
     let record = RunRecord {
         tool: crate::report::ToolInfo::current(),
@@ -326,18 +359,18 @@ fn run_single(args: &SimulateArgs, sc: Scenario) -> Result<(), CliError> {
     write_atomic_with(&dir.join("log.csv"), |w| sim.write_csv(w))?;
     let json = serde_json::to_string_pretty(&sim.summary).expect("a summary serialises");
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
-    let figures = if args.no_figures {
-        Vec::new()
-    } else {
-        let mut written = figures::write_figures(&sim, &dir, &variant(&sc), is_thesis_run(&sc))?;
-        written.extend(figures::write_failure_figures(&sim, &dir)?);
-        written
+    let figures = match figures {
+        Figures::Skip => Vec::new(),
+        Figures::Draw => {
+            let mut written = figures::write_figures(&sim, &dir, &variant(&sc), numbering(&sc))?;
+            written.extend(figures::write_failure_figures(&sim, &dir)?);
+            written
+        }
     };
     if let Some(target) = &json_target {
         target.write(&format!("{json}\n"))?;
     }
-    if json_target.as_ref().is_some_and(Target::is_stdout) {
-    } else {
+    if !is_stdout(&json_target) {
         print!("{}", render_summary(&sim.summary));
         println!(
             "wrote {} (run.json, log.csv, summary.json, {} figures)",
@@ -532,23 +565,28 @@ fn run_monte_carlo(args: &SimulateArgs, sc: Scenario, n: usize) -> Result<(), Cl
     }
     let sim = Simulator::new(&sc)?;
     // Before the campaign, so that an unwritable --out fails at once.
-    let (dir, json_target) = plan_outputs(args, &Path::new("out").join("monte-carlo"))?;
+    let figures = figures_wanted(args);
+    let (dir, json_target) = plan_outputs(args, &Path::new("out").join("monte-carlo"), |dir| {
+        let mut files: Vec<PathBuf> = [
+            "samples.csv",
+            "region_of_attraction.csv",
+            "monte_carlo.json",
+        ]
+        .iter()
+        .map(|f| dir.join(f))
+        .collect();
+        if figures == Figures::Draw {
+            files.push(dir.join("region_of_attraction.svg"));
+        }
+        files
+    })?;
     let sampler = monte_carlo::Sampler {
         samples: n,
         seed: args.seed.unwrap_or(7),
         max_angle_deg: args.max_angle,
         radius: args.radius,
     };
-    let target = if std::io::stderr().is_terminal() {
-        ProgressDrawTarget::stderr()
-    } else {
-        ProgressDrawTarget::hidden()
-    };
-    let progress = ProgressBar::with_draw_target(Some(n as u64), target);
-    progress.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs · {elapsed} · eta {eta}")
-            .expect("valid template"),
-    );
+    let progress = crate::cmd::progress::bar(n as u64, "runs");
     if let Some(shard) = args.shard {
         let path =
             crate::cmd::merge::monte_carlo_partial(args, &sim, &sampler, shard, &dir, &progress)?;
@@ -556,7 +594,7 @@ fn run_monte_carlo(args: &SimulateArgs, sc: Scenario, n: usize) -> Result<(), Cl
         println!("wrote {}", path.display());
         return Ok(());
     }
-    let report = monte_carlo::run_and_write(&dir, &sim, &sampler, &progress, !args.no_figures)?;
+    let report = monte_carlo::run_and_write(&dir, &sim, &sampler, &progress, figures)?;
     progress.finish_and_clear();
     if let Some(target) = &json_target {
         target.write(&format!(
@@ -564,7 +602,7 @@ fn run_monte_carlo(args: &SimulateArgs, sc: Scenario, n: usize) -> Result<(), Cl
             serde_json::to_string_pretty(&report).expect("serialises")
         ))?;
     }
-    if !json_target.as_ref().is_some_and(Target::is_stdout) {
+    if !is_stdout(&json_target) {
         println!(
             "Monte Carlo on {} ({} s, attitude law {}): {} samples, seed {}, angle ≤ {}°, ‖e_p(0)‖ ≤ {} m",
             super::output::escape_controls(&sc.name),
@@ -675,7 +713,7 @@ mod tests {
             max_angle_deg: 180.0,
             radius: 2.0,
         };
-        let hidden = ProgressBar::hidden();
+        let hidden = indicatif::ProgressBar::hidden();
         let campaign = |kept: &mut Vec<monte_carlo::Sample>| {
             monte_carlo::run_campaign(&sim, &sampler, &hidden, |s| {
                 kept.push(s.clone());

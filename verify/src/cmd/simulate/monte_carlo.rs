@@ -14,6 +14,8 @@ use model::simulation::{Simulator, Summary};
 use model::so3::exp_so3;
 use nalgebra::Vector3;
 use plotters::prelude::*;
+
+use super::figures::Figures;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -403,7 +405,7 @@ pub fn run_and_write(
     sim: &Simulator,
     sampler: &Sampler,
     progress: &indicatif::ProgressBar,
-    figures: bool,
+    figures: Figures,
 ) -> Result<MonteCarloReport, CliError> {
     use crate::cmd::output::write_atomic_with;
     use std::io::Write;
@@ -427,7 +429,7 @@ pub fn write_all(
     dir: &Path,
     samples: &[Sample],
     campaign: &Campaign,
-    figures: bool,
+    figures: Figures,
 ) -> Result<(), CliError> {
     use crate::cmd::output::write_atomic_with;
     use std::io::Write;
@@ -442,7 +444,7 @@ pub fn write_all(
 }
 
 /// region_of_attraction.csv, monte_carlo.json and (with `figures`) region_of_attraction.svg.
-fn write_summaries(dir: &Path, campaign: &Campaign, figures: bool) -> Result<(), CliError> {
+fn write_summaries(dir: &Path, campaign: &Campaign, figures: Figures) -> Result<(), CliError> {
     use crate::cmd::output::write_atomic;
     let report = &campaign.report;
     let mut csv = String::from("variable,lo,hi,count,converged,fraction\n");
@@ -464,19 +466,22 @@ fn write_summaries(dir: &Path, campaign: &Campaign, figures: bool) -> Result<(),
             .expect("serialises")
             .as_bytes(),
     )?;
-    if !figures {
+    if figures == Figures::Skip {
         return Ok(());
     }
     let path = dir.join("region_of_attraction.svg");
-    plot(&path, campaign).map_err(|e| CliError::Io {
+    let mut svg = String::new();
+    plot(&mut svg, campaign).map_err(|e| CliError::Io {
         path: path.display().to_string(),
         message: format!("drawing failed: {e}"),
-    })
+    })?;
+    // Drawn to memory, then written atomically like every other file (cmd::output).
+    write_atomic(&path, svg.as_bytes())
 }
 
-fn plot(path: &Path, campaign: &Campaign) -> Result<(), Box<dyn std::error::Error>> {
+fn plot(svg: &mut String, campaign: &Campaign) -> Result<(), Box<dyn std::error::Error>> {
     let report = &campaign.report;
-    let root = SVGBackend::new(path, (1100, 900)).into_drawing_area();
+    let root = SVGBackend::with_string(svg, (1100, 900)).into_drawing_area();
     root.fill(&WHITE)?;
     let title = format!(
         "Empirical region of attraction — {} samples, converged {:.1} % (scenario {})",
