@@ -174,7 +174,11 @@ impl GainsReport {
         if self.c1_interval.is_err() {
             return Admissibility::NoC1;
         }
-        let Some(v) = self.variants.iter().find(|v| v.variant == W2Variant::WORKING) else {
+        let Some(v) = self
+            .variants
+            .iter()
+            .find(|v| v.variant == W2Variant::WORKING)
+        else {
             return Admissibility::NotFound;
         };
         if v.c2_interval.is_err() {
@@ -182,9 +186,7 @@ impl GainsReport {
         }
         match self.verdict_of(W2Variant::WORKING, Criterion::Final, false) {
             Some(c) if c.tuned.is_some_and(|t| t.holds) => Admissibility::Admissible,
-            Some(c) if c.obstruction.is_some_and(|o| o.impossible) => {
-                Admissibility::CertifiedNot
-            }
+            Some(c) if c.obstruction.is_some_and(|o| o.impossible) => Admissibility::CertifiedNot,
             _ => Admissibility::NotFound,
         }
     }
@@ -250,17 +252,35 @@ mod tests {
     fn text_and_json_speak_the_fields_words() {
         let r = report(&thesis_analysis(), &ReportOptions::default());
         let text = r.render_text();
-        for rust in ["DetW1", "RootMinus", "RootPlus", "Printed", "Rederived", "Some(", "Ok("] {
+        for rust in [
+            "DetW1",
+            "RootMinus",
+            "RootPlus",
+            "Printed",
+            "Rederived",
+            "Some(",
+            "Ok(",
+        ] {
             assert!(!text.contains(rust), "{rust} in\n{text}");
         }
         for unit in ["N/m", "N·s/m", "N·m/rad", "N·m·s/rad", "kg/s", "1/m"] {
             assert!(text.contains(unit), "{unit} missing in\n{text}");
         }
         let json = serde_json::to_string(&r.to_json_view()).unwrap();
-        for wrapper in ["\"Ok\"", "\"Err\"", "\"Some\"", "\"Final\"", "\"Block\"", "\"Printed\""] {
+        for wrapper in [
+            "\"Ok\"",
+            "\"Err\"",
+            "\"Some\"",
+            "\"Final\"",
+            "\"Block\"",
+            "\"Printed\"",
+        ] {
             assert!(!json.contains(wrapper), "{wrapper} in {json}");
         }
-        assert!(json.contains("\"status\":\"nonempty\"") && json.contains("\"admissibility\":\"certified_not\""));
+        assert!(
+            json.contains("\"status\":\"nonempty\"")
+                && json.contains("\"admissibility\":\"certified_not\"")
+        );
     }
 
     /// Negative controls of the verdict: the same report with (6.11) holding, with no certificate,
@@ -281,7 +301,11 @@ mod tests {
             t.holds = true;
         }
         assert_eq!(holds.admissibility(), Admissibility::Admissible);
-        assert!(holds.render_text().contains(": ADMISSIBLE — (6.8)–(6.11) hold at c1 ="));
+        assert!(
+            holds
+                .render_text()
+                .contains(": ADMISSIBLE — (6.8)–(6.11) hold at c1 =")
+        );
         let mut uncertified = base.clone();
         working(&mut uncertified).obstruction = None;
         assert_eq!(uncertified.admissibility(), Admissibility::NotFound);
@@ -292,6 +316,10 @@ mod tests {
             value: -1.0,
         });
         assert_eq!(no_c1.admissibility(), Admissibility::NoC1);
-        assert!(no_c1.render_text().contains("(6.8) leaves no multiplier c1"));
+        assert!(
+            no_c1
+                .render_text()
+                .contains("(6.8) leaves no multiplier c1")
+        );
     }
 }

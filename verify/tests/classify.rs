@@ -15,7 +15,13 @@ fn example(name: &str) -> Platform {
 }
 
 fn report(name: &str) -> serde_json::Value {
-    let out = classify(&example(name), &[], FailureTable::Skip, &HoverOptions::default()).unwrap();
+    let out = classify(
+        &example(name),
+        &[],
+        FailureTable::Skip,
+        &HoverOptions::default(),
+    )
+    .unwrap();
     basis_invariant(serde_json::to_value(out).unwrap())
 }
 

@@ -37,7 +37,14 @@ fn gains_json_is_plain_objects() {
     assert_eq!(v["verdict"]["admissibility"], "certified_not");
     assert_eq!(v["c1_interval"]["status"], "nonempty");
     assert_eq!(v["statements"][0]["w2_statement"], "rederived");
-    for wrapper in ["\"Ok\"", "\"Err\"", "\"Some\"", "\"Final\"", "\"Printed\"", "\"DetW1\""] {
+    for wrapper in [
+        "\"Ok\"",
+        "\"Err\"",
+        "\"Some\"",
+        "\"Final\"",
+        "\"Printed\"",
+        "\"DetW1\"",
+    ] {
         assert!(!text.contains(wrapper), "{wrapper} in the JSON");
     }
     insta::assert_snapshot!(
@@ -68,12 +75,24 @@ fn gains_map_says_what_it_wrote_and_draws_axes() {
         );
     }
     let svg = std::fs::read_to_string(out.join("c1_0.svg")).unwrap();
-    for needle in ["k_p [N/m]", "k_v [N·s/m]", "c1^max [kg/s]", "grey: interval empty"] {
+    for needle in [
+        "k_p [N/m]",
+        "k_v [N·s/m]",
+        "c1^max [kg/s]",
+        "grey: interval empty",
+    ] {
         assert!(svg.contains(needle), "{needle} missing from the map");
     }
     // --json naming one of the map's own files is refused before the work.
     let o = hoverproof()
-        .args(["gains", "--map", "c1", "--out", out.to_str().unwrap(), "--json"])
+        .args([
+            "gains",
+            "--map",
+            "c1",
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+        ])
         .arg(out.join("c1_0.svg"))
         .output()
         .unwrap();
@@ -90,8 +109,14 @@ fn classify_json_takes_a_file_like_every_command() {
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&f).unwrap()).unwrap();
     assert!(v["analysis"].is_object());
     // Bare --json and `-` are stdout, text off.
-    for args in [&["classify", "--json"][..], &["classify", "--json", "-"][..]] {
+    for args in [
+        &["classify", "--json"][..],
+        &["classify", "--json", "-"][..],
+    ] {
         let out = run(args);
-        assert!(serde_json::from_str::<serde_json::Value>(&out).is_ok(), "{out}");
+        assert!(
+            serde_json::from_str::<serde_json::Value>(&out).is_ok(),
+            "{out}"
+        );
     }
 }

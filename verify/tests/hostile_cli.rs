@@ -417,7 +417,13 @@ fn classify_and_gains_finish_and_stay_finite_at_extreme_scales() {
                     return;
                 };
                 let opts = model::analysis::HoverOptions::default();
-                let out = verify::cmd::classify::classify(&p, &[], verify::cmd::classify::FailureTable::Skip, &opts).unwrap();
+                let out = verify::cmd::classify::classify(
+                    &p,
+                    &[],
+                    verify::cmd::classify::FailureTable::Skip,
+                    &opts,
+                )
+                .unwrap();
                 let t = verify::cmd::classify::render_text(&out.analysis);
                 assert!(no_non_finite(&t), "{t}");
                 if let Ok(plant) = bounds::PlantConstants::from_platform(&p) {

@@ -50,7 +50,9 @@ pub fn c1_bound_words(b: C1Bound) -> &'static str {
     match b {
         C1Bound::SqrtMassKp => "√(m k_p) (E.1)",
         C1Bound::VelocityDiagonal => "k_v (1 − e_R^max) (E.2)",
-        C1Bound::DetW1 => "det W1 > 0: 4 k_p k_v m (1 − e_R^max)² / (k_v² (1 + e_R^max)² + 4 k_p m (1 − e_R^max)) (E.2)",
+        C1Bound::DetW1 => {
+            "det W1 > 0: 4 k_p k_v m (1 − e_R^max)² / (k_v² (1 + e_R^max)² + 4 k_p m (1 − e_R^max)) (E.2)"
+        }
     }
 }
 
@@ -176,7 +178,9 @@ pub fn verdict_line(r: &GainsReport, platform: &str) -> String {
     let fin = r.verdict_of(W2Variant::WORKING, Criterion::Final, false);
     let why = match r.admissibility() {
         Admissibility::Admissible => {
-            let t = fin.and_then(|c| c.tuned).expect("admissible has a tuned point");
+            let t = fin
+                .and_then(|c| c.tuned)
+                .expect("admissible has a tuned point");
             format!(
                 "ADMISSIBLE — (6.8)–(6.11) hold at c1 = {} kg/s, c2 = {} kg·m²/s ({working})",
                 sig(t.c1, 6),
@@ -381,10 +385,18 @@ pub fn render(r: &GainsReport, platform: &str) -> String {
                 iv.upper,
                 c1_bound_words(iv.active)
             );
-            let _ = writeln!(s, "                     other bounds: {}", others.join(", "));
+            let _ = writeln!(
+                s,
+                "                     other bounds: {}",
+                others.join(", ")
+            );
         }
         Err(e) => {
-            let _ = writeln!(s, "  FAIL  (6.8)        no multiplier c1: {}", c1_empty_words(e));
+            let _ = writeln!(
+                s,
+                "  FAIL  (6.8)        no multiplier c1: {}",
+                c1_empty_words(e)
+            );
         }
     }
     if let Some(v) = r.variants.iter().find(|v| v.variant == W2Variant::WORKING) {
@@ -398,7 +410,11 @@ pub fn render(r: &GainsReport, platform: &str) -> String {
         s,
         "\nthe thesis's other statements of W2 (the audit reports where they disagree):"
     );
-    for v in r.variants.iter().filter(|v| v.variant != W2Variant::WORKING) {
+    for v in r
+        .variants
+        .iter()
+        .filter(|v| v.variant != W2Variant::WORKING)
+    {
         let c2 = match &v.c2_interval {
             Ok(iv) => format!("c2 ∈ ({:.6}, {:.6}) kg·m²/s", iv.lower, iv.upper),
             Err(e) => format!("no c2: {}", c2_empty_words(e)),

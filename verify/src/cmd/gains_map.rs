@@ -45,9 +45,7 @@ fn count(kind: MapKind) -> usize {
 /// Every file `--map kind` writes into `dir` (planned before the work).
 pub fn files(kind: MapKind, dir: &Path) -> Vec<PathBuf> {
     (0..count(kind))
-        .flat_map(|i| {
-            ["csv", "svg"].map(|ext| dir.join(format!("{}_{i}.{ext}", stem(kind))))
-        })
+        .flat_map(|i| ["csv", "svg"].map(|ext| dir.join(format!("{}_{i}.{ext}", stem(kind)))))
         .collect()
 }
 
@@ -114,7 +112,11 @@ pub fn viridis(t: f64) -> RGBColor {
         (170, 220, 50),
         (253, 231, 37),
     ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = t * (ANCHORS.len() - 1) as f64;
     let k = (x.floor() as usize).min(ANCHORS.len() - 2);
     let f = x - k as f64;
@@ -187,10 +189,9 @@ fn draw(buf: &mut String, m: &Map, title: &str, value_label: &str) -> DrawResult
             } else {
                 grey
             };
-            Rectangle::new(
-                [(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)],
-                color.filled(),
-            )
+            // Each cell overlaps its neighbours by 2 % so renderers leave no hairline seams.
+            let (hx, hy) = (0.51 * dx, 0.51 * dy);
+            Rectangle::new([(x - hx, y - hy), (x + hx, y + hy)], color.filled())
         })
     }))?;
     colour_bar(&bar, lo, hi, value_label, empty_everywhere)?;
@@ -223,7 +224,8 @@ fn colour_bar(
     if !empty_everywhere {
         chart.draw_series((0..steps).map(|k| {
             let a = lo + (hi - lo) * k as f64 / steps as f64;
-            let b = lo + (hi - lo) * (k + 1) as f64 / steps as f64;
+            // Overlapping the next step: no seams.
+            let b = (lo + (hi - lo) * (k as f64 + 1.3) / steps as f64).min(hi);
             Rectangle::new(
                 [(0.0, a), (1.0, b)],
                 viridis(k as f64 / (steps - 1) as f64).filled(),

@@ -22,10 +22,10 @@ use model::simulation::Simulator;
 use serde::{Deserialize, Serialize};
 
 use super::fuzz::{FuzzArgs, Prepared};
-use super::simulate::monte_carlo::{self, Sample};
-use super::simulate::{Law, SimulateArgs};
 use super::output::{Outputs, Target};
 use super::simulate::figures::Figures;
+use super::simulate::monte_carlo::{self, Sample};
+use super::simulate::{Law, SimulateArgs};
 use super::{Cli, CliError, Command};
 
 /// Arguments of `hoverproof merge`.
@@ -121,7 +121,10 @@ fn fuzz_argv(a: &FuzzArgs) -> Vec<String> {
     push(
         &mut v,
         "platform",
-        a.platform.platform.as_ref().map(|p| p.display().to_string()),
+        a.platform
+            .platform
+            .as_ref()
+            .map(|p| p.display().to_string()),
     );
     push(&mut v, "gains", a.gains.gains.clone());
     push(&mut v, "claim", a.claim.clone());
@@ -147,7 +150,10 @@ fn simulate_argv(a: &SimulateArgs) -> Vec<String> {
     push(
         &mut v,
         "platform",
-        a.platform.platform.as_ref().map(|p| p.display().to_string()),
+        a.platform
+            .platform
+            .as_ref()
+            .map(|p| p.display().to_string()),
     );
     push(&mut v, "gains", a.gains.gains.clone());
     push(

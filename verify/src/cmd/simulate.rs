@@ -115,13 +115,13 @@ pub fn failure_from_args(
             sc.duration
         )));
     }
-    if let Some(d) = args.reconfigure {
-        if !(d.is_finite() && d >= 0.0) {
-            return Err(CliError::input(
-                "--reconfigure",
-                format!("DELAY must be finite and >= 0, got {d}"),
-            ));
-        }
+    if let Some(d) = args.reconfigure
+        && !(d.is_finite() && d >= 0.0)
+    {
+        return Err(CliError::input(
+            "--reconfigure",
+            format!("DELAY must be finite and >= 0, got {d}"),
+        ));
     }
     Ok(Some(model::simulation::FailureSpec {
         rotor,

@@ -333,6 +333,19 @@ fn panels(sim: &Simulation, kind: FigureKind) -> Vec<Panel> {
             let limits = sim_limits(sim);
             thrust.push(constant("limits", limits[0], len));
             thrust.push(constant("", limits[1], len));
+            // Where the rotors' curves coincide (hover) they hide each other in (a): (c) shows
+            // each rotor's difference from the mean on its own scale.
+            let n = sim.n.max(1);
+            let mean = |r: &LogRow| r.u[..n].iter().sum::<f64>() / n as f64;
+            let deviation = (0..sim.n)
+                .map(|i| {
+                    Curve::new(
+                        format!("u{} − ū", i + 1),
+                        log.iter().map(|r| r.u[i] - mean(r)).collect(),
+                        Line::Rotor(i),
+                    )
+                })
+                .collect();
             vec![
                 p(
                     "(a) spinning rates u (applied)",
@@ -340,6 +353,11 @@ fn panels(sim: &Simulation, kind: FigureKind) -> Vec<Panel> {
                     rotors(sim, "u", &|r| &r.u[..]),
                 ),
                 p("(b) rotor thrusts T_i = c_f u_i", "T [N]", thrust),
+                p(
+                    "(c) each rotor's difference from the mean ū over the rotors (where (a) overlaps)",
+                    "u_i − ū [(rad/s)²]",
+                    deviation,
+                ),
             ]
         }
         FigureKind::HeadingProjection => vec![p(
@@ -437,7 +455,11 @@ fn data_range(curves: &[Curve]) -> (f64, f64) {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         });
-    if lo.is_finite() { (lo, hi) } else { (-1.0, 1.0) }
+    if lo.is_finite() {
+        (lo, hi)
+    } else {
+        (-1.0, 1.0)
+    }
 }
 
 /// The dash pattern (dash, gap) [px] and stroke width of rotor i.
@@ -482,8 +504,7 @@ fn panel(
         sub.to_string()
     } else {
         format!(
-            "{sub} — axis scaled to the data ({} to {}); off the scale: {}",
-            bounds::report::text::sig(lo, 3),
+            "{sub} — axis scaled to the data (peak {}); off the scale: {}",
             bounds::report::text::sig(hi, 3),
             off.join(", ")
         )
@@ -524,14 +545,16 @@ fn panel(
             }
         };
         if !c.name.is_empty() {
-            series.label(c.name.as_str()).legend(move |(x, y)| match pattern {
-                None => PathElement::new(vec![(x, y), (x + 24, y)], style),
-                // A short dash in the legend: two segments of the pattern.
-                Some((dash, _, _)) => {
-                    let d = (dash as i32).min(10);
-                    PathElement::new(vec![(x, y), (x + d, y)], style)
-                }
-            });
+            series
+                .label(c.name.as_str())
+                .legend(move |(x, y)| match pattern {
+                    None => PathElement::new(vec![(x, y), (x + 24, y)], style),
+                    // A short dash in the legend: two segments of the pattern.
+                    Some((dash, _, _)) => {
+                        let d = (dash as i32).min(10);
+                        PathElement::new(vec![(x, y), (x + d, y)], style)
+                    }
+                });
         }
     }
     for (k, (tm, label)) in markers.iter().enumerate() {
@@ -584,8 +607,9 @@ pub fn write_failure_figures(sim: &Simulation, dir: &Path) -> Result<Vec<PathBuf
     let log = &sim.log;
     let len = log.len();
     let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    let series =
-        |name: &str, f: &dyn Fn(&LogRow) -> f64| Curve::new(name, log.iter().map(f).collect(), Line::Auto);
+    let series = |name: &str, f: &dyn Fn(&LogRow) -> f64| {
+        Curve::new(name, log.iter().map(f).collect(), Line::Auto)
+    };
     let mut thrust = rotors(sim, "T", &|r| &r.thrust[..]);
     let limits = sim_limits(sim);
     thrust.push(constant("limits", limits[0], len));
@@ -611,7 +635,11 @@ pub fn write_failure_figures(sim: &Simulation, dir: &Path) -> Result<Vec<PathBuf
             "attitude error",
             vec![
                 p("(a) e_R (5.9)", "e_R [-]", curves3(log, "e_R", |r| r.e_r)),
-                p("(b) Ψ(R, R_d) (5.8)", "Ψ [-]", vec![series("Ψ", &|r| r.psi)]),
+                p(
+                    "(b) Ψ(R, R_d) (5.8)",
+                    "Ψ [-]",
+                    vec![series("Ψ", &|r| r.psi)],
+                ),
             ],
         ),
         (
