@@ -143,10 +143,17 @@ pub fn render_text(r: &AnalysisReport) -> String {
         r.gravity
     );
     if !r.failed.is_empty() {
+        let list = |v: &[usize]| {
+            v.iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         let _ = writeln!(
             s,
-            "failed rotors (stuck at 0): {:?}; controllable 𝒞 = {:?}",
-            r.failed, r.controllable
+            "failed rotors (stuck at 0 N): {}; controllable rotors 𝒞 = {{{}}}",
+            list(&r.failed),
+            list(&r.controllable)
         );
     }
     let _ = writeln!(s, "\nF = [F1; F2] (2.18):");
