@@ -20,7 +20,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::claims::{CLAIMS, Claim, known_ids};
+use crate::claims::{CLAIMS, Claim, Constants, known_ids};
 use crate::error::FuzzError;
 use crate::point::{Assumption, Point};
 use crate::report::{
@@ -256,20 +256,29 @@ pub fn keep_of(budget: &Budget) -> usize {
 
 fn run_chunk(
     claim: &Claim,
-    setup: &Setup,
+    k: &Constants,
     weakened: bool,
     seed: u64,
     chunk: usize,
     n: usize,
     keep: usize,
 ) -> RandomPhase {
+    let setup = k.setup();
     let mut rng = chunk_rng(seed, claim.id, chunk);
-    let mut st = RandomPhase::default();
+    // Room for the trimming threshold below: no allocation per sample.
+    let cap = 4 * keep.max(1) + 1;
+    let mut st = RandomPhase {
+        worst: Vec::with_capacity(cap),
+        worst_premises: Vec::with_capacity(cap),
+        ..RandomPhase::default()
+    };
     for i in 0..n {
         let mode = mode_of(chunk * CHUNK + i);
         let x = sample(setup, claim.domain, mode, &mut rng);
         let p = Point::new(setup, &x);
-        let v = claim.evaluate(setup, &p, weakened);
+        // The headline is all the random phase keeps (counts and ratios); the steps are computed
+        // for the reported counterexample only.
+        let v = claim.headline(k, &p, weakened);
         let a = p.assumptions(setup);
         let prem = claim.premises.iter().all(|q| q.met(&a));
         st.tried += 1;
@@ -345,6 +354,7 @@ fn unsquash(x: &ErrorState, r: &[f64; 4]) -> Vec<f64> {
 struct Objective<'a> {
     claim: &'a Claim,
     setup: &'a Setup,
+    k: Constants<'a>,
     weakened: bool,
     premise_mode: bool,
     radii: [f64; 4],
@@ -366,7 +376,7 @@ impl CostFunction for Objective<'_> {
         if self.premise_mode && !premises_met(self.claim, &p, self.setup) {
             return Ok(2.0);
         }
-        let r = self.claim.evaluate(self.setup, &p, self.weakened).ratio();
+        let r = self.claim.headline(&self.k, &p, self.weakened).ratio();
         if !r.is_finite() {
             return Ok(2.0);
         }
@@ -399,6 +409,7 @@ fn local_search(
     let problem = Objective {
         claim,
         setup,
+        k: Constants::new(setup),
         weakened,
         premise_mode,
         radii: r,
@@ -447,12 +458,13 @@ fn shrink(
     keep_premises: bool,
     x0: ErrorState,
 ) -> ErrorState {
+    let k = Constants::new(setup);
     let ok = |x: &ErrorState| {
         if !claim.domain.contains(setup, x) {
             return false;
         }
         let p = Point::new(setup, x);
-        claim.evaluate(setup, &p, weakened).violated()
+        claim.headline(&k, &p, weakened).violated()
             && (!keep_premises || premises_met(claim, &p, setup))
     };
     let radius = radii(setup, claim.domain);
@@ -521,6 +533,7 @@ pub fn random_phase(
     let start = Instant::now();
     let chunks = budget.samples.div_ceil(CHUNK);
     let keep = keep_of(budget);
+    let k = Constants::new(setup);
     let mine: Vec<usize> = (0..chunks).filter(|&c| shard.owns(c)).collect();
     let bar = if budget.progress && std::io::stderr().is_terminal() {
         ProgressBar::with_draw_target(Some(mine.len() as u64), ProgressDrawTarget::stderr())
@@ -547,7 +560,7 @@ pub fn random_phase(
                     return None;
                 }
                 let n = CHUNK.min(budget.samples - c * CHUNK);
-                let st = run_chunk(claim, setup, weakened, seed, c, n, keep);
+                let st = run_chunk(claim, &k, weakened, seed, c, n, keep);
                 bar.inc(1);
                 Some(st)
             })
@@ -609,11 +622,12 @@ pub fn finish_claim(
             .map(|w| (w.ratio, w.x, "random")),
     );
     cands.extend(local.iter().map(|&(_, (r, x), _)| (r, x, "adversarial")));
+    let k = Constants::new(setup);
     let evaluated: Vec<(f64, ErrorState, &str, bool, bool)> = cands
         .iter()
         .map(|&(r, x, by)| {
             let p = Point::new(setup, &x);
-            let v = claim.evaluate(setup, &p, weakened);
+            let v = claim.headline(&k, &p, weakened);
             (r, x, by, v.violated(), premises_met(claim, &p, setup))
         })
         .collect();
@@ -650,7 +664,7 @@ pub fn finish_claim(
             .and_then(|s| serde_json::from_str::<ErrorState>(&s).ok())
             .map(|back| {
                 let q = Point::new(setup, &back);
-                let w = claim.evaluate(setup, &q, weakened);
+                let w = claim.headline(&k, &q, weakened);
                 w.violated() && w.lhs == v.lhs && w.rhs == v.rhs
             })
             .unwrap_or(false);

@@ -1,0 +1,234 @@
+//! Sec. 6.4 and Sec. 6.5: the bounds on V1, V2, V (6.44)–(6.57) and their eigenvalue forms.
+
+use super::{Chain, Constants, Headline, Step, Value, form, half_if};
+use crate::point::Point;
+
+/// (6.44): ½ z1ᵀM11 z1 ≤ V1 ≤ ½ z1ᵀM12 z1 (weakened: the ½ dropped on the lower side).
+pub(crate) fn v1_sides(k: &Constants, p: &Point, w: bool) -> (Step, Step) {
+    let h = if w { 1.0 } else { 0.5 };
+    (
+        Step::le("(6.44) lower", h * form(&p.z1, &k.m11, &p.z1), p.flow.v1),
+        Step::le("(6.44) upper", p.flow.v1, 0.5 * form(&p.z1, &k.m12, &p.z1)),
+    )
+}
+
+/// (6.54): ½ z2ᵀM21 z2 ≤ V2 ≤ ½ z2ᵀM22 z2.
+pub(crate) fn v2_sides(k: &Constants, p: &Point, w: bool) -> (Step, Step) {
+    let mut m22 = k.m22;
+    if w {
+        // Weakened: 2k_R/(2 − ψ) → k_R, i.e. Ψ ≤ ½‖e_R‖² (the wrong direction of (6.49)).
+        m22[(0, 0)] = k.kr;
+    }
+    (
+        Step::le("(6.54) lower", 0.5 * form(&p.z2, &k.m21, &p.z2), p.flow.v2),
+        Step::le("(6.54) upper", p.flow.v2, 0.5 * form(&p.z2, &m22, &p.z2)),
+    )
+}
+
+/// (6.44) as a claim.
+pub(crate) fn h644(k: &Constants, p: &Point, w: bool) -> Headline {
+    let (lo, hi) = v1_sides(k, p, w);
+    Headline::two_sided(&lo, &hi)
+}
+
+/// (6.44): both sides and V1.
+pub(crate) fn d644(k: &Constants, p: &Point, _c: &Chain, w: bool, v: &mut Value) {
+    let (lo, hi) = v1_sides(k, p, w);
+    v.step(lo).step(hi).term("V1", p.flow.v1);
+}
+
+/// (6.47): ½ λ_min(J)‖ω‖² ≤ ½ ωᵀJω ≤ ½ λ_max(J)‖ω‖².
+fn sides_647(k: &Constants, p: &Point, w: bool) -> (Step, Step) {
+    let om = p.flow.state.omega;
+    let q = 0.5 * om.dot(&(k.inertia * om));
+    let n2 = p.z2[1] * p.z2[1];
+    let lo = if w { k.jmax } else { k.jmin };
+    (
+        Step::le("(6.47) lower", 0.5 * lo * n2, q),
+        Step::le("(6.47) upper", q, 0.5 * k.jmax * n2),
+    )
+}
+
+/// (6.47) as a claim.
+pub(crate) fn h647(k: &Constants, p: &Point, w: bool) -> Headline {
+    let (lo, hi) = sides_647(k, p, w);
+    Headline::two_sided(&lo, &hi)
+}
+
+/// (6.47): both sides.
+pub(crate) fn d647(k: &Constants, p: &Point, _c: &Chain, w: bool, v: &mut Value) {
+    let (lo, hi) = sides_647(k, p, w);
+    v.step(lo).step(hi);
+}
+
+/// (6.48): −c2‖e_R‖‖ω‖ ≤ c2 e_Rᵀω ≤ c2‖e_R‖‖ω‖.
+fn sides_648(k: &Constants, p: &Point, w: bool) -> (Step, Step) {
+    let (_, _, e_r, om) = p.vectors();
+    let b = k.c2 * p.z2[0] * p.z2[1] * half_if(w);
+    let mid = k.c2 * e_r.dot(&om);
+    (
+        Step::le("(6.48) lower", -b, mid),
+        Step::le("(6.48) upper", mid, b),
+    )
+}
+
+/// (6.48) as a claim.
+pub(crate) fn h648(k: &Constants, p: &Point, w: bool) -> Headline {
+    let (lo, hi) = sides_648(k, p, w);
+    Headline::two_sided(&lo, &hi)
+}
+
+/// (6.48): both sides.
+pub(crate) fn d648(k: &Constants, p: &Point, _c: &Chain, w: bool, v: &mut Value) {
+    let (lo, hi) = sides_648(k, p, w);
+    v.step(lo).step(hi);
+}
+
+/// (6.49): ½‖e_R‖² ≤ Ψ.
+pub(crate) fn h649(_k: &Constants, p: &Point, w: bool) -> Headline {
+    let h = if w { 1.0 } else { 0.5 };
+    Headline::le(h * p.z2[0].powi(2), p.flow.terms.psi)
+}
+
+/// (6.49): Ψ.
+pub(crate) fn d649(_k: &Constants, p: &Point, _c: &Chain, _w: bool, v: &mut Value) {
+    v.term("Psi", p.flow.terms.psi);
+}
+
+/// (6.51): Ψ ≤ ‖e_R‖²/(2 − ψ).
+pub(crate) fn h651(k: &Constants, p: &Point, w: bool) -> Headline {
+    let d = if w { 2.0 } else { 2.0 - k.psi };
+    Headline::le(p.flow.terms.psi, p.z2[0].powi(2) / d)
+}
+
+/// (6.51): the premise (6.50) and Ψ.
+pub(crate) fn d651(k: &Constants, p: &Point, _c: &Chain, _w: bool, v: &mut Value) {
+    v.step(Step::le("(6.50)", p.flow.terms.psi, k.psi))
+        .term("Psi", p.flow.terms.psi);
+}
+
+/// (6.52): ½‖e_R‖² ≤ Ψ ≤ ‖e_R‖²/(2 − ψ), i.e. (6.49) and (6.51).
+fn sides_652(k: &Constants, p: &Point, w: bool) -> (Step, Step) {
+    let d = if w { 2.0 } else { 2.0 - k.psi };
+    let psi = p.flow.terms.psi;
+    (
+        Step::le("(6.49)", 0.5 * p.z2[0].powi(2), psi),
+        Step::le("(6.51)", psi, p.z2[0].powi(2) / d),
+    )
+}
+
+/// (6.52) as a claim.
+pub(crate) fn h652(k: &Constants, p: &Point, w: bool) -> Headline {
+    let (lo, hi) = sides_652(k, p, w);
+    Headline::two_sided(&lo, &hi)
+}
+
+/// (6.52): both sides.
+pub(crate) fn d652(k: &Constants, p: &Point, _c: &Chain, w: bool, v: &mut Value) {
+    let (lo, hi) = sides_652(k, p, w);
+    v.step(lo).step(hi);
+}
+
+/// (6.53): ‖e_R‖ ≤ e_R^max.
+pub(crate) fn h653(k: &Constants, p: &Point, w: bool) -> Headline {
+    Headline::le(p.z2[0], k.e * half_if(w))
+}
+
+/// (6.53): ‖e_R‖ = √(Ψ(2 − Ψ)) and the premise (6.50).
+pub(crate) fn d653(k: &Constants, p: &Point, _c: &Chain, _w: bool, v: &mut Value) {
+    let psi = p.flow.terms.psi;
+    v.step(Step::eq(
+        "(6.53) |e_R| = sqrt(Psi(2 - Psi))",
+        p.z2[0],
+        (psi * (2.0 - psi)).sqrt(),
+    ))
+    .step(Step::le("(6.50)", psi, k.psi));
+}
+
+/// (6.54) as a claim.
+pub(crate) fn h654(k: &Constants, p: &Point, w: bool) -> Headline {
+    let (lo, hi) = v2_sides(k, p, w);
+    Headline::two_sided(&lo, &hi)
+}
+
+/// (6.54): both sides and V2.
+pub(crate) fn d654(k: &Constants, p: &Point, _c: &Chain, w: bool, v: &mut Value) {
+    let (lo, hi) = v2_sides(k, p, w);
+    v.step(lo).step(hi).term("V2", p.flow.v2);
+}
+
+/// (6.57): the sums of the sides of (6.44) (weakened as there) and (6.54).
+fn sides_657(k: &Constants, p: &Point, w: bool) -> (Step, Step) {
+    let (l1, u1) = v1_sides(k, p, w);
+    let (l2, u2) = v2_sides(k, p, false);
+    (
+        Step::le("(6.57) lower", l1.lhs + l2.lhs, p.v),
+        Step::le("(6.57) upper", p.v, u1.rhs + u2.rhs),
+    )
+}
+
+/// (6.57) as a claim.
+pub(crate) fn h657(k: &Constants, p: &Point, w: bool) -> Headline {
+    let (lo, hi) = sides_657(k, p, w);
+    Headline::two_sided(&lo, &hi)
+}
+
+/// (6.57): both sides, then the four sides of (6.44) and (6.54), and V.
+pub(crate) fn d657(k: &Constants, p: &Point, c: &Chain, w: bool, v: &mut Value) {
+    let (lo, hi) = sides_657(k, p, w);
+    let (l1, u1) = if w { v1_sides(k, p, w) } else { c.v1_sides };
+    let (l2, u2) = c.v2_sides;
+    v.step(lo)
+        .step(hi)
+        .step(l1)
+        .step(u1)
+        .step(l2)
+        .step(u2)
+        .term("V", p.v);
+}
+
+/// Sec. 6.5 v-lower-bound, as printed: λ_min(M11)‖z1‖² + λ_min(M21)‖z2‖² ≤ V.
+pub(crate) fn h_sec65_lower(k: &Constants, p: &Point, w: bool) -> Headline {
+    let lhs = (k.lmin_m11 * p.z1.norm_squared() + k.lmin_m21 * p.z2.norm_squared())
+        * if w { 2.0 } else { 1.0 };
+    Headline::le(lhs, p.v)
+}
+
+/// Sec. 6.5 v-lower-bound: against (6.57)'s lower side, with and without its ½, and terms.
+pub(crate) fn d_sec65_lower(k: &Constants, p: &Point, c: &Chain, w: bool, v: &mut Value) {
+    let lhs = h_sec65_lower(k, p, w).lhs;
+    let lo = c.lyapunov.0;
+    v.step(Step::le("(6.57) lower", lo, p.v))
+        .step(Step::le(
+            "Sec 6.5 lmin form <= (6.57) lower (needs the 1/2 of (6.57))",
+            lhs,
+            lo,
+        ))
+        .step(Step::le(
+            "Sec 6.5 lmin form <= 2 x (6.57) lower",
+            lhs,
+            2.0 * lo,
+        ))
+        .term("V", p.v)
+        .term("lmin(M11)", k.lmin_m11)
+        .term("lmin(M21)", k.lmin_m21);
+}
+
+/// Sec. 6.5 v-upper-bound: V ≤ λ_max(M12)‖z1‖² + λ_max(M22)‖z2‖².
+pub(crate) fn h_sec65_upper(k: &Constants, p: &Point, w: bool) -> Headline {
+    let rhs = k.lmax_m12 * p.z1.norm_squared()
+        + if w {
+            0.0
+        } else {
+            k.lmax_m22 * p.z2.norm_squared()
+        };
+    Headline::le(p.v, rhs)
+}
+
+/// Sec. 6.5 v-upper-bound: against (6.57)'s upper side, and terms.
+pub(crate) fn d_sec65_upper(k: &Constants, p: &Point, c: &Chain, _w: bool, v: &mut Value) {
+    v.step(Step::le("(6.57) upper", p.v, c.lyapunov.1))
+        .term("V", p.v)
+        .term("lmax(M12)", k.lmax_m12)
+        .term("lmax(M22)", k.lmax_m22);
+}

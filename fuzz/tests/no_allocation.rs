@@ -1,0 +1,96 @@
+//! The per-point path of the fuzzer never touches the heap: a counting global allocator proves it
+//! for sample → Point → shared chain → every claim (headline and full value), and bounds the random
+//! phase of a campaign to a few allocations per chunk of samples, none per sample.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use fuzz::claims::{Chain, Constants};
+use fuzz::point::Point;
+use fuzz::sampler::{Mode, sample};
+use fuzz::{Budget, CLAIMS, Setup, Shard, claim, random_phase};
+use rand::SeedableRng;
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn count() -> usize {
+    ALLOCATIONS.load(Ordering::SeqCst)
+}
+
+/// One test (the counter is global: a second test running beside it would be counted).
+#[test]
+fn the_per_point_path_does_not_allocate_and_the_random_phase_allocates_per_chunk() {
+    per_point_path_does_not_allocate();
+    random_phase_allocates_per_chunk_not_per_sample();
+}
+
+fn per_point_path_does_not_allocate() {
+    let setup = Setup::thesis().unwrap();
+    let k = Constants::new(&setup);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let mut acc = 0.0;
+    // A warm-up pass first: one-time initialisations (lazily built statics) are not per point.
+    let mut before = count();
+    for i in 0..600 {
+        if i == 300 {
+            before = count();
+        }
+        let mode = [Mode::Uniform, Mode::Boundary, Mode::Premises][i % 3];
+        for c in CLAIMS {
+            let x = sample(&setup, c.domain, mode, &mut rng);
+            let p = Point::new(&setup, &x);
+            let chain = Chain::new(&k, &p);
+            for w in [false, true] {
+                acc += c.headline(&k, &p, w).ratio();
+                let v = c.evaluate_with(&k, &p, &chain, w);
+                acc += v.first_failing_step().map_or(0.0, |s| s.lhs);
+            }
+        }
+    }
+    let after = count();
+    assert!(acc.is_finite() || acc.is_nan());
+    assert_eq!(after - before, 0, "the per-point path allocated");
+    // Negative control: the counter does see a heap allocation.
+    let v: Vec<u8> = Vec::with_capacity(16);
+    assert!(count() > after);
+    drop(v);
+}
+
+fn random_phase_allocates_per_chunk_not_per_sample() {
+    let setup = Setup::thesis().unwrap();
+    let c = claim("(6.40)").unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let run = |samples: usize| {
+        let budget = Budget {
+            samples,
+            ..Budget::default()
+        };
+        pool.install(|| {
+            let before = count();
+            random_phase(c, &setup, &budget, 1, false, Shard::WHOLE).unwrap();
+            count() - before
+        })
+    };
+    run(128);
+    let (small, large) = (run(128 * 4), run(128 * 40));
+    // 36 more chunks of 128 samples (4,608 samples) cost a few allocations each, not one per sample.
+    let per_extra_chunk = (large - small) as f64 / 36.0;
+    assert!(per_extra_chunk <= 8.0, "{small} vs {large} allocations");
+}
