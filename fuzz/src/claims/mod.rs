@@ -35,7 +35,6 @@ use crate::point::{Assumption, Point};
 use crate::sampler::Domain;
 use crate::setup::Setup;
 
-pub use chain::Chain;
 pub use constants::Constants;
 pub use table::CLAIMS;
 
@@ -276,6 +275,37 @@ impl Value {
     pub fn first_failing_step(&self) -> Option<&Step> {
         self.steps.iter().find(|s| s.violated())
     }
+}
+
+/// Every shared step and bound of the proof chain at one point.
+#[derive(Clone, Copy, Debug)]
+pub struct Chain {
+    /// (6.27): ‖X‖ = ‖f_r‖ sin β, sin β ≤ ‖e_R‖, the force triangle, (6.27), (6.53).
+    pub x627: [Step; 5],
+    /// (6.28): (6.21) = V̇1, (6.23)–(6.26), the two cross terms, the display before (6.28), (6.28).
+    pub v1: [Step; 9],
+    /// (6.37): (6.22) = V̇2, (6.31)–(6.35), the display after (6.35), (6.36), (6.37).
+    pub v2: [Step; 9],
+    /// (D.11): (D.8), ‖w3 × ẇ3‖ ≤ ‖ẇ3‖, (D.9), (D.10), ‖f_r‖ ≥ mg, the bracket.
+    pub d11: [Step; 6],
+    /// (D.11) itself, a step of (6.36).
+    pub d11_bound: Step,
+    /// Sec. 6.3.2: the τ_r bound by (6.25), the last step of (6.36).
+    pub tau: Step,
+    /// (6.44): its two sides.
+    pub v1_sides: (Step, Step),
+    /// (6.54): its two sides.
+    pub v2_sides: (Step, Step),
+    /// (6.57): both sides, from bounds' [`bounds::Analysis::lyapunov_bounds`].
+    pub lyapunov: (f64, f64),
+    /// (6.28) from bounds' [`bounds::Analysis::v1_dot_bound`].
+    pub v1_dot_bound: f64,
+    /// (6.40): the right-hand side with the printed W2 (6.41).
+    pub v2_rhs_printed: f64,
+    /// (6.37): the right-hand side with the re-derived W2.
+    pub v2_rhs_rederived: f64,
+    /// (6.43): the right-hand side.
+    pub v_dot_rhs: f64,
 }
 
 /// A claim's headline at a point (thesis statement, or the weakened copy when the flag is set).
