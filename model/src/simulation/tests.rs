@@ -1,0 +1,147 @@
+//! Scenario validation, the log's size cap and the noise of Sec. 7.2.
+
+use super::*;
+use crate::platform::MAX_ROTORS;
+use crate::so3::orthonormality_defect;
+
+#[test]
+fn builtins_validate_and_round_trip_through_toml() {
+    for name in BUILTIN_SCENARIOS {
+        let s = Scenario::builtin(name).unwrap();
+        s.validate().unwrap();
+        assert_eq!(Scenario::from_toml(&s.to_toml()).unwrap(), s, "{name}");
+    }
+    assert!(Scenario::builtin("7.3.4").is_none());
+}
+
+#[test]
+fn bad_fields_are_named() {
+    let base = Scenario::builtin("7.3.1").unwrap();
+    let cases: Vec<(Box<dyn Fn(&mut Scenario)>, &str)> = vec![
+        (Box::new(|s| s.duration = -1.0), "duration"),
+        (Box::new(|s| s.control_period = f64::NAN), "control_period"),
+        (Box::new(|s| s.control_period = 100.0), "control_period"),
+        (Box::new(|s| s.substeps = 0), "substeps"),
+        (Box::new(|s| s.gains.kr = 0.0), "gains.kr"),
+        (
+            Box::new(|s| s.initial.velocity[1] = f64::INFINITY),
+            "initial.velocity",
+        ),
+        (
+            Box::new(|s| {
+                s.initial.attitude_matrix =
+                    Some([[1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 1.0]])
+            }),
+            "initial.attitude_matrix",
+        ),
+        (
+            Box::new(|s| {
+                s.initial.attitude_deg = Some([1.0, 0.0, 0.0]);
+                s.initial.attitude_matrix =
+                    Some([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+            }),
+            "initial.attitude_deg",
+        ),
+        (
+            Box::new(|s| s.reference.heading = [0.0; 3]),
+            "reference.heading",
+        ),
+        (Box::new(|s| s.noise.decay = 0.0), "noise.decay"),
+        (Box::new(|s| s.noise.diffusion = -0.1), "noise.diffusion"),
+        (Box::new(|s| s.lyapunov.c2 = -0.2), "lyapunov.c2"),
+        (Box::new(|s| s.region.psi = 1.0), "region.psi"),
+        (Box::new(|s| s.region.ep_max = 0.0), "region.ep_max"),
+        (Box::new(|s| s.name = " ".into()), "name"),
+    ];
+    for (mutate, field) in cases {
+        let mut s = base.clone();
+        mutate(&mut s);
+        let err = s.validate().unwrap_err();
+        assert_eq!(err.field(), field, "{err}");
+    }
+    // Unknown and mistyped fields in TOML name the key.
+    let text = base
+        .to_toml()
+        .replace("duration = 25.0", "duration = 25.0\nspeed = 3");
+    let err = Scenario::from_toml(&text).unwrap_err();
+    assert_eq!(err.field(), "speed", "{err}");
+    let text = base
+        .to_toml()
+        .replace("duration = 25.0", "duration = \"long\"");
+    assert_eq!(Scenario::from_toml(&text).unwrap_err().field(), "duration");
+    let text = base.to_toml().replace("c2 = 0.2", "c2 = [1]");
+    assert_eq!(
+        Scenario::from_toml(&text).unwrap_err().field(),
+        "lyapunov.c2"
+    );
+    // A missing platform file is an I/O error naming the path.
+    let mut s = base.clone();
+    s.platform = "/nonexistent/platform.toml".into();
+    assert!(
+        Simulator::new(&s)
+            .unwrap_err()
+            .to_string()
+            .contains("/nonexistent")
+    );
+}
+
+#[test]
+fn the_largest_accepted_log_fits_in_memory() {
+    let bytes = (MAX_STEPS + 1) * std::mem::size_of::<LogRow>();
+    assert!(
+        bytes <= 8 << 30,
+        "{MAX_STEPS} rows of {} B",
+        std::mem::size_of::<LogRow>()
+    );
+}
+
+#[test]
+fn printed_reorienting_matrix_is_89_degrees_about_x() {
+    // R(0) as printed in Sec. 7.3.3, to five decimals.
+    let mut s = Scenario::builtin("7.3.3").unwrap();
+    let exact = s.initial_attitude().unwrap();
+    s.initial.attitude_deg = None;
+    s.initial.attitude_matrix = Some([
+        [1.0, 0.0, 0.0],
+        [0.0, 0.01745, -0.99985],
+        [0.0, 0.99985, 0.01745],
+    ]);
+    let printed = s.initial_attitude().unwrap();
+    assert!(
+        (printed - exact).norm() < 1e-5,
+        "{}",
+        (printed - exact).norm()
+    );
+    assert!(orthonormality_defect(&printed) < 1e-12);
+}
+
+#[test]
+fn noise_reading_gives_the_printed_stationary_std() {
+    let spec = NoiseSpec::default();
+    assert!((spec.stationary_std() - 0.894_427).abs() < 1e-6);
+    assert_eq!((spec.stationary_std() * 100.0).round() / 100.0, 0.89);
+}
+
+#[test]
+fn the_same_seed_gives_the_same_noise_and_another_seed_does_not() {
+    let spec = NoiseSpec {
+        enabled: true,
+        ..NoiseSpec::default()
+    };
+    let (mut a, mut b) = (
+        OrnsteinUhlenbeck::new(&spec, 0.002, 4),
+        OrnsteinUhlenbeck::new(&spec, 0.002, 4),
+    );
+    let mut c = OrnsteinUhlenbeck::new(&NoiseSpec { seed: 8, ..spec }, 0.002, 4);
+    let mut differs = false;
+    for _ in 0..100 {
+        let (x, y, z) = (a.sample(), b.sample(), c.sample());
+        assert_eq!(x, y);
+        differs |= x != z;
+        assert!(
+            x.rows(4, MAX_ROTORS - 4).iter().all(|&v| v == 0.0),
+            "padding stays zero"
+        );
+    }
+    assert!(differs);
+}
