@@ -277,8 +277,15 @@ pub fn attitude_error_function<T: Real>(r: &Matrix3<T>, r_d: &Matrix3<T>) -> T {
 /// (5.9): e_R = ½ S⁻¹(R_dᵀ R − Rᵀ R_d).
 #[inline(always)]
 pub fn attitude_error<T: Real>(r: &Matrix3<T>, r_d: &Matrix3<T>) -> Vector3<T> {
-    // vee already takes the skew part ½(M − Mᵀ), which is exactly ½(R_dᵀR − RᵀR_d).
-    vee(&(r_d.transpose() * r))
+    // vee already takes the skew part ½(M − Mᵀ), which is exactly ½(R_dᵀR − RᵀR_d). M = R_dᵀR entry by
+    // entry, (R_dᵀR)_ij = column i of R_d · column j of R summed in the order of the matrix product (the
+    // same bits), so that the three diagonal entries vee never reads are not computed (30 flops, not 45).
+    let m = |i: usize, j: usize| {
+        r_d[(0, i)] * r[(0, j)] + r_d[(1, i)] * r[(1, j)] + r_d[(2, i)] * r[(2, j)]
+    };
+    vee(&Matrix3::from_fn(
+        |i, j| if i == j { T::zero() } else { m(i, j) },
+    ))
 }
 
 /// (C.7): e_ω = ω − Rᵀ R_d ω_d.
@@ -525,11 +532,33 @@ impl<T: Real> HoverController<T> {
         f_r: &Vector3<T>,
         tau_r: &Vector3<T>,
     ) -> (RotorVector<T>, T) {
-        let u_tau = self.f2_pinv * tau_r;
         let thrust_dir = r * self.d_star;
         let residual = f_r - r * (self.f1_f2_pinv * tau_r);
         let c = residual.dot(&thrust_dir) / self.f1_b_norm;
-        (u_tau + self.b_hat * c, c)
+        let mut u = self.moment_input(tau_r);
+        for i in 0..self.rotors() {
+            u[i] += self.b_hat[i] * c;
+        }
+        (u, c)
+    }
+
+    /// (5.14): u_τ = F2† τ_r over the n rotors; the padding stays exactly zero. Row i is summed in the
+    /// order of the matrix product (the same bits as `f2_pinv * tau_r`), but over 4 rows on a quadrotor,
+    /// not the 12 of the padded type.
+    #[inline(always)]
+    pub fn moment_input(&self, tau_r: &Vector3<T>) -> RotorVector<T> {
+        let p = &self.f2_pinv;
+        let mut u = RotorVector::zeros();
+        for i in 0..self.rotors() {
+            u[i] = p[(i, 0)] * tau_r[0] + p[(i, 1)] * tau_r[1] + p[(i, 2)] * tau_r[2];
+        }
+        u
+    }
+
+    /// n, the number of rotors (entries of a [`RotorVector`] that count).
+    #[inline(always)]
+    pub fn rotors(&self) -> usize {
+        self.plant.n.min(MAX_ROTORS)
     }
 
     /// The hot path of the thesis law: u_r for state `s`, nothing else computed, no allocation.
@@ -593,9 +622,9 @@ impl<T: Real> HoverController<T> {
                 &w_d_dot,
             ),
         };
-        let u_tau = self.f2_pinv * tau_r;
+        let u_tau = self.moment_input(&tau_r);
         let (u_r, c) = self.wrench_mapper(&s.r, &f_r, &tau_r);
-        let applied_force = s.r * (self.plant.f1 * u_r);
+        let applied_force = s.r * self.plant.body_wrench(&u_r).0;
         let thrust_dir = s.r * self.d_star;
         let projected_force = thrust_dir * thrust_dir.dot(&f_r);
         let moment_force = s.r * (self.f1_f2_pinv * tau_r);

@@ -85,16 +85,22 @@ impl<T: Real> Plant<T> {
     /// (2.22): the state derivative under input `u` (held constant).
     #[inline]
     pub fn derivative(&self, s: &State<T>, u: &RotorVector<T>) -> Tangent<T> {
-        let force_body = self.f1 * u;
-        let moment = self.f2 * u;
+        let (force_body, moment) = self.body_wrench(u);
         self.derivative_from_wrench(s, &force_body, &moment)
     }
 
     /// (F1 u, F2 u): the body force and moment (2.13). Under a zero-order hold this is constant over
-    /// the control period, so integrators compute it once per step, not once per stage.
+    /// the control period, so integrators compute it once per step, not once per stage. Summed over
+    /// the n rotors only, in column order (the zero padding would add exact zeros: same result, 3 ×
+    /// the work on a quadrotor).
     #[inline(always)]
     pub fn body_wrench(&self, u: &RotorVector<T>) -> (Vector3<T>, Vector3<T>) {
-        (self.f1 * u, self.f2 * u)
+        let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
+        for i in 0..self.n.min(MAX_ROTORS) {
+            force += self.f1.column(i) * u[i];
+            moment += self.f2.column(i) * u[i];
+        }
+        (force, moment)
     }
 
     /// (2.22): the state derivative given the body force F1 u and moment F2 u directly.
@@ -106,7 +112,9 @@ impl<T: Real> Plant<T> {
         moment: &Vector3<T>,
     ) -> Tangent<T> {
         let gravity = Vector3::new(T::zero(), T::zero(), -self.gravity);
-        let v_dot = gravity + s.r * force_body / self.mass;
+        // F1 u / m does not depend on the state: written first, the four stages of an RK step share it
+        // (one division per component per step instead of per stage, once inlined).
+        let v_dot = gravity + s.r * (force_body / self.mass);
         let jw = self.inertia * s.omega;
         let omega_dot = self.inertia_inv * (moment - s.omega.cross(&jw));
         Tangent {

@@ -3,14 +3,16 @@
 //! Why RKMK: the attitude is advanced as R₀ exp(S(ξ)) with ξ integrated in the Lie algebra, so every
 //! stage and every step stays on SO(3) by construction (no projection of an off-manifold RK4 result).
 //! The local coordinates obey ξ̇ = dexp⁻¹_ξ(ω) = ω + ½ ξ × ω + (1/12) ξ × (ξ × ω) + O(‖ξ‖⁴), and the
-//! truncation after the second bracket keeps order four (Munthe-Kaas 1999). One Newton–Schulz polar
-//! step per step removes floating-point rounding drift (it is O(ε²) on an orthonormal matrix).
+//! truncation after the second bracket keeps order four (Munthe-Kaas 1999). No re-orthonormalisation
+//! per step: R₀ exp(S(ξ)) is a product of two rotations, so only rounding (≈ 1e-16 per step, a random
+//! walk) leaves SO(3) — a million steps stay within 1e-12 (`attitude_stays_on_so3_for_a_million_steps`);
+//! [`crate::so3::reorthonormalize`] is there for callers who integrate far longer.
 //! Allocation-free and generic over the scalar.
 
 use nalgebra::Vector3;
 
 use crate::scalar::{Real, lift};
-use crate::so3::{exp_so3, reorthonormalize};
+use crate::so3::exp_so3;
 use crate::state::{State, Tangent};
 
 /// dexp⁻¹_ξ(ω) truncated after the second bracket (sufficient for order four).
@@ -57,7 +59,7 @@ pub fn rkmk4_step<T: Real, F: FnMut(&State<T>) -> Tangent<T>>(
     State {
         p: s0.p + comb(k1.p_dot, k2.p_dot, k3.p_dot, k4.p_dot),
         v: s0.v + comb(k1.v_dot, k2.v_dot, k3.v_dot, k4.v_dot),
-        r: reorthonormalize(&(s0.r * exp_so3(&xi))),
+        r: s0.r * exp_so3(&xi),
         omega: s0.omega + comb(k1.omega_dot, k2.omega_dot, k3.omega_dot, k4.omega_dot),
     }
 }

@@ -35,16 +35,15 @@ pub fn exp_so3<T: Real>(xi: &Vector3<T>) -> Matrix3<T> {
     let (a, b) = if theta_sq < lift(SMALL_ANGLE_SQ) {
         let t = theta_sq;
         // sin θ/θ = Σ (−θ²)ᵏ/(2k+1)!,  (1 − cos θ)/θ² = Σ (−θ²)ᵏ/(2k+2)!  (Horner form).
-        let a = T::one()
-            - t / lift(6.0)
-                * (T::one()
-                    - t / lift(20.0) * (T::one() - t / lift(42.0) * (T::one() - t / lift(72.0))));
+        // Multiplied by the reciprocals, not divided by 6, 20, …: a division is a 13–15-cycle latency on
+        // the integrator's critical path (eight per call, four calls per RKMK4 step), and the rounded
+        // reciprocals change the result by < 1e-17 (the test at the branch edge pins 2e-16).
+        let k = |d: f64| t * lift::<T>(1.0 / d);
+        let a =
+            T::one() - k(6.0) * (T::one() - k(20.0) * (T::one() - k(42.0) * (T::one() - k(72.0))));
         let b = lift::<T>(0.5)
             * (T::one()
-                - t / lift(12.0)
-                    * (T::one()
-                        - t / lift(30.0)
-                            * (T::one() - t / lift(56.0) * (T::one() - t / lift(90.0)))));
+                - k(12.0) * (T::one() - k(30.0) * (T::one() - k(56.0) * (T::one() - k(90.0)))));
         (a, b)
     } else {
         let theta = theta_sq.sqrt();
