@@ -2,10 +2,9 @@
 
 use std::hint::black_box;
 
-use benches::{generic_state, thesis_setup};
+use benches::{closed_loop_step, generic_state, thesis_setup};
 use criterion::{Criterion, criterion_group, criterion_main};
 use model::controller::ControlFlags;
-use model::integrator::rkmk4_step;
 use model::linearization::linearize;
 use model::so3::{skew, vee};
 use model::{HoverController, Reference, State};
@@ -42,20 +41,6 @@ fn controller_step(c: &mut Criterion) {
             )
         })
     });
-}
-
-/// One control period: the controller, then one RKMK4 step of the plant under the held input.
-fn closed_loop_step(
-    ctrl: &HoverController<f64>,
-    reference: &Reference<f64>,
-    s: &State<f64>,
-    h: f64,
-) -> State<f64> {
-    let u = ctrl.control(s, reference);
-    let (force, moment) = ctrl.plant.body_wrench(&u);
-    rkmk4_step(s, h, |x| {
-        ctrl.plant.derivative_from_wrench(x, &force, &moment)
-    })
 }
 
 fn closed_loop(c: &mut Criterion) {

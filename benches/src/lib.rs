@@ -1,5 +1,6 @@
 //! Shared fixtures for the criterion benchmarks in `benches/`.
 
+use model::integrator::rkmk4_step;
 use model::so3::exp_so3;
 use model::{HoverController, Reference, State};
 use nalgebra::Vector3;
@@ -20,4 +21,21 @@ pub fn thesis_setup() -> (HoverController<f64>, Reference<f64>) {
         HoverController::thesis(),
         Reference::hover_at(Vector3::new(15.0, 10.0, 20.0)),
     )
+}
+
+/// One control period of the closed loop: the controller, then one RKMK4 step of the plant under the
+/// held input (F1 u, F2 u computed once: zero-order hold). The unit of `closed_loop_step_f64` and of
+/// the 25 s manoeuvre, and what `examples/steps.rs` runs under callgrind.
+#[inline]
+pub fn closed_loop_step(
+    ctrl: &HoverController<f64>,
+    reference: &Reference<f64>,
+    s: &State<f64>,
+    h: f64,
+) -> State<f64> {
+    let u = ctrl.control(s, reference);
+    let (force, moment) = ctrl.plant.body_wrench(&u);
+    rkmk4_step(s, h, |x| {
+        ctrl.plant.derivative_from_wrench(x, &force, &moment)
+    })
 }
