@@ -44,6 +44,9 @@ pub struct Certificate {
     pub p_rounded: Vec<Vec<String>>,
     /// Q of AᵀP + PA = −Q (how L was found; not needed to check).
     pub q_diagonal: Vec<String>,
+    /// How P was chosen, in words (information).
+    #[serde(default)]
+    pub p_choice: String,
     /// μ_LES: N + Nᵀ ≼ −μ I for the whitened Jacobian at hover (as proved by the certifier).
     pub les_margin: String,
     /// λ in V̇ ≤ −λV.

@@ -12,17 +12,39 @@ pub fn thin(m: &Mat) -> IntervalMatrix {
     std::array::from_fn(|i| std::array::from_fn(|j| point(m[(i, j)])))
 }
 
-/// A rigorous upper bound of ‖E‖_F, E = S − mid(S) (symmetrised midpoint).
-fn midpoint_radius(s: &IntervalMatrix) -> (Mat, f64) {
+/// The symmetrised midpoint S_c of `s` and R ≥ |S − S_c| entrywise (rigorous, symmetric).
+pub fn midpoint_and_radius(s: &IntervalMatrix) -> (Mat, Mat) {
     let mid = Mat::from_fn(|i, j| s[i][j].convex_hull(s[j][i]).mid());
-    let mut sum = point(0.0);
-    for i in 0..12 {
-        for j in 0..12 {
-            let e = (s[i][j] - point(mid[(i, j)])).mag();
-            sum = sum + point(e).sqr();
-        }
+    let r = Mat::from_fn(|i, j| {
+        let a = (s[i][j] - point(mid[(i, j)])).mag();
+        let b = (s[j][i] - point(mid[(i, j)])).mag();
+        a.max(b)
+    });
+    (mid, r)
+}
+
+/// A positive vector close to the Perron vector of the nonnegative symmetric R (any positive vector
+/// gives a valid bound in [`radius_diagonal`]; the Perron vector gives the tightest uniform one).
+pub fn perron_vector(r: &Mat) -> [f64; 12] {
+    let e = SymmetricEigen::new(*r);
+    let k = e.eigenvalues.imax();
+    let v = e.eigenvectors.column(k).map(f64::abs);
+    let top = v.max();
+    if !(top > 0.0) || !top.is_finite() {
+        return [1.0; 12];
     }
-    (mid, sum.sqrt().sup())
+    std::array::from_fn(|i| v[i].max(1e-6 * top) / top)
+}
+
+/// (Collatz–Wielandt, diagonal form) For every symmetric E with |E| ≤ R entrywise and any v > 0,
+/// xᵀEx ≤ Σ_ij R_ij |x_i||x_j| ≤ Σ_i d_i x_i² with d_i = (Rv)_i / v_i (from
+/// |x_i||x_j| ≤ ½(v_j/v_i x_i² + v_i/v_j x_j²)). Returns rigorous upper bounds of the d_i. With v the
+/// Perron vector every d_i ≈ ρ(R) ≤ ‖R‖_F: a tighter radius than the Frobenius norm.
+pub fn radius_diagonal(r: &Mat, v: &[f64; 12]) -> [f64; 12] {
+    std::array::from_fn(|i| {
+        let rv = (0..12).fold(point(0.0), |acc, j| acc + point(r[(i, j)]) * point(v[j]));
+        (rv / point(v[i])).sup()
+    })
 }
 
 /// Rigorous positive definiteness of every symmetric matrix in the interval matrix `a`, by a Cholesky
@@ -50,25 +72,33 @@ pub fn interval_cholesky_pd(a: &IntervalMatrix) -> bool {
 }
 
 /// A proven μ > 0 with S ≼ −μ I for every symmetric S in the interval matrix `s`, or `None`: the
-/// midpoint S_c and a rigorous radius r ≥ ‖S − S_c‖_F; then −S_c − (r + μ) I ≻ 0 proved by interval
-/// Cholesky on the thin matrix (Weyl: λ_max(S) ≤ λ_max(S_c) + r).
+/// midpoint S_c, a rigorous entrywise radius R and its diagonal Collatz–Wielandt bound
+/// S ≼ S_c + diag(d) ([`radius_diagonal`]); then −S_c − diag(d) − μ I ≻ 0 proved by interval Cholesky
+/// on the thin matrix.
 pub fn negative_definite_margin(s: &IntervalMatrix) -> Option<f64> {
-    let (mid, r) = midpoint_radius(s);
-    if !r.is_finite() || mid.iter().any(|x| !x.is_finite()) {
+    let (mid, r) = midpoint_and_radius(s);
+    if r.iter().chain(mid.iter()).any(|x| !x.is_finite()) {
         return None;
     }
-    let lam_max = SymmetricEigen::new(mid).eigenvalues.max();
-    let est = -lam_max - r;
-    if est <= 0.0 {
+    let d = radius_diagonal(&r, &perron_vector(&r));
+    if d.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let upper = mid + Mat::from_diagonal(&nalgebra::SVector::from(d));
+    let est = -SymmetricEigen::new(upper).eigenvalues.max();
+    if !(est > 0.0) {
         return None;
     }
     for frac in [0.9, 0.5, 0.1] {
         let mu = est * frac;
-        let shift = point(r) + point(mu);
         let a: IntervalMatrix = std::array::from_fn(|i| {
             std::array::from_fn(|j| {
                 let v = -point(mid[(i, j)]);
-                if i == j { v - shift } else { v }
+                if i == j {
+                    v - point(d[i]) - point(mu)
+                } else {
+                    v
+                }
             })
         });
         if interval_cholesky_pd(&a) {

@@ -12,6 +12,7 @@ pub mod imat;
 pub mod lyapunov;
 pub mod region;
 pub mod sampling;
+pub mod weights;
 pub mod whitened;
 
 use model::chart::ChartLoop;
@@ -23,6 +24,7 @@ use certificate::{Certificate, FORMAT, exact};
 use imat::Mat;
 use lyapunov::{LesFailure, LocalStability, certify_les};
 use region::{Region, RegionOptions, largest_level};
+use sampling::{SampledLevel, SamplingOptions, sampled_level};
 use whitened::Whitened;
 
 /// How to certify.
@@ -36,6 +38,10 @@ pub struct CertifyOptions {
     pub shift_fraction: f64,
     /// The branch-and-bound.
     pub region: RegionOptions,
+    /// Search Q's block weights ([`weights::search_q`]) instead of using `q_diagonal`.
+    pub search_q: bool,
+    /// The sampled level to compare with (`None`: not computed).
+    pub sampling: Option<SamplingOptions>,
 }
 
 impl Default for CertifyOptions {
@@ -51,6 +57,8 @@ impl Default for CertifyOptions {
                 max_depth: 40,
                 bisection_steps: 8,
             },
+            search_q: true,
+            sampling: Some(SamplingOptions::default()),
         }
     }
 }
@@ -62,6 +70,8 @@ impl CertifyOptions {
         o.region.t_splits = vec![0.0, 0.5, 1.0];
         o.region.max_boxes = 64;
         o.region.bisection_steps = 3;
+        o.search_q = false;
+        o.sampling = None;
         o
     }
 }
@@ -114,6 +124,28 @@ pub struct RegionSummary {
     pub inner_radius: f64,
     /// μ_LES.
     pub les_margin: f64,
+    /// How P was chosen (Q of the Lyapunov equation), in words.
+    pub p_choice: String,
+    /// The sampled level ([`sampling`]) with the same P and closed loop, if computed.
+    pub sampled: Option<SampledLevel>,
+    /// c / sampled c.
+    pub ratio: Option<f64>,
+}
+
+impl RegionSummary {
+    /// "certified c … vs sampled c … (N samples, same P): ratio …", or `None` without a sampled level.
+    pub fn comparison_line(&self) -> Option<String> {
+        let s = self.sampled.as_ref()?;
+        Some(format!(
+            "certified c {:.3e} vs sampled c {:.3e} ({} samples of {{V ≤ c}}, seed {}, same P; no V̇ ≥ 0 up to it, one at {:.3e}): ratio {:.2e}",
+            self.c,
+            s.c,
+            s.samples,
+            s.seed,
+            s.c_violated,
+            self.c / s.c
+        ))
+    }
 }
 
 /// The result of [`certify`].
@@ -152,12 +184,30 @@ pub fn certify(
     let controller = controller_for(platform, gains).ok_or(CertifyFailure::NotHoverable)?;
     let reference = Reference::hover_at(Vector3::zeros());
     let chart = ChartLoop::new(&controller, &reference);
-    let q = Mat::from_diagonal(&nalgebra::SVector::from(opts.q_diagonal));
     let a = ChartLoop::midpoint(
         &chart
             .jacobian_at_hover()
             .map_err(|e| CertifyFailure::Les(LesFailure::Evaluation(e.to_string())))?,
     );
+    let searched = if opts.search_q {
+        weights::search_q(&chart, &a, opts.shift_fraction, opts.lambda_fraction)
+    } else {
+        None
+    };
+    let (q_diag, p_choice) = match searched {
+        Some((b, score)) => (
+            weights::q_of_blocks(b),
+            format!(
+                "Q = diag({:.3} I, {:.3} I, {:.3} I, {:.3} I) (e_p, v, eta, omega blocks), searched to maximise the predicted certified volume (proxy log-volume {score:.2}); shifted Lyapunov equation",
+                b[0], b[1], b[2], b[3]
+            ),
+        ),
+        None => (
+            opts.q_diagonal,
+            "Q as given (q_diagonal); shifted Lyapunov equation".to_string(),
+        ),
+    };
+    let q = Mat::from_diagonal(&nalgebra::SVector::from(q_diag));
     let alpha = opts.shift_fraction * lyapunov::slowest_rate(&a).max(0.0);
     let les = certify_les(&chart, &q, alpha).map_err(CertifyFailure::Les)?;
     let p = les.p();
@@ -183,8 +233,25 @@ pub fn certify(
         boxes_examined: region.boxes_examined,
         inner_radius: region.inner_radius,
         les_margin: les.margin,
+        p_choice,
+        sampled: None,
+        ratio: None,
     };
-    let certificate = build_certificate(platform, gains, &chart, &les, &region, &ropts);
+    let mut summary = summary;
+    if let Some(so) = &opts.sampling {
+        let sl = sampled_level(&w, region.c, so);
+        summary.ratio = Some(region.c / sl.c);
+        summary.sampled = Some(sl);
+    }
+    let certificate = build_certificate(
+        platform,
+        gains,
+        &chart,
+        &les,
+        &region,
+        &ropts,
+        &summary.p_choice,
+    );
     Ok(Certified {
         les,
         region,
@@ -204,6 +271,7 @@ fn build_certificate(
     les: &LocalStability,
     region: &Region,
     ropts: &RegionOptions,
+    p_choice: &str,
 ) -> Certificate {
     let mat = |m: &Mat| -> Vec<Vec<String>> {
         (0..12)
@@ -230,6 +298,7 @@ fn build_certificate(
         lyapunov_factor: mat(&les.l),
         p_rounded: mat(&les.p()),
         q_diagonal: les.q.diagonal().iter().map(|x| exact(*x)).collect(),
+        p_choice: p_choice.into(),
         les_margin: exact(les.margin),
         lambda: exact(ropts.lambda),
         c: exact(region.c),

@@ -16,6 +16,7 @@
 use inari::Interval;
 use model::chart::IntervalMatrix;
 use model::interval::{interval, point};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::imat::negative_definite_margin;
@@ -132,7 +133,31 @@ pub fn residual_norm(w: &Whitened<'_>) -> Option<f64> {
     )
 }
 
+/// What examining one box found.
+enum Examined {
+    Outside,
+    Decreasing(f64),
+    Split(usize),
+}
+
+fn examine(w: &Whitened<'_>, c: f64, root: f64, path: &[u8], opts: &RegionOptions) -> Examined {
+    let y = box_of(root, path);
+    if min_norm_sq(&y) > c {
+        return Examined::Outside;
+    }
+    match decrease_margin(w, &y, opts) {
+        Some(mu) => Examined::Decreasing(mu),
+        None => Examined::Split(widest(&y)),
+    }
+}
+
 /// The partition proving V̇ ≤ −λV on {ρ² ≤ V ≤ c}, or `None` if the capped search does not close.
+///
+/// Breadth first: each generation of boxes is examined in parallel (rayon), the outcomes are consumed
+/// in the generation's order, and the leaves are sorted by path at the end (the depth-first pre-order
+/// of the tree), so the partition, ρ and the count are the same whatever the number of threads. The
+/// search fails as soon as the boxes examined would exceed `max_boxes` or a box needs a split beyond
+/// `max_depth` (the same condition as a depth-first search that completes).
 pub fn certify_level(
     w: &Whitened<'_>,
     c: f64,
@@ -141,45 +166,50 @@ pub fn certify_level(
 ) -> Option<Region> {
     let h0 = residual_norm(w)?;
     let root = point(c).sqrt().sup();
-    let mut stack: Vec<Vec<u8>> = vec![Vec::new()];
+    let mut generation: Vec<Vec<u8>> = vec![Vec::new()];
     let mut leaves = Vec::new();
     let mut examined = 0usize;
     let mut inner = 0.0f64;
-    while let Some(path) = stack.pop() {
-        examined += 1;
-        if examined > opts.max_boxes {
+    while !generation.is_empty() {
+        if examined + generation.len() > opts.max_boxes {
             return None;
         }
-        if examined % 64 == 0 {
-            progress(examined);
+        let outcomes: Vec<Examined> = generation
+            .par_iter()
+            .map(|path| examine(w, c, root, path, opts))
+            .collect();
+        examined += generation.len();
+        progress(examined);
+        let mut next = Vec::new();
+        for (path, outcome) in generation.into_iter().zip(outcomes) {
+            match outcome {
+                Examined::Outside => leaves.push(Leaf {
+                    path,
+                    verdict: LeafVerdict::Outside,
+                }),
+                Examined::Decreasing(mu) => {
+                    // Twice the bound the margin gives: slack for a checker that bounds h(0) its own way.
+                    inner = inner.max((point(4.0) * point(h0) / point(mu)).sup());
+                    leaves.push(Leaf {
+                        path,
+                        verdict: LeafVerdict::Decreasing,
+                    });
+                }
+                Examined::Split(d) => {
+                    if path.len() >= opts.max_depth {
+                        return None;
+                    }
+                    for side in [0u8, 1] {
+                        let mut child = path.clone();
+                        child.push(d as u8 * 2 + side);
+                        next.push(child);
+                    }
+                }
+            }
         }
-        let y = box_of(root, &path);
-        if min_norm_sq(&y) > c {
-            leaves.push(Leaf {
-                path,
-                verdict: LeafVerdict::Outside,
-            });
-            continue;
-        }
-        if let Some(mu) = decrease_margin(w, &y, opts) {
-            // Twice the bound the margin gives: slack for a checker that bounds h(0) its own way.
-            inner = inner.max((point(4.0) * point(h0) / point(mu)).sup());
-            leaves.push(Leaf {
-                path,
-                verdict: LeafVerdict::Decreasing,
-            });
-            continue;
-        }
-        if path.len() >= opts.max_depth {
-            return None;
-        }
-        let d = widest(&y);
-        for side in [1u8, 0] {
-            let mut child = path.clone();
-            child.push(d as u8 * 2 + side);
-            stack.push(child);
-        }
+        generation = next;
     }
+    leaves.sort_by(|a, b| a.path.cmp(&b.path));
     Some(Region {
         c,
         root_half_width: root,

@@ -54,23 +54,35 @@ fn issue_14_numbers_for_the_thesis() {
     .expect("a certified region");
     let el = t.elapsed();
     eprintln!("certify: {:?} in {:?}", r.summary, el);
+    eprintln!("{}", r.summary.comparison_line().expect("sampled"));
+}
+
+#[test]
+fn the_sampled_level_is_at_least_the_certified_one_and_seeded() {
+    let r = certify(
+        &Platform::thesis_quadrotor(),
+        &Gains::THESIS,
+        &CertifyOptions::small(),
+        &|_| {},
+    )
+    .expect("certified");
     let controller = HoverController::thesis();
     let chart = ChartLoop::new(&controller, &Reference::hover_at(Vector3::zeros()));
     let w = Whitened {
         chart: &chart,
         lt: r.les.l.transpose(),
     };
-    let t = std::time::Instant::now();
-    let n = std::env::var("HOVERPROOF_SAMPLES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1_000_000);
-    let cs = sampling::sampled_level(&w, 100.0 * r.summary.c, n, 1);
-    eprintln!(
-        "sampled level ({n} samples of a ball of 100 c): {cs:e} in {:?}; ratio certified/sampled = {:.3}",
-        t.elapsed(),
-        r.summary.c / cs
-    );
+    let o = sampling::SamplingOptions {
+        samples: 5000,
+        seed: 3,
+        bisection_steps: 4,
+    };
+    let s1 = sampling::sampled_level(&w, r.summary.c, &o);
+    assert!(s1.c >= r.summary.c && s1.c_violated > s1.c, "{s1:?}");
+    assert!(sampling::violated(&w, s1.c_violated, &o));
+    assert_eq!(s1, sampling::sampled_level(&w, r.summary.c, &o));
+    // Negative control: the sampler does see V̇ ≥ 0 far out.
+    assert!(sampling::violated(&w, 1e6, &o));
 }
 
 /// Independent of the proof: trajectories of the f64 closed loop (RK4 in the chart) from random points
@@ -114,6 +126,126 @@ fn trajectories_from_the_certified_set_converge_with_v_decreasing() {
         assert!(
             prev <= v0 * (-30.0 * r.summary.lambda).exp() * 1.01 + 1e-30,
             "{prev:e} vs {v0:e}"
+        );
+    }
+}
+
+/// Diagnostics of the region step (not a check): `--ignored --nocapture diagnose_region`.
+#[test]
+#[ignore]
+fn diagnose_region() {
+    use inari::Interval;
+    use nalgebra::SymmetricEigen;
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+    let controller = HoverController::thesis();
+    let chart = ChartLoop::new(&controller, &Reference::hover_at(Vector3::zeros()));
+    let a = ChartLoop::midpoint(&chart.jacobian_at_hover().unwrap());
+    let alpha = 0.5 * lyapunov::slowest_rate(&a);
+    let les = certify_les(&chart, &Mat::identity(), alpha).unwrap();
+    let w = Whitened {
+        chart: &chart,
+        lt: les.l.transpose(),
+    };
+    let pt = |z: &nalgebra::SVector<f64, 12>| {
+        let d = w
+            .dh_enclosure(&std::array::from_fn(|i| model::interval::point(z[i])))
+            .unwrap();
+        Mat::from_fn(|i, j| d[i][j].mid())
+    };
+    let n = pt(&nalgebra::SVector::zeros());
+    let mu0 = -SymmetricEigen::new(n + n.transpose()).eigenvalues.max();
+    eprintln!(
+        "alpha {alpha} mu0 {mu0} eig P {:?}",
+        SymmetricEigen::new(les.p()).eigenvalues
+    );
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    for k in 0..8 {
+        let c = 1e-7 * 10f64.powi(k);
+        let r = c.sqrt();
+        let (mut en, mut g) = (0.0f64, f64::NEG_INFINITY);
+        for s in 0..400 {
+            let gv = nalgebra::SVector::<f64, 12>::from_fn(|_, _| StandardNormal.sample(&mut rng));
+            let y = gv.normalize() * r;
+            if s < 40 {
+                en = en.max((pt(&(y * 0.999)) - n).norm()); // Frobenius ≥ spectral
+            }
+            g = g.max(2.0 * y.dot(&w.h(&y)) / y.norm_squared());
+        }
+        let cube = [model::interval::interval(-r, r).unwrap(); 12];
+        let iv = w.dh_enclosure(&cube);
+        let (rad, off) = match iv {
+            Ok(d) => {
+                let mid = Mat::from_fn(|i, j| d[i][j].mid());
+                let rad = Mat::from_fn(|i, j| d[i][j].rad());
+                (rad.norm(), (mid - n).norm())
+            }
+            Err(e) => (f64::NAN, {
+                eprintln!("  {e}");
+                f64::NAN
+            }),
+        };
+        // Variant (d): Df over the ellipsoid's bounding box in x, whitened by thin products (mid-rad).
+        let pinv = les.p().try_inverse().unwrap();
+        let lt = les.l.transpose();
+        let ltinv = lt.try_inverse().unwrap();
+        let xb: [Interval; 12] = std::array::from_fn(|i| {
+            let e = r * pinv[(i, i)].sqrt();
+            model::interval::interval(-e, e).unwrap()
+        });
+        let xc: [Interval; 12] = std::array::from_fn(|i| {
+            let e = r * (0..12).map(|j| ltinv[(i, j)].abs()).sum::<f64>();
+            model::interval::interval(-e, e).unwrap()
+        });
+        for (name, xbox) in [("ellipsoid box", xb), ("cube image", xc)] {
+            match chart.jacobian_enclosure(&xbox) {
+                Ok((_, df)) => {
+                    let radx = Mat::from_fn(|i, j| df[i][j].rad());
+                    let rad = lt.abs() * radx * ltinv.abs();
+                    let perron = SymmetricEigen::new((rad + rad.transpose()) * 0.5)
+                        .eigenvalues
+                        .max();
+                    eprintln!(
+                        "    x-{name}: |rad Dh|_F {:.3e} (spectral of sym |rad| {:.3e}); |rad Df|_F {:.3e}",
+                        rad.norm(),
+                        perron,
+                        radx.norm()
+                    );
+                }
+                Err(e) => eprintln!("    x-{name}: {e}"),
+            }
+        }
+        eprintln!(
+            "c {c:.1e} r {r:.2e}: sampled max|Dh(z)-N|_F {en:.3e}, sampled max Vdot/|y|^2 {g:.3e} ; interval cube: |rad|_F {rad:.3e} |mid-N|_F {off:.3e}"
+        );
+    }
+}
+
+/// Diagnostics: the searched Q against Q = I at a moderate budget (`--ignored --nocapture`).
+#[test]
+#[ignore]
+fn diagnose_q_search() {
+    for search in [false, true] {
+        let mut o = CertifyOptions::default();
+        o.search_q = search;
+        o.sampling = Some(sampling::SamplingOptions {
+            samples: 20_000,
+            seed: 1,
+            bisection_steps: 6,
+        });
+        o.region.max_boxes = std::env::var("HP_BOXES")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(300);
+        o.region.bisection_steps = 4;
+        let t = std::time::Instant::now();
+        let r =
+            certify(&Platform::thesis_quadrotor(), &Gains::THESIS, &o, &|_| {}).expect("certified");
+        eprintln!(
+            "search {search}: {:?} in {:?}\n  {}",
+            r.summary,
+            t.elapsed(),
+            r.summary.comparison_line().unwrap()
         );
     }
 }

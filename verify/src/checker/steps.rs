@@ -10,6 +10,7 @@ use model::interval::{IvDual, certified, interval, point};
 use model::{Gains, Platform, Reference};
 use nalgebra::{SMatrix, SVector, Vector3};
 use num_rational::BigRational;
+use rayon::prelude::*;
 
 use super::{CheckError, fail};
 
@@ -35,27 +36,48 @@ fn num(step: &'static str, field: &str, s: &str) -> Result<f64, CheckError> {
         .ok_or_else(|| fail(step, format!("{field}: '{s}' is not a finite number")))
 }
 
-/// −S ≻ μ I for every symmetric S in the interval matrix, by exact rationals on mid(−S) − (r + μ) I,
-/// r ≥ ‖S − mid S‖_F rigorous.
+/// −S ≻ μ I for every symmetric S in the interval matrix, by exact rationals on
+/// −mid(S) − diag(d) − μ I, where d_i = (Rv)_i / v_i (exactly, in rationals) for this module's own
+/// entrywise radius R ≥ |S − mid S| and a positive vector v (Collatz–Wielandt: xᵀEx ≤ Σ d_i x_i² for
+/// every symmetric |E| ≤ R; any v > 0 is valid, the Perron vector of R is the tight one).
 fn exact_negative_definite(s: &IntervalMatrix, mu: f64) -> bool {
-    let mut sum = point(0.0);
     let mid = Mat::from_fn(|i, j| s[i][j].convex_hull(s[j][i]).mid());
-    for i in 0..12 {
-        for j in 0..12 {
-            sum = sum + point((s[i][j] - point(mid[(i, j)])).mag()).sqr();
-        }
-    }
-    let r = sum.sqrt().sup();
-    if !r.is_finite() || !mu.is_finite() || mid.iter().any(|x| !x.is_finite()) {
+    let r = Mat::from_fn(|i, j| {
+        (s[i][j] - point(mid[(i, j)]))
+            .mag()
+            .max((s[j][i] - point(mid[(i, j)])).mag())
+    });
+    if !mu.is_finite() || mid.iter().chain(r.iter()).any(|x| !x.is_finite()) {
         return false;
     }
-    let shift = BigRational::from_float(r).unwrap() + BigRational::from_float(mu).unwrap();
+    let e = nalgebra::SymmetricEigen::new(r);
+    let top = e.eigenvectors.column(e.eigenvalues.imax()).map(f64::abs);
+    let vmax = top.max();
+    let v: Vec<f64> = (0..12)
+        .map(|i| {
+            if vmax > 0.0 && vmax.is_finite() {
+                top[i].max(1e-6 * vmax)
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let q = |x: f64| BigRational::from_float(x).unwrap();
+    let mu = q(mu);
     let m: Vec<Vec<BigRational>> = (0..12)
         .map(|i| {
+            let rv = (0..12).fold(BigRational::from_integer(0.into()), |acc, j| {
+                acc + q(r[(i, j)]) * q(v[j])
+            });
+            let d = rv / q(v[i]);
             (0..12)
                 .map(|j| {
-                    let v = -BigRational::from_float(mid[(i, j)]).unwrap();
-                    if i == j { v - shift.clone() } else { v }
+                    let x = -q(mid[(i, j)]);
+                    if i == j {
+                        x - d.clone() - mu.clone()
+                    } else {
+                        x
+                    }
                 })
                 .collect()
         })
@@ -365,11 +387,19 @@ pub fn run(cert: &Certificate) -> Result<CheckedValues, CheckError> {
         return Err(fail("inner radius", "need 0 < ρ² < c"));
     }
     let mu = (point(2.0) * point(residual(&ctx)?) / point(ctx.rho)).sup();
+    // In parallel; the first failing box in the file's order is reported (the same whatever the
+    // number of threads).
+    let results: Vec<Result<bool, CheckError>> = cert
+        .boxes
+        .par_iter()
+        .map(|b| {
+            let outside = b.verdict == bounds::certify::region::LeafVerdict::Outside;
+            step_box(&ctx, &b.path, outside, mu).map(|()| !outside)
+        })
+        .collect();
     let mut decreasing = 0;
-    for b in &cert.boxes {
-        let outside = b.verdict == bounds::certify::region::LeafVerdict::Outside;
-        step_box(&ctx, &b.path, outside, mu)?;
-        decreasing += usize::from(!outside);
+    for r in results {
+        decreasing += usize::from(r?);
     }
     Ok(CheckedValues {
         c: ctx.c,
