@@ -107,3 +107,57 @@ pub fn negative_definite_margin(s: &IntervalMatrix) -> Option<f64> {
     }
     None
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use model::interval::interval;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn the_diagonal_radius_bounds_every_quadratic_form_of_the_radius_class() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..50 {
+            let r = Mat::from_fn(|_, _| rng.random_range(0.0..1.0));
+            let r = (r + r.transpose()) * 0.5;
+            let d = radius_diagonal(&r, &perron_vector(&r));
+            let rho = SymmetricEigen::new(r).eigenvalues.max();
+            assert!(
+                d.iter().all(|x| *x >= rho * (1.0 - 1e-9)),
+                "{d:?} vs ρ {rho}"
+            );
+            assert!(
+                d.iter().all(|x| *x <= r.norm() * (1.0 + 1e-9)),
+                "{d:?} vs ‖R‖_F"
+            );
+            for _ in 0..20 {
+                let e = Mat::from_fn(|i, j| r[(i, j)] * rng.random_range(-1.0..1.0));
+                let e = Mat::from_fn(|i, j| if i <= j { e[(i, j)] } else { e[(j, i)] });
+                let x = nalgebra::SVector::<f64, 12>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                let bound: f64 = (0..12).map(|i| d[i] * x[i] * x[i]).sum();
+                assert!(x.dot(&(e * x)) <= bound + 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn negative_definiteness_is_proved_only_when_true() {
+        let mut s: IntervalMatrix = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let c = if i == j { -1.0 } else { 0.0 };
+                interval(c - 0.01, c + 0.01).unwrap()
+            })
+        });
+        let mu = negative_definite_margin(&s).expect("−I ± 0.01 is negative definite");
+        assert!(mu > 0.5 && mu < 1.0);
+        // Negative control: one diagonal entry reaching above 0.
+        s[4][4] = interval(-0.5, 0.2).unwrap();
+        assert!(negative_definite_margin(&s).is_none());
+        // And a positive eigenvalue hidden off the diagonal: [[−1, 2], [2, −1]] has eigenvalue 1.
+        let mut s2 = s;
+        s2[4][4] = interval(-1.0, -1.0).unwrap();
+        s2[0][1] = interval(2.0, 2.0).unwrap();
+        s2[1][0] = interval(2.0, 2.0).unwrap();
+        assert!(negative_definite_margin(&s2).is_none());
+    }
+}

@@ -56,6 +56,7 @@ impl Default for CertifyOptions {
                 max_boxes: 4000,
                 max_depth: 40,
                 bisection_steps: 8,
+                split: region::SplitRule::Sensitivity,
             },
             search_q: true,
             sampling: Some(SamplingOptions::default()),

@@ -10,8 +10,12 @@
 //!   ‖y‖ ≥ ρ_Y = 2‖h(0)‖/μ_Y. (h(0) is the rounding-level residual of the f64 platform constants:
 //!   ≈ 1e-15, so ρ is far below anything physical.)
 //!
-//! A box that is neither is split in half along its widest side (lowest index on ties). The search
-//! is capped; the bisection on c keeps the largest level whose partition closed.
+//! A box that is neither is split in half along the side that contributes most to the width of the
+//! enclosure: width_k × G_k, where G_k is the radius of the enclosure of the root cube flattened to
+//! its k-th side, per unit width (computed once per level; [`SplitRule::Sensitivity`]), or along the
+//! widest side ([`SplitRule::Widest`]); lowest index on ties. The search is capped; the bisection on c
+//! keeps the largest level whose partition closed. The split rule only decides which partition is
+//! tried: the checker re-verifies the leaves whatever rule produced them.
 
 use inari::Interval;
 use model::chart::IntervalMatrix;
@@ -19,7 +23,7 @@ use model::interval::{interval, point};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::imat::negative_definite_margin;
+use super::imat::{midpoint_and_radius, negative_definite_margin, perron_vector, radius_diagonal};
 use super::whitened::Whitened;
 
 /// Options of the branch-and-bound.
@@ -35,6 +39,20 @@ pub struct RegionOptions {
     pub max_depth: usize,
     /// Bisection steps on log c after bracketing.
     pub bisection_steps: usize,
+    /// Which side of a box is halved.
+    #[serde(default)]
+    pub split: SplitRule,
+}
+
+/// Which side of a box that neither closes nor lies outside is halved.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SplitRule {
+    /// The widest side.
+    Widest,
+    /// The side with the largest width × sensitivity of the enclosure's radius.
+    #[default]
+    Sensitivity,
 }
 
 /// One leaf of the partition: the path of halvings from the root (dimension·2 + upper-half bit).
@@ -140,14 +158,45 @@ enum Examined {
     Split(usize),
 }
 
-fn examine(w: &Whitened<'_>, c: f64, root: f64, path: &[u8], opts: &RegionOptions) -> Examined {
+/// G_k: the radius (largest Collatz–Wielandt bound) of the symmetric mean-value enclosure of the root
+/// cube flattened to its k-th side, per unit width; 1 for every side under [`SplitRule::Widest`] or
+/// when an evaluation fails (then the rule is the widest side).
+pub fn split_weights(w: &Whitened<'_>, root: f64, opts: &RegionOptions) -> [f64; 12] {
+    if opts.split == SplitRule::Widest {
+        return [1.0; 12];
+    }
+    let g: Option<Vec<f64>> = (0..12)
+        .into_par_iter()
+        .map(|k| {
+            let mut y = [point(0.0); 12];
+            y[k] = interval(-root, root)?;
+            let m = mean_value_jacobian(w, &y, &opts.t_splits)?;
+            let s: IntervalMatrix =
+                std::array::from_fn(|i| std::array::from_fn(|j| m[i][j] + m[j][i]));
+            let (_, r) = midpoint_and_radius(&s);
+            let d = radius_diagonal(&r, &perron_vector(&r));
+            let g = d.iter().fold(0.0f64, |a, x| a.max(*x)) / (2.0 * root);
+            g.is_finite().then_some(g.max(f64::MIN_POSITIVE))
+        })
+        .collect();
+    g.map_or([1.0; 12], |g| std::array::from_fn(|k| g[k]))
+}
+
+fn examine(
+    w: &Whitened<'_>,
+    c: f64,
+    root: f64,
+    path: &[u8],
+    opts: &RegionOptions,
+    weights: &[f64; 12],
+) -> Examined {
     let y = box_of(root, path);
     if min_norm_sq(&y) > c {
         return Examined::Outside;
     }
     match decrease_margin(w, &y, opts) {
         Some(mu) => Examined::Decreasing(mu),
-        None => Examined::Split(widest(&y)),
+        None => Examined::Split(split_side(&y, weights)),
     }
 }
 
@@ -166,6 +215,7 @@ pub fn certify_level(
 ) -> Option<Region> {
     let h0 = residual_norm(w)?;
     let root = point(c).sqrt().sup();
+    let weights = split_weights(w, root, opts);
     let mut generation: Vec<Vec<u8>> = vec![Vec::new()];
     let mut leaves = Vec::new();
     let mut examined = 0usize;
@@ -176,7 +226,7 @@ pub fn certify_level(
         }
         let outcomes: Vec<Examined> = generation
             .par_iter()
-            .map(|path| examine(w, c, root, path, opts))
+            .map(|path| examine(w, c, root, path, opts, &weights))
             .collect();
         examined += generation.len();
         progress(examined);
@@ -219,10 +269,10 @@ pub fn certify_level(
     })
 }
 
-fn widest(y: &[Interval; 12]) -> usize {
+fn split_side(y: &[Interval; 12], weights: &[f64; 12]) -> usize {
     let mut best = 0;
     for i in 1..12 {
-        if y[i].wid() > y[best].wid() {
+        if y[i].wid() * weights[i] > y[best].wid() * weights[best] {
             best = i;
         }
     }

@@ -225,9 +225,11 @@ fn diagnose_region() {
 #[test]
 #[ignore]
 fn diagnose_q_search() {
-    for search in [false, true] {
+    let split = [region::SplitRule::Widest, region::SplitRule::Sensitivity];
+    for (search, split) in [(false, split[0]), (true, split[0]), (true, split[1])] {
         let mut o = CertifyOptions::default();
         o.search_q = search;
+        o.region.split = split;
         o.sampling = Some(sampling::SamplingOptions {
             samples: 20_000,
             seed: 1,
@@ -248,4 +250,35 @@ fn diagnose_q_search() {
             r.summary.comparison_line().unwrap()
         );
     }
+}
+
+/// The same certificate bytes and the same sampled level whatever the number of threads.
+#[test]
+fn the_certificate_does_not_depend_on_the_thread_count() {
+    let mut o = CertifyOptions::small();
+    o.region.max_boxes = 48;
+    o.region.bisection_steps = 1;
+    o.sampling = Some(sampling::SamplingOptions {
+        samples: 3 * sampling::CHUNK + 17,
+        seed: 5,
+        bisection_steps: 2,
+    });
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                let r = certify(&Platform::thesis_quadrotor(), &Gains::THESIS, &o, &|_| {})
+                    .expect("certified");
+                (r.certificate.to_json(), r.summary.sampled)
+            })
+    };
+    let (one, s1) = run(1);
+    let (three, s3) = run(3);
+    assert_eq!(s1, s3);
+    assert!(
+        one == three,
+        "the certificate differs between 1 and 3 threads"
+    );
 }
