@@ -36,9 +36,9 @@ fn num(step: &'static str, field: &str, s: &str) -> Result<f64, CheckError> {
         .ok_or_else(|| fail(step, format!("{field}: '{s}' is not a finite number")))
 }
 
-/// −S ≻ μ I for every symmetric S in the interval matrix, by exact rationals on
-/// −mid(S) − diag(d) − μ I, where d_i = (Rv)_i / v_i (exactly, in rationals) for this module's own
-/// entrywise radius R ≥ |S − mid S| and a positive vector v (Collatz–Wielandt: xᵀEx ≤ Σ d_i x_i² for
+/// −S ≻ μ I for every symmetric S in the interval matrix, exactly (Sylvester's criterion in integers)
+/// on −mid(S) − diag(d), where d_i ≥ (Rv)_i / v_i + μ (rounded upward) for this module's own entrywise
+/// radius R ≥ |S − mid S| and a positive vector v (Collatz–Wielandt: xᵀEx ≤ Σ (Rv)_i/v_i x_i² for
 /// every symmetric |E| ≤ R; any v > 0 is valid, the Perron vector of R is the tight one).
 fn exact_negative_definite(s: &IntervalMatrix, mu: f64) -> bool {
     let mid = Mat::from_fn(|i, j| s[i][j].convex_hull(s[j][i]).mid());
@@ -62,19 +62,24 @@ fn exact_negative_definite(s: &IntervalMatrix, mu: f64) -> bool {
             }
         })
         .collect();
-    let q = |x: f64| BigRational::from_float(x).unwrap();
-    let mu = q(mu);
+    // d_i ≥ (Rv)_i / v_i rounded upward (inari); a larger d only makes the tested matrix smaller, so
+    // its positive definiteness still implies the claim. Every entry is then an f64: a dyadic rational.
+    let d: Vec<f64> = (0..12)
+        .map(|i| {
+            let rv = (0..12).fold(point(0.0), |acc, j| acc + point(r[(i, j)]) * point(v[j]));
+            (rv / point(v[i]) + point(mu)).sup()
+        })
+        .collect();
+    if d.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
     let m: Vec<Vec<BigRational>> = (0..12)
         .map(|i| {
-            let rv = (0..12).fold(BigRational::from_integer(0.into()), |acc, j| {
-                acc + q(r[(i, j)]) * q(v[j])
-            });
-            let d = rv / q(v[i]);
             (0..12)
                 .map(|j| {
-                    let x = -q(mid[(i, j)]);
+                    let x = -BigRational::from_float(mid[(i, j)]).unwrap();
                     if i == j {
-                        x - d.clone() - mu.clone()
+                        x - BigRational::from_float(d[i]).unwrap()
                     } else {
                         x
                     }
@@ -82,7 +87,48 @@ fn exact_negative_definite(s: &IntervalMatrix, mu: f64) -> bool {
                 .collect()
         })
         .collect();
-    bounds::exact::is_pd_exact(m)
+    is_pd_sylvester(m)
+}
+
+/// Positive definiteness of a symmetric matrix of dyadic rationals, exactly: scaled to integers by a
+/// common power of two, its leading principal minors by fraction-free (Bareiss) elimination must all
+/// be > 0 (Sylvester's criterion). Integer arithmetic with exact divisions: much cheaper than rational
+/// Gaussian elimination, whose numerators and denominators grow with gcd work at every step.
+fn is_pd_sylvester(m: Vec<Vec<BigRational>>) -> bool {
+    let n = m.len();
+    let two = BigRational::from_integer(2.into());
+    let mut scale = BigRational::from_integer(1.into());
+    let max_denom = m
+        .iter()
+        .flatten()
+        .map(|x| x.denom().bits())
+        .max()
+        .unwrap_or(0);
+    for _ in 0..max_denom {
+        scale = &scale * &two;
+    }
+    let mut a: Vec<Vec<BigRational>> = m
+        .into_iter()
+        .map(|row| row.into_iter().map(|x| x * &scale).collect())
+        .collect();
+    if a.iter().flatten().any(|x| !x.is_integer()) {
+        return false;
+    }
+    let zero = BigRational::from_integer(0.into());
+    let mut prev = BigRational::from_integer(1.into());
+    for k in 0..n {
+        if a[k][k] <= zero {
+            return false;
+        }
+        for i in k + 1..n {
+            for j in k + 1..n {
+                let v = (&a[i][j] * &a[k][k] - &a[i][k] * &a[k][j]) / &prev;
+                a[i][j] = v;
+            }
+        }
+        prev = a[k][k].clone();
+    }
+    true
 }
 
 /// This module's own whitening: x = L⁻ᵀ y by forward… back substitution on Lᵀ.
@@ -407,4 +453,33 @@ pub fn run(cert: &Certificate) -> Result<CheckedValues, CheckError> {
         boxes: cert.boxes.len(),
         decreasing,
     })
+}
+
+#[cfg(test)]
+mod exact_tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn sylvester_in_integers_agrees_with_rational_elimination() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+        let mut agreed = [0usize; 2];
+        for _ in 0..200 {
+            let b = Mat::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let shift = rng.random_range(-1.0..3.0);
+            let a = b * b.transpose() * 0.2 + Mat::identity() * shift;
+            let q: Vec<Vec<BigRational>> = (0..12)
+                .map(|i| {
+                    (0..12)
+                        .map(|j| BigRational::from_float(a[(i, j)]).unwrap())
+                        .collect()
+                })
+                .collect();
+            let exact = bounds::exact::is_pd_exact(q.clone());
+            assert_eq!(is_pd_sylvester(q), exact);
+            agreed[usize::from(exact)] += 1;
+        }
+        // Both outcomes occurred (the test is not vacuous).
+        assert!(agreed[0] > 0 && agreed[1] > 0, "{agreed:?}");
+    }
 }
