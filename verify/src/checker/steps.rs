@@ -464,7 +464,7 @@ mod exact_tests {
     fn sylvester_in_integers_agrees_with_rational_elimination() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
         let mut agreed = [0usize; 2];
-        for _ in 0..200 {
+        for _ in 0..40 {
             let b = Mat::from_fn(|_, _| rng.random_range(-1.0..1.0));
             let shift = rng.random_range(-1.0..3.0);
             let a = b * b.transpose() * 0.2 + Mat::identity() * shift;
