@@ -10,6 +10,7 @@ use model::interval::{IvDual, certified, interval, point};
 use model::{Gains, Platform, Reference};
 use nalgebra::{SMatrix, SVector, Vector3};
 use num_rational::BigRational;
+use rayon::prelude::*;
 
 use super::{CheckError, fail};
 
@@ -35,32 +36,99 @@ fn num(step: &'static str, field: &str, s: &str) -> Result<f64, CheckError> {
         .ok_or_else(|| fail(step, format!("{field}: '{s}' is not a finite number")))
 }
 
-/// −S ≻ μ I for every symmetric S in the interval matrix, by exact rationals on mid(−S) − (r + μ) I,
-/// r ≥ ‖S − mid S‖_F rigorous.
+/// −S ≻ μ I for every symmetric S in the interval matrix, exactly (Sylvester's criterion in integers)
+/// on −mid(S) − diag(d), where d_i ≥ (Rv)_i / v_i + μ (rounded upward) for this module's own entrywise
+/// radius R ≥ |S − mid S| and a positive vector v (Collatz–Wielandt: xᵀEx ≤ Σ (Rv)_i/v_i x_i² for
+/// every symmetric |E| ≤ R; any v > 0 is valid, the Perron vector of R is the tight one).
 fn exact_negative_definite(s: &IntervalMatrix, mu: f64) -> bool {
-    let mut sum = point(0.0);
     let mid = Mat::from_fn(|i, j| s[i][j].convex_hull(s[j][i]).mid());
-    for i in 0..12 {
-        for j in 0..12 {
-            sum = sum + point((s[i][j] - point(mid[(i, j)])).mag()).sqr();
-        }
-    }
-    let r = sum.sqrt().sup();
-    if !r.is_finite() || !mu.is_finite() || mid.iter().any(|x| !x.is_finite()) {
+    let r = Mat::from_fn(|i, j| {
+        (s[i][j] - point(mid[(i, j)]))
+            .mag()
+            .max((s[j][i] - point(mid[(i, j)])).mag())
+    });
+    if !mu.is_finite() || mid.iter().chain(r.iter()).any(|x| !x.is_finite()) {
         return false;
     }
-    let shift = BigRational::from_float(r).unwrap() + BigRational::from_float(mu).unwrap();
+    let e = nalgebra::SymmetricEigen::new(r);
+    let top = e.eigenvectors.column(e.eigenvalues.imax()).map(f64::abs);
+    let vmax = top.max();
+    let v: Vec<f64> = (0..12)
+        .map(|i| {
+            if vmax > 0.0 && vmax.is_finite() {
+                top[i].max(1e-6 * vmax)
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    // d_i ≥ (Rv)_i / v_i rounded upward (inari); a larger d only makes the tested matrix smaller, so
+    // its positive definiteness still implies the claim. Every entry is then an f64: a dyadic rational.
+    let d: Vec<f64> = (0..12)
+        .map(|i| {
+            let rv = (0..12).fold(point(0.0), |acc, j| acc + point(r[(i, j)]) * point(v[j]));
+            (rv / point(v[i]) + point(mu)).sup()
+        })
+        .collect();
+    if d.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
     let m: Vec<Vec<BigRational>> = (0..12)
         .map(|i| {
             (0..12)
                 .map(|j| {
-                    let v = -BigRational::from_float(mid[(i, j)]).unwrap();
-                    if i == j { v - shift.clone() } else { v }
+                    let x = -BigRational::from_float(mid[(i, j)]).unwrap();
+                    if i == j {
+                        x - BigRational::from_float(d[i]).unwrap()
+                    } else {
+                        x
+                    }
                 })
                 .collect()
         })
         .collect();
-    bounds::exact::is_pd_exact(m)
+    is_pd_sylvester(m)
+}
+
+/// Positive definiteness of a symmetric matrix of dyadic rationals, exactly: scaled to integers by a
+/// common power of two, its leading principal minors by fraction-free (Bareiss) elimination must all
+/// be > 0 (Sylvester's criterion). Integer arithmetic with exact divisions: much cheaper than rational
+/// Gaussian elimination, whose numerators and denominators grow with gcd work at every step.
+fn is_pd_sylvester(m: Vec<Vec<BigRational>>) -> bool {
+    let n = m.len();
+    let two = BigRational::from_integer(2.into());
+    let mut scale = BigRational::from_integer(1.into());
+    let max_denom = m
+        .iter()
+        .flatten()
+        .map(|x| x.denom().bits())
+        .max()
+        .unwrap_or(0);
+    for _ in 0..max_denom {
+        scale = &scale * &two;
+    }
+    let mut a: Vec<Vec<BigRational>> = m
+        .into_iter()
+        .map(|row| row.into_iter().map(|x| x * &scale).collect())
+        .collect();
+    if a.iter().flatten().any(|x| !x.is_integer()) {
+        return false;
+    }
+    let zero = BigRational::from_integer(0.into());
+    let mut prev = BigRational::from_integer(1.into());
+    for k in 0..n {
+        if a[k][k] <= zero {
+            return false;
+        }
+        for i in k + 1..n {
+            for j in k + 1..n {
+                let v = (&a[i][j] * &a[k][k] - &a[i][k] * &a[k][j]) / &prev;
+                a[i][j] = v;
+            }
+        }
+        prev = a[k][k].clone();
+    }
+    true
 }
 
 /// This module's own whitening: x = L⁻ᵀ y by forward… back substitution on Lᵀ.
@@ -365,11 +433,19 @@ pub fn run(cert: &Certificate) -> Result<CheckedValues, CheckError> {
         return Err(fail("inner radius", "need 0 < ρ² < c"));
     }
     let mu = (point(2.0) * point(residual(&ctx)?) / point(ctx.rho)).sup();
+    // In parallel; the first failing box in the file's order is reported (the same whatever the
+    // number of threads).
+    let results: Vec<Result<bool, CheckError>> = cert
+        .boxes
+        .par_iter()
+        .map(|b| {
+            let outside = b.verdict == bounds::certify::region::LeafVerdict::Outside;
+            step_box(&ctx, &b.path, outside, mu).map(|()| !outside)
+        })
+        .collect();
     let mut decreasing = 0;
-    for b in &cert.boxes {
-        let outside = b.verdict == bounds::certify::region::LeafVerdict::Outside;
-        step_box(&ctx, &b.path, outside, mu)?;
-        decreasing += usize::from(!outside);
+    for r in results {
+        decreasing += usize::from(r?);
     }
     Ok(CheckedValues {
         c: ctx.c,
@@ -377,4 +453,33 @@ pub fn run(cert: &Certificate) -> Result<CheckedValues, CheckError> {
         boxes: cert.boxes.len(),
         decreasing,
     })
+}
+
+#[cfg(test)]
+mod exact_tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn sylvester_in_integers_agrees_with_rational_elimination() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+        let mut agreed = [0usize; 2];
+        for _ in 0..40 {
+            let b = Mat::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let shift = rng.random_range(-1.0..3.0);
+            let a = b * b.transpose() * 0.2 + Mat::identity() * shift;
+            let q: Vec<Vec<BigRational>> = (0..12)
+                .map(|i| {
+                    (0..12)
+                        .map(|j| BigRational::from_float(a[(i, j)]).unwrap())
+                        .collect()
+                })
+                .collect();
+            let exact = bounds::exact::is_pd_exact(q.clone());
+            assert_eq!(is_pd_sylvester(q), exact);
+            agreed[usize::from(exact)] += 1;
+        }
+        // Both outcomes occurred (the test is not vacuous).
+        assert!(agreed[0] > 0 && agreed[1] > 0, "{agreed:?}");
+    }
 }
