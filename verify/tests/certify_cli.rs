@@ -12,7 +12,7 @@ fn certify_writes_a_certificate_that_check_accepts_and_a_tampered_one_it_rejects
     let dir = tempfile::tempdir().unwrap();
     let cert = dir.path().join("c.json");
     let out = hoverproof()
-        .args(["certify", "--max-boxes", "4", "--json"])
+        .args(["certify", "--max-boxes", "4", "--samples", "2000", "--json"])
         .arg(&cert)
         .output()
         .unwrap();
@@ -26,6 +26,10 @@ fn certify_writes_a_certificate_that_check_accepts_and_a_tampered_one_it_rejects
     assert!(
         stdout.contains("largest attitude error at rest"),
         "{stdout}"
+    );
+    assert!(
+        stdout.contains("vs sampled c") && stdout.contains("2000 samples"),
+        "the sampled comparison is printed: {stdout}"
     );
     let ok = hoverproof().arg("check").arg(&cert).output().unwrap();
     assert_eq!(
@@ -170,6 +174,8 @@ fn certify_out_writes_the_figure_and_the_simulation_test() {
             "certify",
             "--max-boxes",
             "4",
+            "--samples",
+            "0",
             "--mc-samples",
             "6",
             "--flights",

@@ -36,6 +36,9 @@ pub struct CertifyArgs {
     /// λ as a fraction of the linear decay rate of V, in (0, 1).
     #[arg(long, default_value_t = 0.5)]
     pub lambda_fraction: f64,
+    /// Samples of {V ≤ c} per tested level of the sampled comparison (same P); 0 = no comparison.
+    #[arg(long, default_value_t = 1_000_000, value_name = "N")]
+    pub samples: usize,
     /// With --out: Monte-Carlo starts per panel of certified_region.svg (4 panels).
     #[arg(long, default_value_t = 300, value_name = "N")]
     pub mc_samples: usize,
@@ -96,6 +99,9 @@ pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
     if args.mc_samples > 1_000_000 {
         return Err(CliError::input("--mc-samples", "must be at most 1000000"));
     }
+    if args.samples > 100_000_000 {
+        return Err(CliError::input("--samples", "must be at most 100000000"));
+    }
     if args.flights > 1_000_000 {
         return Err(CliError::input("--flights", "must be at most 1000000"));
     }
@@ -108,6 +114,14 @@ pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
     let mut opts = CertifyOptions::default();
     opts.region.max_boxes = args.max_boxes;
     opts.lambda_fraction = args.lambda_fraction;
+    opts.sampling = match (opts.sampling.take(), args.samples) {
+        (_, 0) => None,
+        (Some(mut o), n) => {
+            o.samples = n;
+            Some(o)
+        }
+        (None, _) => None,
+    };
     // One bar per level of the bisection on c, up to the box budget (a count that does not grow
     // starts a new level: within a level it grows); the callback only reads and
     // writes atomics and the (Sync) bar, so it also serves a parallel branch-and-bound.
@@ -165,19 +179,19 @@ pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
                 s.rate_rad_s
             );
             println!(
-                "  partition: {} boxes ({} examined at the final level)",
-                s.boxes, s.boxes_examined
+                "  partition: {} boxes ({} examined at the final level); P: {}",
+                s.boxes, s.boxes_examined, s.p_choice
             );
+            if let Some(line) = s.comparison_line() {
+                println!("  {line}");
+            }
             let json = c.certificate.to_json();
             let mut targets: Vec<PathBuf> = args.json.iter().cloned().collect();
             if let Some(dir) = &args.out {
                 targets.push(dir.join("certificate.json"));
             }
             for t in targets {
-                std::fs::write(&t, &json).map_err(|e| CliError::Io {
-                    path: t.display().to_string(),
-                    message: e.to_string(),
-                })?;
+                crate::cmd::output::write_atomic(&t, json.as_bytes())?;
                 println!("certificate: {}", t.display());
             }
             if let Some(dir) = &args.out {
