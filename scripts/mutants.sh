@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# Mutation testing, one stratified sample of one crate (docs/mutants.md).
+#
+#   scripts/mutants.sh CRATE K/N [--list]     e.g.  scripts/mutants.sh verify 0/50
+#
+# Sample: the crate's mutants in cargo-mutants' order (file, then position), minus the combinatorial
+# function-body replacements (a function whose replacement values form a cross product of more than
+# 30 candidates, i.e. tuple returns: 10,000 for fuzz's Point::vectors alone) and, in verify, the CLI
+# plumbing (src/cmd/, src/main.rs, tested by the CLI tests this recipe does not run); then mutant i is
+# in shard K/N when i mod N = K (cargo-mutants' round-robin), so every file and function is sampled in
+# proportion. Shards K = 0..N-1 partition the population.
+#
+# Pass 1, per file: model, bounds, fuzz: the crate's whole suite (≈ 15 s for model; the build dominates);
+# verify: every lib unit test (≈ 9 s; a module's tests can sit in a sibling `tests` module, e.g.
+# checker::tests for checker/steps.rs) plus the verdict snapshot of only the claims whose check the
+# file defines (verify/tests/mutants_snapshot.rs with MUTANTS_MODULE), instead of the full audit. Pass 2: every mutant pass 1 missed, with the
+# crate's whole test suite (`cargo nextest run -p CRATE`: every unit and integration test, in verify the
+# full audit snapshots and the CLI tests), so a mutant counts as missed only if the full suite misses it.
+#
+# Runs --in-place in this checkout (no tree copy; needs a built target/) under nice -n 19, one
+# cargo job. An interrupted run can leave a mutated source file: check `git diff` afterwards.
+set -euo pipefail
+crate=${1:?crate: model, bounds, fuzz or verify}
+shard=${2:?shard K/N, e.g. 0/50}
+list_only=${3:-}
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+export CARGO_BUILD_JOBS=${CARGO_BUILD_JOBS:-1}
+out=${MUTANTS_OUT:-$root/target/mutants}/$crate-${shard/\//-of-}
+mkdir -p "$out"
+mutants=(nice -n 19 cargo mutants --in-place --no-shuffle --test-tool nextest)
+excludes=()
+[ "$crate" = verify ] && excludes=(-e 'verify/src/cmd/**' -e verify/src/main.rs)
+
+# The sample: name and file of each mutant, one a line (tab-separated).
+"${mutants[@]}" --list -p "$crate" "${excludes[@]}" > "$out/all.txt"
+python3 - "$out" "$shard" <<'PY'
+import json, sys, collections
+out, shard = sys.argv[1], sys.argv[2]
+k, n = map(int, shard.split('/'))
+names = [line.rstrip("\n") for line in open(f"{out}/all.txt") if line.strip()]
+def body(nm):  # "file:l:c: replace f -> T with V": the function-body group
+    return nm.split(" with ", 1)[0] if " -> " in nm and " replace " in nm else None
+groups = collections.Counter(body(x) for x in names if body(x))
+big = {g for g, c in groups.items() if c > 30}
+kept = [x for x in names if body(x) not in big]
+sample = [x for i, x in enumerate(kept) if i % n == k]
+with open(f"{out}/population.txt", "w") as f:
+    f.write(f"listed {len(names)}, excluded {len(names) - len(kept)} in {len(big)} cross-product bodies, population {len(kept)}, sample {len(sample)}\n")
+    for g in sorted(big):
+        f.write(f"excluded: {g} ({groups[g]})\n")
+with open(f"{out}/sample.tsv", "w") as f:
+    for x in sample:
+        f.write(x.split(":", 1)[0] + "\t" + x + "\n")
+PY
+cat "$out/population.txt" | head -1
+[ "$list_only" = --list ] && { cut -f2 "$out/sample.tsv"; exit 0; }
+
+# cargo-mutants' regexes: escape the metacharacters (what regex::escape escapes).
+regex_of() { sed -e 's/[][\\.+*?(){}|^$#&~-]/\\&/g' -e 's/^/^/' -e 's/$/$/'; }
+module_of() {  # crate/src/a/b.rs -> a::b ; a/mod.rs -> a ; lib.rs -> "" (every lib test)
+  local p=${1#"$crate"/src/}; p=${p%.rs}; p=${p%/mod}; [ "$p" = lib ] && p=""; echo "${p//\//::}"
+}
+
+# run DIR FILE-ARGS TARGETS FILTER-ARGS...: one cargo-mutants invocation over the names in DIR/names.txt.
+# TARGETS (e.g. "--lib --test=audit") go to the build and the test phase (--cargo-arg); FILTER-ARGS
+# (a nextest filterset) to the test phase only.
+run() {
+  local dir=$1 files=$2 targets=() t; shift 2
+  for t in $1; do targets+=(--cargo-arg="$t"); done; shift
+  local res=(); while IFS= read -r r; do res+=(-F "$r"); done < <(regex_of < "$dir/names.txt")
+  "${mutants[@]}" -p "$crate" "${excludes[@]}" --baseline=skip --timeout 300 --build-timeout 900 \
+      --output "$dir" $files "${targets[@]}" "${res[@]}" \
+      -E 'delete field' -- "$@" > "$dir/log.txt" 2>&1 || true
+}
+
+for file in $(cut -f1 "$out/sample.tsv" | sort -u); do
+  dir=$out/pass1/$(echo "$file" | tr / _)
+  mkdir -p "$dir"
+  [ -f "$dir/mutants.out/outcomes.json" ] && continue   # resumable: a finished file is kept
+  awk -F'\t' -v f="$file" '$1 == f { print $2 }' "$out/sample.tsv" > "$dir/names.txt"
+  mod=$(module_of "$file")
+  if [ "$crate" = verify ]; then
+    MUTANTS_MODULE=$mod run "$dir" "-f $file" "--lib --test=mutants_snapshot" \
+        -E "kind(lib) | binary(mutants_snapshot)"
+  else
+    run "$dir" "-f $file" ""
+  fi
+  echo "$(date -u +%T) $file: $(cat "$dir"/mutants.out/{caught,missed,timeout,unviable}.txt 2>/dev/null | wc -l) done"
+done
+
+# Pass 2: the missed, with the whole suite.
+dir=$out/pass2; mkdir -p "$dir"
+cat "$out"/pass1/*/mutants.out/missed.txt 2>/dev/null | sed 's/^\(.*\)$/\1/' > "$dir/names.txt" || true
+if [ -s "$dir/names.txt" ] && [ ! -f "$dir/mutants.out/outcomes.json" ]; then
+  run "$dir" "" ""
+fi
+python3 "$root/scripts/mutants_tally.py" "$out"
