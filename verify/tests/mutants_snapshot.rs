@@ -96,6 +96,12 @@ fn check_modules() -> BTreeMap<String, String> {
             let Some(id) = id.strip_prefix('"').and_then(|s| s.strip_suffix('"')) else {
                 continue;
             };
+            // Entries name their check as `check!(module::name)` (the doc-line test reads the name).
+            let check = check
+                .strip_prefix("check!(")
+                .and_then(|c| c.strip_suffix(')'))
+                .unwrap_or(check)
+                .trim();
             let path: Vec<&str> = check.split("::").collect();
             let module = if path[0] == "crate" {
                 path[1..path.len() - 1].join("::")
