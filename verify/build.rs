@@ -6,10 +6,10 @@ use std::process::Command;
 fn main() {
     let git_dir = Path::new("../.git");
     println!("cargo:rerun-if-changed=../.git/HEAD");
-    if let Ok(head) = std::fs::read_to_string(git_dir.join("HEAD")) {
-        if let Some(reference) = head.trim().strip_prefix("ref: ") {
-            println!("cargo:rerun-if-changed=../.git/{reference}");
-        }
+    if let Ok(head) = std::fs::read_to_string(git_dir.join("HEAD"))
+        && let Some(reference) = head.trim().strip_prefix("ref: ")
+    {
+        println!("cargo:rerun-if-changed=../.git/{reference}");
     }
     println!("cargo:rerun-if-env-changed=HOVERPROOF_GIT_REVISION");
     let revision = std::env::var("HOVERPROOF_GIT_REVISION").ok().or_else(|| {

@@ -7,6 +7,10 @@
 //! of Sec. 7.2), [`tuning`] (Sec. 8.2 (ii)), [`synthesis`] (search of 𝒢), [`maps`] (Figs. 7.3–7.4),
 //! [`exact`] (App. E in rational arithmetic) and [`report`] (what `hoverproof gains` prints).
 
+// `!(x > 0.0)` is deliberate throughout: it is true for NaN, so a NaN fails the test it guards
+// (`x <= 0.0` would let it through). Index loops over small fixed matrices read like the formulas.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 pub mod certified;
 pub mod certify;
 pub mod conditions;

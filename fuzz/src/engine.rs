@@ -68,10 +68,10 @@ impl Budget {
         if self.samples == 0 {
             return Err(FuzzError::invalid("samples", "must be >= 1", 0.0));
         }
-        if let Some(s) = self.seconds {
-            if !(s.is_finite() && s > 0.0) {
-                return Err(FuzzError::invalid("seconds", "must be finite and > 0", s));
-            }
+        if let Some(s) = self.seconds
+            && !(s.is_finite() && s > 0.0)
+        {
+            return Err(FuzzError::invalid("seconds", "must be finite and > 0", s));
         }
         Ok(())
     }

@@ -9,7 +9,7 @@
 //! (‖e_p‖ falls below 5 cm only ≈ 7.5 s after the failure), so a 10 s hover cannot meet the criterion
 //! with them: measured, not assumed — see `thesis_gains_need_more_than_eight_seconds`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use model::analysis::{Analysis, HoverOptions};
 use model::simulation::failure::{FailureSpec, ReconfigurationStatus};
@@ -35,11 +35,11 @@ const STIFF: Gains = Gains {
     kw: 1.0,
 };
 
-fn hover_with_failure(path: &PathBuf, rotor: usize, delay: Option<f64>) -> Summary {
+fn hover_with_failure(path: &Path, rotor: usize, delay: Option<f64>) -> Summary {
     fly(path, rotor, delay, 10.0, STIFF)
 }
 
-fn fly(path: &PathBuf, rotor: usize, delay: Option<f64>, duration: f64, gains: Gains) -> Summary {
+fn fly(path: &Path, rotor: usize, delay: Option<f64>, duration: f64, gains: Gains) -> Summary {
     let mut sc = Scenario::hover(duration);
     sc.gains = gains;
     sc.platform = path.display().to_string();

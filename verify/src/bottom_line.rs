@@ -527,13 +527,13 @@ fn prop_6_1(view: &AuditView, local: Option<&LocalFacts>, adm: &Admissibility) -
             adm.answer.because
         ));
     }
-    if let Some(s) = &support {
-        if !s.unsupported_by.is_empty() {
-            because.push(format!(
-                "its derivation rests on {} root finding(s)",
-                s.unsupported_by.len()
-            ));
-        }
+    if let Some(s) = &support
+        && !s.unsupported_by.is_empty()
+    {
+        because.push(format!(
+            "its derivation rests on {} root finding(s)",
+            s.unsupported_by.len()
+        ));
     }
     if because.is_empty() {
         because.push("its premises hold for these gains and every step it rests on stands".into());

@@ -36,10 +36,8 @@ fn basis_invariant(mut v: Value) -> Value {
 
 fn normalise(v: &mut Value) {
     match v {
-        Value::Number(x) => {
-            if x.as_f64().is_some_and(|f| f.abs() < 1e-12 && f != 0.0) {
-                *v = json!(0.0);
-            }
+        Value::Number(x) if x.as_f64().is_some_and(|f| f.abs() < 1e-12 && f != 0.0) => {
+            *v = json!(0.0);
         }
         Value::Array(items) => items.iter_mut().for_each(normalise),
         Value::Object(map) => {

@@ -64,10 +64,10 @@ fn module_graph(files: &[(String, String)]) -> DiGraphMap<&str, ()> {
     for (m, text) in files {
         g.add_node(m.as_str());
         for used in used_modules(text) {
-            if let Some((target, _)) = files.iter().find(|(n, _)| *n == used) {
-                if target != m {
-                    g.add_edge(m.as_str(), target.as_str(), ());
-                }
+            if let Some((target, _)) = files.iter().find(|(n, _)| *n == used)
+                && target != m
+            {
+                g.add_edge(m.as_str(), target.as_str(), ());
             }
         }
     }

@@ -54,7 +54,7 @@ pub fn interval_cholesky_pd(a: &IntervalMatrix) -> bool {
     for k in 0..12 {
         let mut d = a[k][k];
         for j in 0..k {
-            d = d - l[k][j].sqr();
+            d -= l[k][j].sqr();
         }
         if d.is_empty() || d.inf() <= 0.0 {
             return false;
@@ -63,7 +63,7 @@ pub fn interval_cholesky_pd(a: &IntervalMatrix) -> bool {
         for i in k + 1..12 {
             let mut v = a[i][k].convex_hull(a[k][i]);
             for j in 0..k {
-                v = v - l[i][j] * l[k][j];
+                v -= l[i][j] * l[k][j];
             }
             l[i][k] = v / l[k][k];
         }

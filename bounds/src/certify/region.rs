@@ -120,7 +120,7 @@ pub fn mean_value_jacobian(
         let dt = point(t_splits[k + 1]) - point(t_splits[k]);
         for i in 0..12 {
             for j in 0..12 {
-                m[i][j] = m[i][j] + dt * dh[i][j];
+                m[i][j] += dt * dh[i][j];
             }
         }
     }

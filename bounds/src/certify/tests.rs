@@ -227,8 +227,10 @@ fn diagnose_region() {
 fn diagnose_q_search() {
     let split = [region::SplitRule::Widest, region::SplitRule::Sensitivity];
     for (search, split) in [(false, split[0]), (true, split[0]), (true, split[1])] {
-        let mut o = CertifyOptions::default();
-        o.search_q = search;
+        let mut o = CertifyOptions {
+            search_q: search,
+            ..CertifyOptions::default()
+        };
         o.region.split = split;
         o.sampling = Some(sampling::SamplingOptions {
             samples: 20_000,

@@ -27,7 +27,7 @@ impl<const N: usize> Add for Ival<N> {
     fn add(self, o: Self) -> Self {
         let mut d = self.d;
         for (a, b) in d.iter_mut().zip(o.d) {
-            *a = *a + b;
+            *a += b;
         }
         Ival {
             re: self.re + o.re,
@@ -42,7 +42,7 @@ impl<const N: usize> Sub for Ival<N> {
     fn sub(self, o: Self) -> Self {
         let mut d = self.d;
         for (a, b) in d.iter_mut().zip(o.d) {
-            *a = *a - b;
+            *a -= b;
         }
         Ival {
             re: self.re - o.re,
@@ -197,7 +197,7 @@ impl<const N: usize> Ival<N> {
     fn chain(self, re: Interval, slope: Interval) -> Self {
         let mut d = self.d;
         for a in d.iter_mut() {
-            *a = *a * slope;
+            *a *= slope;
         }
         Ival { re: check(re), d }
     }
@@ -272,7 +272,7 @@ impl<const N: usize> Ival<N> {
         let mut k = n.unsigned_abs();
         while k > 0 {
             if k & 1 == 1 {
-                acc = acc * base;
+                acc *= base;
             }
             base = base.isqr();
             k >>= 1;

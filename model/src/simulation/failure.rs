@@ -71,14 +71,14 @@ impl FailureSpec {
                 self.time,
             ));
         }
-        if let Some(d) = self.reconfigure_delay {
-            if !(d.is_finite() && d >= 0.0) {
-                return Err(ModelError::invalid(
-                    "failure.reconfigure_delay",
-                    "must be finite and >= 0",
-                    d,
-                ));
-            }
+        if let Some(d) = self.reconfigure_delay
+            && !(d.is_finite() && d >= 0.0)
+        {
+            return Err(ModelError::invalid(
+                "failure.reconfigure_delay",
+                "must be finite and >= 0",
+                d,
+            ));
         }
         Ok(())
     }

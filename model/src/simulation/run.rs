@@ -175,12 +175,11 @@ impl Simulator {
 
         for k in 0..=steps {
             let t = k as f64 * period;
-            if let Some(f) = failure {
-                if f.reconfigure_step == Some(k) {
-                    if let Some(rc) = f.reconfigured.as_ref() {
-                        c = rc;
-                    }
-                }
+            if let Some(f) = failure
+                && f.reconfigure_step == Some(k)
+                && let Some(rc) = f.reconfigured.as_ref()
+            {
+                c = rc;
             }
             let feedforward = match sc.controller {
                 AttitudeLaw::Thesis => None,

@@ -17,7 +17,8 @@ fn builtins_validate_and_round_trip_through_toml() {
 #[test]
 fn bad_fields_are_named() {
     let base = Scenario::builtin("7.3.1").unwrap();
-    let cases: Vec<(Box<dyn Fn(&mut Scenario)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut Scenario)>;
+    let cases: Vec<(Edit, &str)> = vec![
         (Box::new(|s| s.duration = -1.0), "duration"),
         (Box::new(|s| s.control_period = f64::NAN), "control_period"),
         (Box::new(|s| s.control_period = 100.0), "control_period"),

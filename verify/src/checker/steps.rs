@@ -138,7 +138,7 @@ fn unwhiten<const N: usize>(l: &Mat, y: &SVector<IvDual<N>, 12>) -> SVector<IvDu
         let mut acc = y[i];
         for j in i + 1..12 {
             // (Lᵀ)_ij = L_ji.
-            acc = acc - IvDual::from_f64(l[(j, i)]) * x[j];
+            acc -= IvDual::from_f64(l[(j, i)]) * x[j];
         }
         x[i] = acc / IvDual::from_f64(l[(i, i)]);
     }
@@ -351,7 +351,7 @@ fn residual(ctx: &Ctx) -> Result<f64, CheckError> {
     let mut sum = point(0.0);
     for i in 0..12 {
         let hi = (0..12).fold(point(0.0), |acc, j| acc + point(ctx.l[(j, i)]) * f0[j]);
-        sum = sum + point(hi.mag()).sqr();
+        sum += point(hi.mag()).sqr();
     }
     Ok(sum.sqrt().sup())
 }
@@ -397,7 +397,7 @@ fn step_box(ctx: &Ctx, path: &[u8], outside: bool, mu: f64) -> Result<(), CheckE
         let dt = point(ctx.t[k + 1]) - point(ctx.t[k]);
         for i in 0..12 {
             for j in 0..12 {
-                m[i][j] = m[i][j] + dt * h[i].d[j];
+                m[i][j] += dt * h[i].d[j];
             }
         }
     }

@@ -72,7 +72,7 @@ fn a_larger_c_is_rejected() {
     let mut c = cert();
     c.c = format!("{:?}", 1e4 * v);
     c.root_half_width = format!("{:?}", (1e4 * v).sqrt() * 1.001);
-    assert_ne!(check(&c.seal()).is_ok(), true);
+    assert!(check(&c.seal()).is_err());
 }
 
 #[test]

@@ -495,7 +495,7 @@ mod tests {
         // x has 3 downstream (y, z, w) but q breaks Prop 6.1 (downstream r, Prop 6.1).
         let g = ProofGraph::build(
             &["x", "y", "z", "w", "q", "r", "Prop 6.1"],
-            &parse_table(&t).unwrap(),
+            &parse_table(t).unwrap(),
         );
         let mut v = vec![Verdict::HoldsOnSamples; 7];
         v[0] = Verdict::Violated;
