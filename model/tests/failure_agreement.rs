@@ -2,7 +2,7 @@
 //! failure, a hover with rotor i stopping at 2 s and the controller reconfigured 0.05 s later recovers
 //! hover (model::simulation::failure's definition: ‖e_p‖ < 5 cm and Ψ < 1e-3 over the last 2 s)
 //! exactly when the static analysis of the remaining rotors — `Analysis::with_failures`, the call
-//! behind `classify --fail i` — says they are statically hoverable with margin (Prop. 4.2, δ b̂ ∈ ℋ).
+//! behind `classify --fail i` — says they are statically hoverable with margin (Prop 4.2, δ b̂ ∈ ℋ).
 //!
 //! Two set-ups: a 10 s hover with the gains (1, 2, 8, 1) (the README's hexarotor gains), and a 20 s hover
 //! with the thesis gains (7.6). With (7.6) the position loop is slow on these 2.5–3 kg vehicles

@@ -5,7 +5,7 @@
 //! * [`ilinalg`]: interval matrices and the interval-Cholesky proof of positive definiteness.
 //! * [`hover_quadratic`]: the Hessian of V (6.15)–(6.17) at hover and V̇'s quadratic form.
 //! * [`prover`], [`claims`]: interval branch-and-bound and the scalar forms of the claims.
-//! * [`thesis_v`]: Sec. 8.2 / Prop. 6.1 — does any admissible (c1, c2, κ) make V decrease near
+//! * [`thesis_v`]: Sec. 8.2 / Prop 6.1 — does any admissible (c1, c2, κ) make V decrease near
 //!   hover? A certified answer either way.
 
 pub mod claims;

@@ -1,4 +1,4 @@
-//! Sec. 8.2, (6.15)–(6.17), Prop. 6.1: does the thesis's own V decrease near hover for some
+//! Sec. 8.2, (6.15)–(6.17), Prop 6.1: does the thesis's own V decrease near hover for some
 //! admissible (c1, c2) and weight κ (V = V1 + κV2)?
 //!
 //! To second order V = ½xᵀP_V x and V̇ = ½xᵀ(AᵀP_V + P_V A)x ([`super::hover_quadratic`]), with

@@ -64,7 +64,7 @@ pub struct DerivedJson {
 pub enum Statement {
     /// (6.41) as printed.
     Printed,
-    /// Prop. 6.1's statement.
+    /// Prop 6.1's statement.
     Proposition,
     /// Re-derived from (6.36)/(6.37) (the working statement).
     Rederived,

@@ -1,4 +1,4 @@
-//! What `hoverproof gains` prints: the overall verdict first, then each condition of Prop. 6.1 and
+//! What `hoverproof gains` prints: the overall verdict first, then each condition of Prop 6.1 and
 //! Sec. 8.2 with its label, the quantity in words and symbols with its unit, and pass/FAIL — in the
 //! field's words, never a Rust name (issue 18).
 //!
@@ -40,7 +40,7 @@ pub fn sig(x: f64, digits: usize) -> String {
 pub fn statement_words(v: W2Variant) -> &'static str {
     match v {
         W2Variant::Printed => "W2 as printed in (6.41)",
-        W2Variant::Proposition => "W2 as stated in Prop. 6.1",
+        W2Variant::Proposition => "W2 as stated in Prop 6.1",
         W2Variant::Rederived => "W2 re-derived from (6.36)/(6.37)",
     }
 }
@@ -327,7 +327,7 @@ pub fn render(r: &GainsReport, platform: &str) -> String {
     let _ = writeln!(s, "{}", verdict_line(r, platform));
     let a = &r.analysis;
     let (p, g, k) = (a.plant, a.gains, a.params);
-    let _ = writeln!(s, "\nquantities (Prop. 6.1, Sec. 7.2):");
+    let _ = writeln!(s, "\nquantities (Prop 6.1, Sec. 7.2):");
     let _ = writeln!(
         s,
         "  plant:      mass m = {} kg, gravity g = {} m/s², inertia λ_min(J) = {} kg·m², λ_max(J) = {} kg·m², γ = σ_max(F1)/σ_min(F2) (6.26) = {} 1/m",

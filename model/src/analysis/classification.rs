@@ -213,7 +213,7 @@ impl ActuationStructure {
         };
         if n < 4 {
             caveats.push(format!(
-                "n = {n} < 4 rotors: outside the thesis class (Sec. 5.1); Prop. 4.4 rules out static hover"
+                "n = {n} < 4 rotors: outside the thesis class (Sec. 5.1); Prop 4.4 rules out static hover"
             ));
         }
         ActuationStructure {

@@ -261,7 +261,7 @@ impl ThrustLimitsVerdict {
     }
 }
 
-/// For Prop. 6.1 and every claim about the hover equilibrium: Sec. 4.1's saturation prerequisite on
+/// For Prop 6.1 and every claim about the hover equilibrium: Sec. 4.1's saturation prerequisite on
 /// `platform` (None when it has no hover point at all). The audit must not call an equilibrium
 /// stable when this says `within = false`: the saturated plant cannot hold it.
 pub fn hover_input_within_thrust_limits(platform: &Platform) -> Option<ThrustLimitsVerdict> {

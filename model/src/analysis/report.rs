@@ -281,14 +281,14 @@ impl AnalysisReport {
         let margin = h.solution.as_ref().map(|x| x.margin);
         let conditions = vec![
             ConditionReport {
-                label: "Prop. 4.4".into(),
+                label: "Prop 4.4".into(),
                 statement: "|𝒞| ≥ 4 controllable rotors (necessary)".into(),
                 met: h.enough_rotors,
                 value: Some(h.controllable_rotors as f64),
                 method: "count".into(),
             },
             ConditionReport {
-                label: "Prop. 4.2.1 / (3.1)".into(),
+                label: "Prop 4.2.1 / (3.1)".into(),
                 statement: "rank F2 = 3".into(),
                 met: h.rank_f2_full,
                 value: Some(s.f2.rank as f64),
@@ -315,7 +315,7 @@ impl AnalysisReport {
                 ),
             },
             ConditionReport {
-                label: "Prop. 4.2.2.1 / (4.6)".into(),
+                label: "Prop 4.2.2.1 / (4.6)".into(),
                 statement: "∃b̂ ∈ ker F2 with F1 b̂ ≠ 0 (dim 𝔉_B ≥ 1)".into(),
                 met: h.kernel_thrust,
                 value: Some(s.free_force_space.dim() as f64),
@@ -342,7 +342,7 @@ impl AnalysisReport {
                 method: "hover thrust c_f,i u_i of the margin-maximising hover input against [thrust_min, thrust_max] [N]".into(),
             },
             ConditionReport {
-                label: "Prop. 4.2.2.2 / (4.8)".into(),
+                label: "Prop 4.2.2.2 / (4.8)".into(),
                 statement: format!(
                     "δ b̂ ∈ ℋ: every rotor at least {}% of its range from its limits",
                     a.options.margin_fraction * 100.0

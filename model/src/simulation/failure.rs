@@ -1,4 +1,4 @@
-//! Rotor failures in flight, and the controller's reconfiguration (Prop. 4.4, Sec. 4 with rotors lost).
+//! Rotor failures in flight, and the controller's reconfiguration (Prop 4.4, Sec. 4 with rotors lost).
 //!
 //! A [`FailureSpec`] stops one rotor (1-based, as in the thesis and `classify --fail`) at a time T: from
 //! the first control instant t_k ≥ T on, its applied input (after noise and saturation) is zero, so its
@@ -16,7 +16,7 @@
 //!
 //! The reduced platform is judged by the static analysis, [`Analysis::with_failures`] — the library
 //! call behind `classify --fail i`. Reconfiguration is applied only when it says the reduced platform is
-//! statically hoverable (Prop. 4.2 with δ b̂ ∈ ℋ); otherwise (rank F2 < 3, no hover direction, or a hover
+//! statically hoverable (Prop 4.2 with δ b̂ ∈ ℋ); otherwise (rank F2 < 3, no hover direction, or a hover
 //! input outside the margin set ℋ) the summary says so and the old allocation stays.
 //!
 //! **Recovered** (the summary's definition): the run did not diverge, the last [`RECOVERY_WINDOW`]
@@ -108,7 +108,7 @@ pub struct ReducedPlatform {
     pub rank_f2: usize,
     /// dim ker F2 of the remaining rotors.
     pub kernel_dim: usize,
-    /// Prop. 4.2 with δ b̂ ∈ ℋ, as `classify --fail` reports it.
+    /// Prop 4.2 with δ b̂ ∈ ℋ, as `classify --fail` reports it.
     pub statically_hoverable: bool,
     /// The best hover margin of the static analysis (fraction of the range; None without a hover point).
     pub margin: Option<f64>,
@@ -284,7 +284,7 @@ fn out_of_class_reason(r: &ReducedPlatform) -> String {
         format!("rank F2 = {} < 3 without the failed rotor", r.rank_f2)
     } else {
         match r.margin {
-            None => "no hover direction b̂ ∈ ker F2 with F1 b̂ ≠ 0 (Prop. 4.2.2.1) without the failed rotor"
+            None => "no hover direction b̂ ∈ ker F2 with F1 b̂ ≠ 0 (Prop 4.2.2.1) without the failed rotor"
                 .into(),
             Some(m) => format!(
                 "not statically hoverable without the failed rotor: best hover margin {m:.4} < {} (δ b̂ ∉ ℋ, (4.8))",

@@ -95,7 +95,7 @@ impl Simulator {
         let hover = HoverDirection::preferential(&platform, &alloc).ok_or_else(|| {
             ModelError::invalid(
                 "platform",
-                "must admit a hover direction b̂ ∈ ker F2 with F1 b̂ ≠ 0 (Prop. 4.2) to be flown by the controller of Ch. 5",
+                "must admit a hover direction b̂ ∈ ker F2 with F1 b̂ ≠ 0 (Prop 4.2) to be flown by the controller of Ch. 5",
                 &platform.name,
             )
         })?;

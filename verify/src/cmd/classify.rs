@@ -244,7 +244,7 @@ pub fn render_text(r: &AnalysisReport) -> String {
     };
     let _ = writeln!(
         s,
-        "  => statically hoverable (Prop. 4.2): {}; Def. 4.4 ((3.1), (4.2), (4.4)): {def_4_4}",
+        "  => statically hoverable (Prop 4.2): {}; Def. 4.4 ((3.1), (4.2), (4.4)): {def_4_4}",
         if r.statically_hoverable { "YES" } else { "NO" },
     );
     if let Some(h) = &r.hover {

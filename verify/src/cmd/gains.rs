@@ -43,19 +43,19 @@ pub struct GainsArgs {
     pub json: JsonArg,
 }
 
-/// The plant constants of Prop. 6.1, or (Err(message)) why the platform is outside the thesis's
+/// The plant constants of Prop 6.1, or (Err(message)) why the platform is outside the thesis's
 /// class — a result, not an error (README; issue 18: `gains` exited 2 where `classify` exits 0).
 fn plant_constants(platform: &model::Platform) -> Result<Result<PlantConstants, String>, CliError> {
     let alloc = model::allocation::Allocation::new(platform);
     let name = super::output::escape_controls(&platform.name);
     if model::controller::HoverDirection::default_for(&alloc).is_none() {
         return Ok(Err(format!(
-            "platform {name} is outside the thesis's class: no hover direction b̂ ∈ ker F2 with F1 b̂ ≠ 0 (Prop. 4.2); the gain conditions of Prop. 6.1 do not apply (see `hoverproof classify`)"
+            "platform {name} is outside the thesis's class: no hover direction b̂ ∈ ker F2 with F1 b̂ ≠ 0 (Prop 4.2); the gain conditions of Prop 6.1 do not apply (see `hoverproof classify`)"
         )));
     }
     let Some(gamma) = bounds::gamma(&alloc.f1, &alloc.f2) else {
         return Ok(Err(format!(
-            "platform {name} is outside the thesis's class: rank F2 < 3, so γ of (6.26) does not exist; the gain conditions of Prop. 6.1 do not apply"
+            "platform {name} is outside the thesis's class: rank F2 < 3, so γ of (6.26) does not exist; the gain conditions of Prop 6.1 do not apply"
         )));
     };
     let [j_min, _, j_max] = platform.inertia_eigenvalues();

@@ -266,7 +266,7 @@ fn outside_class(sc: &Scenario) -> Result<Option<String>, CliError> {
         .is_none()
         .then(|| {
             format!(
-                "not flown: platform {} is outside the thesis's class — it admits no hover direction b̂ ∈ ker F2 with F1 b̂ ≠ 0 (Prop. 4.2), so the controller of Ch. 5 is not defined for it (see `hoverproof classify`)",
+                "not flown: platform {} is outside the thesis's class — it admits no hover direction b̂ ∈ ker F2 with F1 b̂ ≠ 0 (Prop 4.2), so the controller of Ch. 5 is not defined for it (see `hoverproof classify`)",
                 super::output::escape_controls(&platform.name)
             )
         }))
@@ -506,7 +506,7 @@ fn render_failure(f: &model::simulation::FailureSummary) -> String {
     };
     let p = &f.reduced_platform;
     out += &format!(
-        "\n  remaining {} rotors: rank F2 = {}, dim ker F2 = {}, statically hoverable (Prop. 4.2, ℋ margin {}): {}{}\n",
+        "\n  remaining {} rotors: rank F2 = {}, dim ker F2 = {}, statically hoverable (Prop 4.2, ℋ margin {}): {}{}\n",
         p.rotors,
         p.rank_f2,
         p.kernel_dim,
