@@ -10,6 +10,7 @@
 pub mod certificate;
 pub mod imat;
 pub mod lyapunov;
+pub mod rays;
 pub mod region;
 pub mod sampling;
 pub mod weights;

@@ -19,8 +19,12 @@
 //!   enclosure of Clarke's generalised gradient, which is what the mean-value form needs for a
 //!   Lipschitz function).
 
+mod jet;
+mod jet_traits;
 mod ops;
 mod traits;
+
+pub use jet::Jet2;
 
 use std::cell::Cell;
 

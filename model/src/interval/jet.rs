@@ -1,0 +1,350 @@
+//! A second-order interval Taylor jet in one direction, for the second-order (centred) forms of the
+//! certified region (issue 14, `bounds::certify::rays`).
+//!
+//! [`Jet2`] holds enclosures of the Taylor coefficients of s ↦ g(ξ + s u) at s = 0 —
+//! `v` ∋ g(ξ), `d1` ∋ Dg(ξ)u, `d2` ∋ ½ D²g(ξ)[u, u] — for every base point ξ and direction u of a
+//! box: seed coordinate i as `Jet2::seed(ξ_i, u_i)`. Each operation applies the exact Taylor
+//! recurrence of its operation to the enclosures of its operands (outward-rounded by inari), so one
+//! evaluation encloses the three coefficients at every (ξ, u) of the box.
+//!
+//! Soundness rules beyond those of [`super::Ival`]: a second-order Taylor form needs the function to
+//! be C² along the segments it is used on, so every non-smooth operation must be decided away from
+//! its kink on the whole box: `abs`, `min`, `max`, `clamp` whose operands' enclosures overlap record
+//! an *undecided* event (Ival takes a hull of one-sided derivatives there instead), and `sqrt` of an
+//! enclosure reaching 0 records a *domain* event. A comparison is decided as for Ival (strictly
+//! separated enclosures, else an undecided event); two closed boxes that share a point cannot decide
+//! a comparison both ways, so a chain of overlapping boxes covering a segment runs one branch of the
+//! code along the whole segment.
+
+use std::cmp::Ordering;
+use std::ops::{
+    Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Rem, RemAssign, Sub, SubAssign,
+};
+
+use inari::Interval;
+
+use super::{point, record_domain, record_undecided, record_unsupported};
+
+/// Enclosures of g, Dg·u and ½D²g[u, u] over a box of base points and directions.
+#[derive(Clone, Copy, Debug)]
+pub struct Jet2 {
+    /// The value g(ξ).
+    pub v: Interval,
+    /// The first Taylor coefficient Dg(ξ) u.
+    pub d1: Interval,
+    /// The second Taylor coefficient ½ D²g(ξ)[u, u].
+    pub d2: Interval,
+}
+
+fn zero() -> Interval {
+    point(0.0)
+}
+
+/// Records a domain event when an enclosure came out empty.
+fn check(i: Interval) -> Interval {
+    if i.is_empty() {
+        record_domain();
+    }
+    i
+}
+
+impl Jet2 {
+    /// A constant.
+    pub fn constant(x: Interval) -> Self {
+        Jet2 {
+            v: x,
+            d1: zero(),
+            d2: zero(),
+        }
+    }
+
+    /// The singleton constant {x}.
+    pub fn from_f64(x: f64) -> Self {
+        Self::constant(point(x))
+    }
+
+    /// An input coordinate: base point ranging over `x`, direction component over `u`.
+    pub fn seed(x: Interval, u: Interval) -> Self {
+        Jet2 {
+            v: x,
+            d1: u,
+            d2: zero(),
+        }
+    }
+
+    /// True if every part is non-empty and bounded.
+    pub fn is_bounded(&self) -> bool {
+        let ok = |i: &Interval| !i.is_empty() && i.inf().is_finite() && i.sup().is_finite();
+        ok(&self.v) && ok(&self.d1) && ok(&self.d2)
+    }
+
+    /// The entire line everywhere.
+    pub(crate) fn entire() -> Self {
+        Jet2 {
+            v: Interval::ENTIRE,
+            d1: Interval::ENTIRE,
+            d2: Interval::ENTIRE,
+        }
+    }
+
+    /// A function with no sound enclosure here.
+    pub fn unsupported(self) -> Self {
+        record_unsupported();
+        Jet2::entire()
+    }
+
+    /// x²: (v², 2 v d1, 2 v d2 + d1²).
+    pub fn jsqr(self) -> Self {
+        let two = point(2.0);
+        Jet2 {
+            v: self.v.sqr(),
+            d1: two * self.v * self.d1,
+            d2: two * self.v * self.d2 + self.d1.sqr(),
+        }
+    }
+
+    /// √x: r0 = √v, r1 = d1/(2 r0), r2 = (d2 − r1²)/(2 r0); a domain event unless v > 0 on the box.
+    pub fn jsqrt(self) -> Self {
+        if !(self.v.inf() > 0.0) {
+            record_domain();
+        }
+        let r0 = check(self.v.sqrt());
+        let two_r0 = point(2.0) * r0;
+        let r1 = self.d1 / two_r0;
+        let r2 = (self.d2 - r1.sqr()) / two_r0;
+        Jet2 {
+            v: r0,
+            d1: r1,
+            d2: r2,
+        }
+    }
+
+    /// 1/x.
+    pub fn jrecip(self) -> Self {
+        Jet2::from_f64(1.0) / self
+    }
+
+    /// |x| where the sign is decided on the box; an undecided event otherwise (a kink).
+    pub fn jabs(self) -> Self {
+        if self.v.inf() > 0.0 || (self.v.inf() >= 0.0 && self.is_zero_jet()) {
+            self
+        } else if self.v.sup() < 0.0 {
+            -self
+        } else {
+            record_undecided();
+            Jet2 {
+                v: self.v.abs(),
+                d1: Interval::ENTIRE,
+                d2: Interval::ENTIRE,
+            }
+        }
+    }
+
+    fn is_zero_jet(&self) -> bool {
+        [self.v, self.d1, self.d2]
+            .iter()
+            .all(|i| i.is_singleton() && i.inf() == 0.0)
+    }
+
+    /// max(a, b) where one operand is decided strictly larger on the box; an undecided event otherwise.
+    pub fn jmax(self, o: Self) -> Self {
+        if self.v.inf() > o.v.sup() {
+            self
+        } else if o.v.inf() > self.v.sup() {
+            o
+        } else {
+            record_undecided();
+            Jet2 {
+                v: self.v.max(o.v),
+                d1: Interval::ENTIRE,
+                d2: Interval::ENTIRE,
+            }
+        }
+    }
+
+    /// min(a, b), as [`Jet2::jmax`].
+    pub fn jmin(self, o: Self) -> Self {
+        -((-self).jmax(-o))
+    }
+
+    /// x^n by repeated multiplication (n < 0 through 1/x).
+    pub fn jpowi(self, n: i32) -> Self {
+        let mut acc = Jet2::from_f64(1.0);
+        let mut base = self;
+        let mut k = n.unsigned_abs();
+        while k > 0 {
+            if k & 1 == 1 {
+                acc *= base;
+            }
+            base = base.jsqr();
+            k >>= 1;
+        }
+        if n < 0 { acc.jrecip() } else { acc }
+    }
+
+    /// x ≥ 0 decided by the enclosure (undecided event otherwise).
+    pub fn decided_nonnegative(self) -> bool {
+        decide(
+            self.v.inf() >= 0.0,
+            self.v.sup() < 0.0,
+            &self,
+            &Jet2::from_f64(0.0),
+        )
+    }
+}
+
+impl Add for Jet2 {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Jet2 {
+            v: self.v + o.v,
+            d1: self.d1 + o.d1,
+            d2: self.d2 + o.d2,
+        }
+    }
+}
+
+impl Sub for Jet2 {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        Jet2 {
+            v: self.v - o.v,
+            d1: self.d1 - o.d1,
+            d2: self.d2 - o.d2,
+        }
+    }
+}
+
+impl Neg for Jet2 {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Jet2 {
+            v: -self.v,
+            d1: -self.d1,
+            d2: -self.d2,
+        }
+    }
+}
+
+impl Mul for Jet2 {
+    type Output = Self;
+    /// (a b)_0 = a0 b0, (a b)_1 = a0 b1 + a1 b0, (a b)_2 = a0 b2 + a1 b1 + a2 b0.
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        Jet2 {
+            v: self.v * o.v,
+            d1: self.v * o.d1 + self.d1 * o.v,
+            d2: self.v * o.d2 + self.d1 * o.d1 + self.d2 * o.v,
+        }
+    }
+}
+
+impl Div for Jet2 {
+    type Output = Self;
+    /// q0 = a0/b0, q1 = (a1 − q0 b1)/b0, q2 = (a2 − q0 b2 − q1 b1)/b0 (the enclosure of each
+    /// coefficient stands for the coefficient itself at every point); a domain event if b0 ∋ 0.
+    #[inline]
+    fn div(self, o: Self) -> Self {
+        if o.v.contains(0.0) {
+            record_domain();
+        }
+        let q0 = check(self.v / o.v);
+        let q1 = (self.d1 - q0 * o.d1) / o.v;
+        let q2 = (self.d2 - q0 * o.d2 - q1 * o.d1) / o.v;
+        Jet2 {
+            v: q0,
+            d1: q1,
+            d2: q2,
+        }
+    }
+}
+
+impl Rem for Jet2 {
+    type Output = Self;
+    fn rem(self, _o: Self) -> Self {
+        record_unsupported();
+        Jet2::entire()
+    }
+}
+
+macro_rules! assign {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl $tr for Jet2 {
+            #[inline]
+            fn $f(&mut self, o: Self) {
+                *self = *self $op o;
+            }
+        }
+    };
+}
+assign!(AddAssign, add_assign, +);
+assign!(SubAssign, sub_assign, -);
+assign!(MulAssign, mul_assign, *);
+assign!(DivAssign, div_assign, /);
+assign!(RemAssign, rem_assign, %);
+
+/// The decided order of two value enclosures, or `None` (and an undecided event).
+fn decided_cmp(a: Interval, b: Interval) -> Option<Ordering> {
+    if a.is_empty() || b.is_empty() {
+        record_domain();
+        return None;
+    }
+    if a.sup() < b.inf() {
+        Some(Ordering::Less)
+    } else if a.inf() > b.sup() {
+        Some(Ordering::Greater)
+    } else if a.is_singleton() && b.is_singleton() && a.inf() == b.inf() {
+        Some(Ordering::Equal)
+    } else {
+        record_undecided();
+        None
+    }
+}
+
+/// Compares value parts only, and only when the intervals decide it.
+impl PartialEq for Jet2 {
+    fn eq(&self, o: &Self) -> bool {
+        decided_cmp(self.v, o.v) == Some(Ordering::Equal)
+    }
+}
+
+impl PartialOrd for Jet2 {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        decided_cmp(self.v, o.v)
+    }
+    fn lt(&self, o: &Self) -> bool {
+        decide(self.v.sup() < o.v.inf(), self.v.inf() >= o.v.sup(), self, o)
+    }
+    fn le(&self, o: &Self) -> bool {
+        decide(self.v.sup() <= o.v.inf(), self.v.inf() > o.v.sup(), self, o)
+    }
+    fn gt(&self, o: &Self) -> bool {
+        o.lt(self)
+    }
+    fn ge(&self, o: &Self) -> bool {
+        o.le(self)
+    }
+}
+
+/// `true` if `yes` holds for every pair of points, `false` if `no` does; otherwise an undecided
+/// event and `false`.
+fn decide(yes: bool, no: bool, a: &Jet2, b: &Jet2) -> bool {
+    if a.v.is_empty() || b.v.is_empty() {
+        record_domain();
+        return false;
+    }
+    if yes {
+        true
+    } else {
+        if !no {
+            record_undecided();
+        }
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests;
