@@ -136,3 +136,171 @@ fn lambda_lever() {
         t.elapsed()
     );
 }
+
+/// Diagnostics: how far single thin rays certify, and how narrow a face box must be at a given s
+/// (`--ignored --nocapture ray_reach`).
+#[test]
+#[ignore]
+fn ray_reach() {
+    let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
+    let w = Whitened { chart: &chart, lt };
+    let jl = JetLoop::new(&w);
+    let hf = hover_form(&w, lambda).unwrap();
+    let t: Vec<f64> = (0..=16).map(|k| k as f64 / 16.0).collect();
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(5);
+    let mut reach = Vec::new();
+    for _ in 0..24 {
+        let face: u8 = rand::Rng::random_range(&mut rng, 0..24);
+        let d = (face / 2) as usize;
+        let zc: [f64; 12] = std::array::from_fn(|i| {
+            if i == d {
+                if face % 2 == 1 { 1.0 } else { -1.0 }
+            } else {
+                rand::Rng::random_range(&mut rng, -1.0..1.0)
+            }
+        });
+        let z: [Interval; 12] = std::array::from_fn(|i| point(zc[i]));
+        let nz = zc.iter().map(|x| x * x).sum::<f64>();
+        let mut s = 1e-3;
+        while s < 1e3 && ray_margin(&jl, &hf, lambda, &z, interval(0.0, s).unwrap(), &t).is_some() {
+            s *= 1.25;
+        }
+        // The widest face box around zc (all 11 free sides of width wz) that still closes at s = 0.05.
+        let mut wz = 1.0;
+        while wz > 1e-6 {
+            let zb: [Interval; 12] = std::array::from_fn(|i| {
+                if i == d {
+                    z[i]
+                } else {
+                    interval(zc[i] - wz, zc[i] + wz).unwrap()
+                }
+            });
+            if ray_margin(&jl, &hf, lambda, &zb, interval(0.0, 0.05).unwrap(), &t).is_some() {
+                break;
+            }
+            wz /= 2.0;
+        }
+        reach.push(s * s / 1.25 / 1.25 * nz);
+        eprintln!(
+            "face {face}: thin ray closes to V = s²‖z‖² ≈ {:.3e}; at s = 0.05 a face box of half-width {wz:e} closes",
+            s * s / 1.5625 * nz
+        );
+    }
+    reach.sort_by(f64::total_cmp);
+    eprintln!(
+        "thin-ray reach in V: min {:.3e}, median {:.3e}",
+        reach[0],
+        reach[reach.len() / 2]
+    );
+}
+
+/// Diagnostics: which free side of a face box breaks the test when widened alone
+/// (`--ignored --nocapture ray_sides`).
+#[test]
+#[ignore]
+fn ray_sides() {
+    let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
+    let w = Whitened { chart: &chart, lt };
+    let jl = JetLoop::new(&w);
+    let hf = hover_form(&w, lambda).unwrap();
+    let t: Vec<f64> = (0..=4).map(|k| k as f64 / 4.0).collect();
+    let s_b: f64 = std::env::var("SB")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0.05);
+    for face in 0..24u8 {
+        let d = (face / 2) as usize;
+        let sign = if face % 2 == 1 { 1.0 } else { -1.0 };
+        let mut line = String::new();
+        for k in 0..12 {
+            if k == d {
+                line.push_str("   -  ");
+                continue;
+            }
+            let z: [Interval; 12] = std::array::from_fn(|i| {
+                if i == d {
+                    point(sign)
+                } else if i == k {
+                    interval(-1.0, 1.0).unwrap()
+                } else {
+                    point(0.0)
+                }
+            });
+            let m = ray_margin(&jl, &hf, lambda, &z, interval(0.0, s_b).unwrap(), &t);
+            line.push_str(&format!("{:6.2}", m.unwrap_or(-1.0)));
+        }
+        let all = ray_box(s_b, face, &[]);
+        let m = ray_margin(&jl, &hf, lambda, &all.0, all.1, &t);
+        eprintln!("face {face:2}: {line} | whole {:?}", m);
+    }
+}
+
+fn sampled_excess(
+    w: &Whitened<'_>,
+    lambda: f64,
+    mu: f64,
+    z: &[Interval; 12],
+    s: Interval,
+    n: usize,
+) -> f64 {
+    // max over samples of (V̇ + λV) − (−μ s² + 2 s ‖z‖ ‖h(0)‖), relative to s².
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(3);
+    let h0 = w.h(&SVector::zeros()).norm();
+    let mut worst = f64::NEG_INFINITY;
+    for _ in 0..n {
+        let zs = SVector::<f64, 12>::from_fn(|i, _| {
+            rand::Rng::random_range(&mut rng, z[i].inf()..=z[i].sup())
+        });
+        let sv = rand::Rng::random_range(&mut rng, s.inf().max(1e-6)..=s.sup());
+        let y = zs * sv;
+        let vdot = 2.0 * y.dot(&w.h(&y)) + lambda * y.norm_squared();
+        let bound = -mu * sv * sv + 2.0 * sv * zs.norm() * h0;
+        worst = worst.max((vdot - bound) / (sv * sv));
+    }
+    worst
+}
+
+#[test]
+fn a_proved_ray_margin_holds_at_sampled_points_and_a_false_one_is_refused() {
+    let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
+    let w = Whitened { chart: &chart, lt };
+    let jl = JetLoop::new(&w);
+    let hf = hover_form(&w, lambda).unwrap();
+    assert!(hf.mu0 > 0.0, "S ≼ −μ₀ I at hover");
+    let t = [0.0, 0.25, 0.5, 0.75, 1.0];
+    // A whole face (ω) and a narrow box on a position face, where the test closes.
+    let narrow = {
+        let mut p = Vec::new();
+        for k in 1..12 {
+            p.push(k as u8 * 2 + 1);
+            p.push(k as u8 * 2);
+        }
+        p
+    };
+    for (face, path, s_b) in [(19u8, vec![], 0.05), (1u8, narrow, 0.01)] {
+        let (z, s) = ray_box(s_b, face, &path);
+        let mu = ray_margin(&jl, &hf, lambda, &z, s, &t).expect("the ray test closes here");
+        let excess = sampled_excess(&w, lambda, mu, &z, s, 400);
+        assert!(
+            excess <= 1e-9,
+            "face {face}: V̇ + λV above the proved bound by {excess:e}"
+        );
+        // Negative control: a decay rate the samples refute is refused by the test.
+        let false_lambda = lambda + 2.0 * (mu + 30.0);
+        assert!(sampled_excess(&w, false_lambda, 0.0, &z, s, 400) > 0.0);
+        assert!(ray_margin(&jl, &hf_with(&w, false_lambda), false_lambda, &z, s, &t).is_none());
+    }
+}
+
+fn hf_with(w: &Whitened<'_>, lambda: f64) -> HoverForm {
+    hover_form(w, lambda).unwrap()
+}
+
+#[test]
+fn ray_boxes_tile_each_face_root() {
+    // Two halvings of the same side give the four quarters; the face coordinate stays fixed.
+    let (z, s) = ray_box(2.0, 7, &[1, 24, 25]);
+    assert_eq!((z[3].inf(), z[3].sup()), (1.0, 1.0));
+    assert_eq!((z[0].inf(), z[0].sup()), (0.0, 1.0));
+    assert_eq!((s.inf(), s.sup()), (0.5, 1.0));
+}
