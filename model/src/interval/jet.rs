@@ -105,7 +105,7 @@ impl Jet2 {
 
     /// √x: r0 = √v, r1 = d1/(2 r0), r2 = (d2 − r1²)/(2 r0); a domain event unless v > 0 on the box.
     pub fn jsqrt(self) -> Self {
-        if !(self.v.inf() > 0.0) {
+        if self.v.is_empty() || self.v.inf() <= 0.0 {
             record_domain();
         }
         let r0 = check(self.v.sqrt());

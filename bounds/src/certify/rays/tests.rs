@@ -115,12 +115,14 @@ fn probe_rays() {
 #[test]
 #[ignore]
 fn lambda_lever() {
-    let mut o = CertifyOptions::default();
-    o.sampling = None;
-    o.lambda_fraction = std::env::var("LF")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0.1);
+    let o = CertifyOptions {
+        sampling: None,
+        lambda_fraction: std::env::var("LF")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0.1),
+        ..CertifyOptions::default()
+    };
     let t = std::time::Instant::now();
     let r = crate::certify::certify(
         &model::Platform::thesis_quadrotor(),
