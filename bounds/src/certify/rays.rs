@@ -16,12 +16,16 @@
 //! ≤ −μ < 0: then V̇ + λV ≤ s (2‖z‖‖h(0)‖ − μ s) ≤ 0 once ‖y‖ ≥ 2 ‖z‖² ‖h(0)‖ / μ. It is *outside*
 //! when s_a² min ‖z‖² > c.
 //!
-//! Why this reaches further than [`super::region`]: A is enclosed at a point (rounding only), so the
+//! What it is meant to fix in [`super::region`]: A is enclosed at a point (rounding only), so the
 //! interval dependency problem of the controller's formulas only inflates the second-order remainder;
-//! and the test is a scalar inequality along the directions Z of the box, not a negative
-//! definiteness of a matrix enclosure for every direction. The cube method's boxes all touch 0 in 12
-//! dimensions; ray boxes are away from 0 in z by construction (|z_d| = 1), so their directions are
-//! narrow.
+//! and the test is a scalar inequality along the directions Z of the box, not a negative definiteness
+//! of a matrix enclosure for every direction. The cube method's boxes all touch 0 in 12 dimensions;
+//! ray boxes are away from 0 in z by construction (|z_d| = 1), so their directions are narrow.
+//!
+//! Measured (docs/certificates.md, "the ray test"): along one thin direction the test closes up to
+//! V ≈ 40–116 (the sampled level is 158), but on face boxes with all 11 free sides wide the remainder's
+//! enclosure loses the cancellations of zᵀD²h[z, z] and beats the slow mode's margin, so the search
+//! does not close in 12 dimensions within any budget tried. Experimental: not used by `certify`.
 //!
 //! The Taylor form needs h ∈ C² along each segment [0, y]: [`Jet2`] voids an evaluation at any
 //! undecided kink (saturation, abs, min/max) or sqrt reaching 0, and the pieces of one segment

@@ -306,3 +306,70 @@ fn ray_boxes_tile_each_face_root() {
     assert_eq!((z[0].inf(), z[0].sup()), (0.0, 1.0));
     assert_eq!((s.inf(), s.sup()), (0.5, 1.0));
 }
+
+/// Diagnostics: the Hessian tensor of h at hover by polarisation of thin-direction jets, and the
+/// face bound Σ_ijk |H^i_jk| it would give (`--ignored --nocapture hessian_at_hover`).
+#[test]
+#[ignore]
+fn hessian_at_hover() {
+    let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
+    let w = Whitened { chart: &chart, lt };
+    let jl = JetLoop::new(&w);
+    let hf = hover_form(&w, lambda).unwrap();
+    let zero = [point(0.0); 12];
+    let d2 = |u: [f64; 12]| {
+        let dir: [Interval; 12] = std::array::from_fn(|i| point(u[i]));
+        jl.jet(&zero, &dir).unwrap().map(|j| j.d2.mid())
+    };
+    let e = |j: usize| -> [f64; 12] { std::array::from_fn(|i| if i == j { 1.0 } else { 0.0 }) };
+    let diag: Vec<[f64; 12]> = (0..12).map(|j| d2(e(j))).collect();
+    let mut h = [[[0.0f64; 12]; 12]; 12];
+    for j in 0..12 {
+        for k in 0..12 {
+            let v = if j == k {
+                diag[j].map(|x| 2.0 * x)
+            } else {
+                let u: [f64; 12] = std::array::from_fn(|i| e(j)[i] + e(k)[i]);
+                let m = d2(u);
+                std::array::from_fn(|i| m[i] - diag[j][i] - diag[k][i])
+            };
+            for i in 0..12 {
+                h[i][j][k] = v[i];
+            }
+        }
+    }
+    let total: f64 = h.iter().flatten().flatten().map(|x| x.abs()).sum();
+    let per_i: Vec<f64> = h
+        .iter()
+        .map(|m| m.iter().flatten().map(|x| x.abs()).sum())
+        .collect();
+    eprintln!(
+        "Σ|H| = {total:.3}; per component {per_i:.2?}; mu0 {}",
+        hf.mu0
+    );
+    // Sampled max over each face of |Σ_i z_i zᵀ H^i z| (the cubic coefficient at hover).
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(9);
+    for face in [0u8, 6, 12, 18] {
+        let d = (face / 2) as usize;
+        let mut best = 0.0f64;
+        for _ in 0..20000 {
+            let z: [f64; 12] = std::array::from_fn(|i| {
+                if i == d {
+                    -1.0
+                } else {
+                    rand::Rng::random_range(&mut rng, -1.0..1.0)
+                }
+            });
+            let mut c = 0.0;
+            for i in 0..12 {
+                for j in 0..12 {
+                    for k in 0..12 {
+                        c += z[i] * z[j] * z[k] * h[i][j][k];
+                    }
+                }
+            }
+            best = best.max(c.abs());
+        }
+        eprintln!("face {face}: sampled max |zᵀH[z,z]| = {best:.3}");
+    }
+}
