@@ -14,12 +14,12 @@ use super::scalar::{Sc, lambda_max2, lambda_min2, operator_norm2};
 
 /// Rounds an upper end outward by a relative 1e-15 (the region must cover the open interval whose
 /// end was computed with one rounding).
-fn up(x: f64) -> f64 {
+pub(super) fn up(x: f64) -> f64 {
     x * (1.0 + 1e-15) + f64::MIN_POSITIVE
 }
 
 /// The four faces {zᵢ = 1, z_j ∈ [0, 1]} of the unit cube of ℝ⁴₊, each followed by `extra`.
-fn faces(extra: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
+pub(super) fn faces(extra: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
     (0..4)
         .map(|i| {
             let mut b: Vec<(f64, f64)> = (0..4)
@@ -32,7 +32,7 @@ fn faces(extra: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
 }
 
 /// c1 ∈ [0, √(m k_p)] (E.1), c2 ∈ [0, √(λ_min(J) k_R)] (E.3): where M11, M21 ≻ 0.
-fn multiplier_ranges(c: &Consts) -> [(f64, f64); 2] {
+pub(super) fn multiplier_ranges(c: &Consts) -> [(f64, f64); 2] {
     [
         (0.0, up((c.m * c.kp).sqrt())),
         (0.0, up((c.j_min * c.kr).sqrt())),
@@ -229,44 +229,124 @@ fn vdot_bound<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
     (lhs, rhs)
 }
 
-/// The (c1, c2) intervals (6.8)–(6.10) with the printed W2, as a region (empty c2 interval: none).
+/// zᵀ(W − λ_min(W)I)z for W = [[a, b], [b, c]], factored: with d = (a − c)/2, r = √(d² + b²),
+/// W − λ_min I = [[d + r, b], [b, r − d]] and (d + r)(r − d) = b², so the form is
+/// (√(d + r)x + sgn(b)√(r − d)y)² — a square. `None` when sgn(b) is undecided on the box (the
+/// caller then keeps the difference form, which is sound and only wider).
+fn rayleigh_gap<T: Sc>(w: [T; 3], x: T, y: T, sign_b: Option<f64>) -> Option<T> {
+    let s = sign_b?;
+    let h = T::cst(0.5);
+    let d = (w[0] - w[2]) * h;
+    let r = (d.sqr() + w[1].sqr()).sqrt();
+    Some(((d + r).sqrt() * x + T::cst(s) * (r - d).sqrt() * y).sqr())
+}
+
+/// ‖W̃‖‖z1‖‖z2‖ − z1ᵀW̃z2 for z1, z2 with ‖z1‖, ‖z2‖ bounded away from 0, factored with
+/// u = W̃ᵀz1: = (‖W̃‖‖z1‖ − ‖u‖)‖z2‖ + (‖u‖‖z2‖ − uᵀz2), where ‖W̃‖²‖z1‖² − ‖u‖² =
+/// z1ᵀ(λ_max(G)I − G)z1 with G = W̃W̃ᵀ = [[p, q], [q, s]] is the square
+/// (√(r − e)x − sgn(q)√(r + e)y)² (e = (p − s)/2, r = √(e² + q²)), divided by ‖W̃‖‖z1‖ + ‖u‖ > 0,
+/// and ‖u‖‖z2‖ − uᵀz2 = ½‖u‖‖z2‖‖u/‖u‖ − z2/‖z2‖‖². `None` when sgn(q) is undecided.
+fn cross_gap<T: Sc>(wt: [T; 4], z1: [T; 2], z2: [T; 2], sign_q: Option<f64>) -> Option<T> {
+    let s = sign_q?;
+    let h = T::cst(0.5);
+    let (p, q, g) = (
+        wt[0].sqr() + wt[1].sqr(),
+        wt[0] * wt[2] + wt[1] * wt[3],
+        wt[2].sqr() + wt[3].sqr(),
+    );
+    let e = (p - g) * h;
+    let r = (e.sqr() + q.sqr()).sqrt();
+    let num = ((r - e).sqrt() * z1[0] - T::cst(s) * (r + e).sqrt() * z1[1]).sqr();
+    let u = [wt[0] * z1[0] + wt[2] * z1[1], wt[1] * z1[0] + wt[3] * z1[1]];
+    let nu = (u[0].sqr() + u[1].sqr()).sqrt();
+    let n1 = (z1[0].sqr() + z1[1].sqr()).sqrt();
+    let n2 = (z2[0].sqr() + z2[1].sqr()).sqrt();
+    let norm = operator_norm2(wt[0], wt[1], wt[2], wt[3]);
+    let first = num / (norm * n1 + nu) * n2;
+    let unit = (u[0] / nu - z2[0] / n2).sqr() + (u[1] / nu - z2[1] / n2).sqr();
+    Some(first + h * nu * n2 * unit)
+}
+
+/// The sign of an interval-valued entry when decided (0 counts as either), for the factorings.
+trait SignOf {
+    fn sign_of(self) -> Option<f64>;
+}
+impl SignOf for f64 {
+    fn sign_of(self) -> Option<f64> {
+        Some(if self < 0.0 { -1.0 } else { 1.0 })
+    }
+}
+impl SignOf for inari::Interval {
+    fn sign_of(self) -> Option<f64> {
+        if self.is_empty() {
+            None
+        } else if self.sup() <= 0.0 {
+            Some(-1.0)
+        } else if self.inf() >= 0.0 {
+            Some(1.0)
+        } else {
+            None
+        }
+    }
+}
+
+/// Sec 6.5 vdot-bound, factored: the margin is the sum of three gaps, each homogeneous — the
+/// Rayleigh gap of W1 in z1 (degree 2), the cross gap (degree 1 in z1 and in z2), the Rayleigh gap
+/// of W2 in z2 (degree 2) — so the claim holds for all z1, z2 ∈ ℝ²₊ iff each gap is ≥ 0 with z1
+/// and z2 on the faces {max = 1} of the unit square (a zero z1 or z2 makes its gaps 0). Returned
+/// as (0, min of the three gaps); a gap whose sign choice is undecided on the box falls back to
+/// its difference form.
+fn vdot_factored<T: Sc + SignOf>(c: &Consts, x: &[T]) -> (T, T) {
+    let [g1, gx, g2] = vdot_gaps(c, x);
+    (T::cst(0.0), g1.min(gx).min(g2))
+}
+
+/// The three gaps of [`vdot_factored`] (their sum is the printed rhs − lhs).
+fn vdot_gaps<T: Sc + SignOf>(c: &Consts, x: &[T]) -> [T; 3] {
+    let (z1, z2) = ([x[0], x[1]], [x[2], x[3]]);
+    let (w1, wt, w2) = w_matrices(c, x[4], x[5]);
+    let two = T::cst(2.0);
+    let quad =
+        |w: [T; 3], z: [T; 2]| w[0] * z[0].sqr() + two * w[1] * z[0] * z[1] + w[2] * z[1].sqr();
+    let n2 = |z: [T; 2]| z[0].sqr() + z[1].sqr();
+    let g1 = rayleigh_gap(w1, z1[0], z1[1], w1[1].sign_of())
+        .unwrap_or_else(|| quad(w1, z1) - lambda_min2(w1[0], w1[1], w1[2]) * n2(z1));
+    let g2 = rayleigh_gap(w2, z2[0], z2[1], w2[1].sign_of())
+        .unwrap_or_else(|| quad(w2, z2) - lambda_min2(w2[0], w2[1], w2[2]) * n2(z2));
+    let q = wt[0] * wt[2] + wt[1] * wt[3];
+    let gx = cross_gap(wt, z1, z2, q.sign_of()).unwrap_or_else(|| {
+        operator_norm2(wt[0], wt[1], wt[2], wt[3]) * n2(z1).sqrt() * n2(z2).sqrt()
+            - (z1[0] * (wt[0] * z2[0] + wt[1] * z2[1]) + z1[1] * (wt[2] * z2[0] + wt[3] * z2[1]))
+    });
+    [g1, gx, g2]
+}
+
+/// Sec 6.5 vdot-bound: the factored form; weakened: the printed form with the ‖W̃‖ term dropped.
+fn vdot_bound_form<T: Sc + SignOf, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
+    if WEAK {
+        return vdot_bound::<T, true>(c, x);
+    }
+    vdot_factored(c, x)
+}
+
+/// The (c1, c2) intervals (6.8)–(6.10) with the printed W2 (empty c2 interval: no boxes, which
+/// the prover reports as inconclusive), with z1 and z2 each on the two faces {max = 1} of the unit
+/// square of ℝ²₊.
 fn vdot_region(c: &Consts) -> Vec<Vec<(f64, f64)>> {
     let an = &c.analysis;
-    match (an.c1_interval(), an.c2_interval(crate::W2Variant::Printed)) {
-        (Ok(i1), Ok(i2)) => faces(&[(0.0, i1.upper), (i2.lower, i2.upper)]),
-        _ => Vec::new(),
+    let (Ok(i1), Ok(i2)) = (an.c1_interval(), an.c2_interval(crate::W2Variant::Printed)) else {
+        return Vec::new();
+    };
+    let sq = [[(1.0, 1.0), (0.0, 1.0)], [(0.0, 1.0), (1.0, 1.0)]];
+    let mut out = Vec::new();
+    for a in &sq {
+        for b in &sq {
+            let mut bx: Vec<(f64, f64)> = a.iter().chain(b.iter()).copied().collect();
+            bx.extend([(0.0, i1.upper), (i2.lower, i2.upper)]);
+            out.push(bx);
+        }
     }
-}
-
-/// (6.57) lower side in the reduced variables: ½z1ᵀM11z1 + ½z2ᵀM21z2 ≤ V, as printed (lhs, V).
-fn v657_lower_printed<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
-    let (ep, v, er, w, c1, c2) = (x[0], x[1], x[2], x[3], x[4], x[5]);
-    let (h, two) = (T::cst(0.5), T::cst(2.0));
-    let q1 = T::cst(c.kp) * ep.sqr() - two * c1 * ep * v + T::cst(c.m) * v.sqr();
-    let q2 = T::cst(c.kr) * er.sqr() - two * c2 * er * w + T::cst(c.j_min) * w.sqr();
-    let f1 = if WEAK { T::cst(1.0) } else { h };
-    (f1 * q1 + h * q2, v_reduced(c, x))
-}
-
-/// (6.57) lower side, V − ½z1ᵀM11z1 − ½z2ᵀM21z2 factored: = c1(1 + s1)‖e_p‖‖v‖ +
-/// ½(j − λ_min(J))‖ω‖² + k_R(φ − ½)‖e_R‖² + c2(1 + s2)‖e_R‖‖ω‖ (expand (6.15)–(6.17) in the reduced
-/// variables: the ½k_p‖e_p‖², ½m‖v‖² terms cancel; an identity, tested at random points). The margin
-/// is exactly zero where s1 = s2 = −1, j = λ_min(J), φ = ½ (the bound is tight there), which interval
-/// evaluation of V − lhs as a difference cannot close (both sides carry the same rounding-width
-/// terms); as a sum of products of non-negative factors it encloses with lower end ≥ 0 on every box.
-/// Returned as (0, V − lhs). The weakened control stays in the printed form (it must be refuted).
-fn v657_lower<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
-    if WEAK {
-        return v657_lower_printed::<T, true>(c, x);
-    }
-    let (ep, v, er, w, c1, c2) = (x[0], x[1], x[2], x[3], x[4], x[5]);
-    let (s1, s2, j, phi) = (x[6], x[7], x[8], x[9]);
-    let (one, h) = (T::cst(1.0), T::cst(0.5));
-    let margin = c1 * (one + s1) * ep * v
-        + h * (j - T::cst(c.j_min)) * w.sqr()
-        + T::cst(c.kr) * (phi - h) * er.sqr()
-        + c2 * (one + s2) * er * w;
-    (T::cst(0.0), margin)
+    out
 }
 
 macro_rules! form {
@@ -299,8 +379,17 @@ pub struct CertifiedClaim {
     pub weakening: &'static str,
 }
 
-/// Every scalar claim with a certified form, in thesis order.
+/// Every scalar claim with a certified form: the sandwiches (6.44), (6.48), (6.54), (6.57)
+/// ([`super::sandwich`]), the Ψ–‖e_R‖ bounds (6.49), (6.51)–(6.53) ([`super::psi_bounds`]), then
+/// the Sec. 6.5 bounds and App. E.
 pub fn certified_claims() -> Vec<CertifiedClaim> {
+    let mut all = super::sandwich::sandwich_claims();
+    all.extend(super::psi_bounds::psi_claims());
+    all.extend(sec_6_5_and_app_e());
+    all
+}
+
+fn sec_6_5_and_app_e() -> Vec<CertifiedClaim> {
     vec![
         CertifiedClaim {
             form: form!(
@@ -346,33 +435,12 @@ pub fn certified_claims() -> Vec<CertifiedClaim> {
         },
         CertifiedClaim {
             form: form!(
-                "(6.57)",
-                "lower side: 1/2 z1'M11 z1 + 1/2 z2'M21 z2 <= V, proved as 0 <= V - lhs = c1 (1 + s1)|e_p||v| + 1/2 (j - lmin(J))|omega|^2 + kR (phi - 1/2)|e_R|^2 + c2 (1 + s2)|e_R||omega| (the expansion in the reduced variables; tight at s1 = s2 = -1, j = lmin(J), phi = 1/2).",
-                V_NAMES,
-                false,
-                v_region,
-                v657_lower,
-                false
-            ),
-            weakened: form!(
-                "(6.57)",
-                "weakened: z1'M11 z1 + 1/2 z2'M21 z2 <= V",
-                V_NAMES,
-                false,
-                v_region,
-                v657_lower,
-                true
-            ),
-            weakening: "1/2 dropped on the z1 term",
-        },
-        CertifiedClaim {
-            form: form!(
                 "Sec 6.5 vdot-bound",
-                "-z1'W1z1 + z1'W~z2 - z2'W2z2 <= -lmin(W1)|z1|^2 + |W~||z1||z2| - lmin(W2)|z2|^2 at the thesis's W1, W~, W2 (printed), (c1, c2) over (6.8)-(6.10); homogeneous, on the faces max z_i = 1.",
+                "-z1'W1z1 + z1'W~z2 - z2'W2z2 <= -lmin(W1)|z1|^2 + |W~||z1||z2| - lmin(W2)|z2|^2 at the thesis's W1, W~, W2 (printed), (c1, c2) over (6.8)-(6.10), proved as 0 <= min of three gaps whose sum is the margin: z1'(W1 - lmin I)z1 = (sqrt(d + r) x + sgn(b) sqrt(r - d) y)^2, the same for W2, and |W~||z1||z2| - z1'W~z2 = (z1'(lmax(G) I - G)z1/(|W~||z1| + |u|))|z2| + 1/2 |u||z2| |u/|u| - z2/|z2||^2 (u = W~'z1, G = W~W~', the numerator a square); each gap homogeneous (degree 2 in z1, (1, 1), degree 2 in z2): z1 and z2 each on the faces max = 1 of the unit square.",
                 &["|e_p|", "|v|", "|e_R|", "|omega|", "c1", "c2"],
                 false,
                 vdot_region,
-                vdot_bound,
+                vdot_bound_form,
                 false
             ),
             weakened: form!(
@@ -381,7 +449,7 @@ pub fn certified_claims() -> Vec<CertifiedClaim> {
                 &["|e_p|", "|v|", "|e_R|", "|omega|", "c1", "c2"],
                 false,
                 vdot_region,
-                vdot_bound,
+                vdot_bound_form,
                 true
             ),
             weakening: "|W~||z1||z2| dropped",
@@ -412,11 +480,11 @@ pub fn certified_claims() -> Vec<CertifiedClaim> {
 
 /// The reduction note appended to the evidence of the V-bound claims.
 pub fn reduction_note(label: &str) -> Option<&'static str> {
-    matches!(
-        label,
-        "Sec 6.5 v-upper-bound" | "Sec 6.5 v-lower-bound" | "(6.57)"
-    )
-    .then_some(REDUCED)
+    match label {
+        "Sec 6.5 v-upper-bound" | "Sec 6.5 v-lower-bound" => Some(REDUCED),
+        "(6.54)" | "(6.57)" => Some(super::sandwich::REDUCED_UT),
+        _ => None,
+    }
 }
 
 /// The claim with this label.
@@ -518,31 +586,29 @@ mod tests {
         assert!(cert.control.refuted(), "{:?}", cert.control.outcome);
     }
 
-    /// (6.57) lower side: proved in the factored form; its control (½ dropped) refuted; and the
-    /// factored margin is V − lhs of the printed form (the identity, at random points of the region
-    /// in f64, and enclosed by the printed form's interval evaluation at point boxes).
+    /// Sec 6.5 vdot-bound: proved in the factored form, its control refuted, and the three gaps
+    /// sum to the printed rhs − lhs (f64 at random points of the region).
     #[test]
-    fn eq_6_57_lower_side_is_proved_in_the_factored_form() {
+    fn vdot_bound_is_proved_in_the_factored_form() {
         let an = thesis_analysis();
-        let cert = certify(&certified_claim("(6.57)").unwrap(), &an, budget());
+        let cert = certify(
+            &certified_claim("Sec 6.5 vdot-bound").unwrap(),
+            &an,
+            budget(),
+        );
         assert!(cert.proof.proved(), "{:?}", cert.proof.outcome);
         assert!(cert.control.refuted(), "{:?}", cert.control.outcome);
         let c = Consts::from_analysis(&an);
-        let mut rng = ChaCha8Rng::seed_from_u64(57);
-        for b in v_region(&c) {
+        let mut rng = ChaCha8Rng::seed_from_u64(65);
+        for b in vdot_region(&c) {
             for _ in 0..200 {
                 let x: Vec<f64> = b
                     .iter()
                     .map(|&(lo, hi)| rng.random_range(lo..=hi))
                     .collect();
-                let (lhs, v) = v657_lower_printed::<f64, false>(&c, &x);
-                let (zero, margin) = v657_lower::<f64, false>(&c, &x);
-                assert_eq!(zero, 0.0);
-                assert!((v - lhs - margin).abs() <= 1e-12 * (1.0 + v.abs()), "{x:?}");
-                let xi: Vec<inari::Interval> = x.iter().map(|&t| span(t, t)).collect();
-                let (li, vi) = v657_lower_printed::<inari::Interval, false>(&c, &xi);
-                let (_, mi) = v657_lower::<inari::Interval, false>(&c, &xi);
-                assert!(!(vi - li).intersection(mi).is_empty(), "{x:?}");
+                let (lhs, rhs) = vdot_bound::<f64, false>(&c, &x);
+                let g: f64 = vdot_gaps::<f64>(&c, &x).iter().sum();
+                assert!((rhs - lhs - g).abs() <= 1e-9 * (1.0 + lhs.abs()), "{x:?}");
             }
         }
     }
@@ -600,10 +666,12 @@ mod tests {
         }
     }
 
-    /// The declared multi-affine variables really are: along each, the midpoint value is the
-    /// mean of the endpoint values (random points, f64).
+    /// The declared vertex variables are what the prover needs: rhs − lhs concave in each of them
+    /// separately (multi-affine forms, and minima of multi-affine margins for two-sided claims),
+    /// so its least value over a box is at a vertex. Along each, at random points, the value at
+    /// ¼, ½, ¾ of the way is ≥ the chord (f64); for the one-sided forms it equals it (affine).
     #[test]
-    fn declared_affine_variables_are_affine() {
+    fn declared_vertex_variables_are_concave() {
         let an = thesis_analysis();
         let c = Consts::from_analysis(&an);
         let mut rng = ChaCha8Rng::seed_from_u64(3);
@@ -623,10 +691,15 @@ mod tests {
                                 r - l
                             };
                             let (lo, hi) = b[i];
-                            let mid = at(0.5 * (lo + hi));
-                            assert!(
-                                (mid - 0.5 * (at(lo) + at(hi))).abs() < 1e-12 * (1.0 + mid.abs())
-                            );
+                            for f in [0.25, 0.5, 0.75] {
+                                let v = at(lo + f * (hi - lo));
+                                let chord = (1.0 - f) * at(lo) + f * at(hi);
+                                assert!(
+                                    v >= chord - 1e-12 * (1.0 + v.abs()),
+                                    "{} variable {i}",
+                                    form.label
+                                );
+                            }
                         }
                     }
                 }

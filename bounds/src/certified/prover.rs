@@ -70,9 +70,11 @@ pub struct ScalarForm {
     pub names: &'static [&'static str],
     /// lhs < rhs instead of lhs ≤ rhs.
     pub strict: bool,
-    /// Variables in which rhs − lhs is multi-affine (for every value of the others): its range
-    /// over a box is the hull of its ranges with those variables at their endpoints, so they are
-    /// evaluated at the 2^k vertices instead of as intervals (no dependency blow-up, no split).
+    /// Variables in which rhs − lhs is concave, separately in each (for every value of the others)
+    /// — multi-affine forms, and the minimum of the two multi-affine margins of a two-sided claim:
+    /// its least value over a box is then attained with those variables at their endpoints, so
+    /// they are evaluated at the 2^k vertices instead of as intervals (no dependency blow-up, no
+    /// split). Only the lower end of the resulting hull is sound (it is the only end that decides).
     pub affine: &'static [usize],
     /// For a relaxed form: maps a counterexample of the relaxation to an enclosure of a point the
     /// thesis's own variables can take (a refutation must be realisable; a proof need not be).
@@ -185,7 +187,18 @@ fn decided(form: &ScalarForm, s: Interval) -> bool {
 /// Runs the branch-and-bound.
 pub fn prove(form: &ScalarForm, c: &Consts, budget: Budget) -> Proof {
     let region = (form.region)(c);
-    let outcome = run(form, c, &region, budget);
+    // An empty region proves nothing (it would otherwise be "proved" with 0 boxes).
+    let outcome = if region.is_empty() {
+        ProofOutcome::Inconclusive {
+            boxes: 0,
+            max_depth: 0,
+            undecided: 0,
+            example_box: Vec::new(),
+            example_slack: (f64::NAN, f64::NAN),
+        }
+    } else {
+        run(form, c, &region, budget)
+    };
     Proof {
         label: form.label,
         statement: form.statement,
@@ -258,7 +271,8 @@ fn run(form: &ScalarForm, c: &Consts, region: &[Vec<(f64, f64)>], budget: Budget
         ProofOutcome::Proved {
             boxes,
             max_depth: depth_seen,
-            min_slack,
+            // + 0.0 turns a −0 lower end (a product with a zero factor) into 0.
+            min_slack: min_slack + 0.0,
         }
     } else {
         let (b, s) = undecided[0].clone();

@@ -13,13 +13,83 @@ use crate::checks::lyapunov_matrices::audited_analysis;
 use crate::checks::{lyapunov_algebra as la, printed_controller as pc};
 use crate::judge::{AuditContext, Outcome};
 
-/// The claims whose variables are the whole state (vectors, R, R_d, ω_d): not reducible to a few
-/// scalars, they stay sampled.
-pub const FULL_STATE_CLAIMS: &[&str] = &[
-    "(6.23)", "(6.24)", "(6.25)", "(6.26)", "(6.27)", "(6.28)", "(6.31)", "(6.32)", "(6.33)",
-    "(6.34)", "(6.35)", "(6.36)", "(6.37)", "(6.40)", "(6.43)", "(C.4)", "(D.8)", "(D.9)",
-    "(D.11)",
+/// The sampled inequality claims of the proof chain that are not written in the scalar form of
+/// `bounds::certified::claims`, with the reason each stays sampled (said in its evidence).
+pub const STAYS_SAMPLED: &[(&str, &str)] = &[
+    (
+        "(6.25)",
+        "an operator norm of the 3×3 S(ω)J − k_ω I over ‖ω‖ ≤ ω^max (needs a certified largest singular value of a matrix family; not in the scalar form)",
+    ),
+    (
+        "(6.26)",
+        "a claim about the full state: ‖P⋆⊥ R F1 F2†‖ over R ∈ SO(3)",
+    ),
+    (
+        "(6.27)",
+        "a claim about the full state: X through R, R_d and f_r",
+    ),
+    (
+        "(6.28)",
+        "a claim about the full state: V̇1 along the closed loop",
+    ),
+    ("(6.31)", "a claim about the full state: C(R, R_d) and ω"),
+    (
+        "(6.32)",
+        "a quadratic form in J⁻¹ over e_R ∈ ℝ³: J's eigenvalues are f64 (not enclosed)",
+    ),
+    (
+        "(6.33)",
+        "a bilinear form in J⁻¹ over (e_R, ω): J's eigenvalues are f64 (not enclosed)",
+    ),
+    ("(6.34)", "a claim about the full state: C, RᵀR_d and ω_d"),
+    ("(6.35)", "a claim about the full state: RᵀR_d and ω_d"),
+    ("(6.36)", "a claim about the full state: ω_d through ḟ_r"),
+    (
+        "(6.37)",
+        "a claim about the full state: V̇2 along the closed loop",
+    ),
+    (
+        "(6.40)",
+        "a claim about the full state: V̇2 along the closed loop",
+    ),
+    (
+        "(6.43)",
+        "a claim about the full state: V̇ along the closed loop",
+    ),
+    (
+        "(6.47)",
+        "Rayleigh's bounds for J over ω ∈ ℝ³: λ_min(J), λ_max(J) are f64 eigenvalues (not enclosed), so a certificate would be about those numbers, not about J",
+    ),
+    (
+        "(C.4)",
+        "a claim about the full state: R, R_d and their rates",
+    ),
+    (
+        "(D.8)",
+        "a claim about the full state: the matrix I + (r̂1ᵀw3)/‖w3 × r̂1‖² w3 r̂1ᵀ over unit w3",
+    ),
+    ("(D.9)", "a claim about the full state: ω_d through ḟ̂_r"),
+    ("(D.11)", "a claim about the full state: ω_d through ḟ_r"),
 ];
+
+/// The claims that stay sampled (labels of [`STAYS_SAMPLED`]).
+pub fn full_state_claims() -> Vec<&'static str> {
+    STAYS_SAMPLED.iter().map(|&(l, _)| l).collect()
+}
+
+/// Annotates a sampled outcome of `label` with why it is not certified (a no-op for claims the
+/// certified prover decides: their sampled check is only the fallback, annotated there).
+pub fn why_sampled(label: &str, o: Outcome) -> Outcome {
+    let Some((_, why)) = STAYS_SAMPLED.iter().find(|&&(l, _)| l == label) else {
+        return o;
+    };
+    let mut o = o;
+    if let Value::Object(map) = &mut o.evidence {
+        map.insert("stays_sampled".into(), Value::String((*why).into()));
+    }
+    o.summary = format!("{}; stays sampled: {why}", o.summary);
+    o
+}
 
 fn evidence(cert: &ClaimCertificate) -> Value {
     json!({
@@ -31,7 +101,7 @@ fn evidence(cert: &ClaimCertificate) -> Value {
         "outcome": cert.proof.outcome,
         "reduction": cert.reduction,
         "negative_control": { "weakening": cert.weakening, "statement": cert.control.statement, "outcome": cert.control.outcome },
-        "full_state_claims_stay_sampled": FULL_STATE_CLAIMS,
+        "claims_that_stay_sampled": full_state_claims(),
     })
 }
 
@@ -96,6 +166,37 @@ fn certified(
     }
 }
 
+macro_rules! certified_checks {
+    ($($(#[$doc:meta])* $name:ident => $label:literal, $fallback:path;)*) => {
+        $( $(#[$doc])* pub fn $name(ctx: &AuditContext) -> Outcome {
+            certified(ctx, $label, false, $fallback)
+        } )*
+    };
+}
+
+certified_checks! {
+    /// (6.23): −c1(k_v/m)e_pᵀv ≤ c1(k_v/m)‖e_p‖‖v‖, certified (vector form).
+    eq_6_23 => "(6.23)", crate::checks::proof_chain::eq_6_23_sampled;
+    /// (6.24): ‖(c1/m)e_p + v‖ ≤ (c1/m)‖e_p‖ + ‖v‖, certified (vector form, squared).
+    eq_6_24 => "(6.24)", crate::checks::proof_chain::eq_6_24_sampled;
+    /// (6.44): ½z1ᵀM11z1 ≤ V1 ≤ ½z1ᵀM12z1, certified (vector form).
+    eq_6_44 => "(6.44)", crate::checks::proof_chain::eq_6_44_sampled;
+    /// (6.48): −c2‖e_R‖‖ω‖ ≤ c2e_Rᵀω ≤ c2‖e_R‖‖ω‖, certified (vector form).
+    eq_6_48 => "(6.48)", crate::checks::proof_chain::eq_6_48_sampled;
+    /// (6.49): ½‖e_R‖² ≤ Ψ, certified in Ψ (via (C.5), (C.6)).
+    eq_6_49 => "(6.49)", crate::checks::proof_chain::eq_6_49_sampled;
+    /// (6.51): Ψ ≤ ‖e_R‖²/(2 − ψ) under (6.50), certified in Ψ (via (C.6)).
+    eq_6_51 => "(6.51)", crate::checks::proof_chain::eq_6_51_sampled;
+    /// (6.52): ½‖e_R‖² ≤ Ψ ≤ ‖e_R‖²/(2 − ψ) under (6.50), certified in Ψ (via (C.6)).
+    eq_6_52 => "(6.52)", crate::checks::proof_chain::eq_6_52_sampled;
+    /// (6.53): ‖e_R‖ = sqrt(Ψ(2 − Ψ)) ≤ e_R^max under (6.50), certified in Ψ (the equality is (C.6)).
+    eq_6_53 => "(6.53)", crate::checks::proof_chain::eq_6_53_sampled;
+    /// (6.54): ½z2ᵀM21z2 ≤ V2 ≤ ½z2ᵀM22z2 under (6.50), certified (reduced variables).
+    eq_6_54 => "(6.54)", crate::checks::proof_chain::eq_6_54_sampled;
+    /// (6.57): ½z1ᵀM11z1 + ½z2ᵀM21z2 ≤ V ≤ ½z1ᵀM12z1 + ½z2ᵀM22z2 under (6.50), certified (both sides, reduced variables).
+    eq_6_57 => "(6.57)", crate::checks::proof_chain::eq_6_57_sampled;
+}
+
 /// Sec 6.5 v-upper-bound: V ≤ λ_max(M12)‖z1‖² + λ_max(M22)‖z2‖², certified.
 pub fn sec_6_5_v_upper_bound(ctx: &AuditContext) -> Outcome {
     certified(
@@ -109,6 +210,14 @@ pub fn sec_6_5_v_upper_bound(ctx: &AuditContext) -> Outcome {
 /// Sec 6.5 v-lower-bound: λ_min(M11)‖z1‖² + λ_min(M21)‖z2‖² ≤ V, certified (the control is the bound with 0.1 in front, which must prove).
 pub fn sec_6_5_v_lower_bound(ctx: &AuditContext) -> Outcome {
     certified(ctx, "Sec 6.5 v-lower-bound", true, la::v_lower_bound)
+}
+
+/// Sec 6.5 vdot-bound: V̇ ≤ −λ_min(W1)‖z1‖² + ‖W̃‖‖z1‖‖z2‖ − λ_min(W2)‖z2‖² at the audited W1, W̃, W2
+/// over (6.8)–(6.10), certified (factored gaps). Not yet the registry's check: the entry's name
+/// `sec_6_5_vdot_bound` is taken by the sampled check in `lyapunov_algebra` (general random
+/// matrices); wiring it means renaming that one to a fallback and this one to the label's name.
+pub fn vdot_bound_certified(ctx: &AuditContext) -> Outcome {
+    certified(ctx, "Sec 6.5 vdot-bound", false, la::sec_6_5_vdot_bound)
 }
 
 /// App E sqrt-comparison: sqrt(λ_min(J)k_R) < sqrt(λ_max(J)k_R·2/(2 − ψ)) at the audited J and ψ, every k_R > 0, certified.
@@ -157,8 +266,15 @@ pub fn sec_6_5_thesis_v_near_hover(ctx: &AuditContext) -> Outcome {
     }
 }
 
+/// Why the κ-free witness is not proof-grade (said in its evidence).
+pub const NOT_PROOF_GRADE: &str = "A and the Hessians are enclosed at the chart point based at R_eq (the f64 R_d at rest), not at the exact equilibrium R_d(0), which differs by the measured base-point defect; that offset is not propagated into the enclosures (the Hessian derivation assumes R_d(0) = R_eq)";
+
 /// Sec 8.2 weighted-V-near-hover: Part 5, κ free (Sec 8.2): some admissible (c1, c2) and κ ∈ [1e-4, 1e4] make V decrease near hover.
-/// `holds_on_samples`-grade until the Jacobian enclosure is rigorous (see the evidence).
+/// `holds_on_samples`, not `verified`: A and the Hessians of V are enclosed rigorously, but at the
+/// chart point x = 0 whose base is R_eq, the f64 value of R_d at rest; the exact equilibrium
+/// attitude R_d(0) differs from it by the enclosed `base_point_defect` (≈ 2e-15), and neither A
+/// nor P_V is enclosed at the exact equilibrium (no existence box for it, no bound on the
+/// chart change; the Hessian derivation takes R_d(0) = R_eq as a premise). See [`NOT_PROOF_GRADE`].
 pub fn sec_8_2_weighted_v_near_hover(ctx: &AuditContext) -> Outcome {
     let Some(v) = thesis_v_near_hover(&ctx.platform, &ctx.gains, &ctx.params) else {
         return Outcome::not_checked("the platform is not hoverable or has no γ: no V to test");
@@ -166,15 +282,15 @@ pub fn sec_8_2_weighted_v_near_hover(ctx: &AuditContext) -> Outcome {
     let ev = json!({ "free_kappa": lmi_json(&v.free_kappa), "admissible": v.admissible,
         "spectral_abscissa": v.spectral_abscissa, "enclosure": v.enclosure });
     match &v.free_kappa {
-        // One witness point, checked by interval Cholesky; not `verified` while the Hessians of V
-        // are enclosed by an f64 radius rather than rigorously (see the evidence).
+        // One witness point, checked by interval Cholesky; not `verified` (NOT_PROOF_GRADE).
         LmiVerdict::Feasible(f) => Outcome::holds_on_samples(
             format!(
-                "V = V1 + κV2 decreases near hover at c1 = {:.4}, c2 = {:.4}, κ = {:.3}: P_V ≻ 0 and AᵀP_V + P_V A ≺ 0 by interval Cholesky (pivots ≥ {:.3e}, {:.3e}) at 1 witness point — {}",
+                "V = V1 + κV2 decreases near hover at c1 = {:.4}, c2 = {:.4}, κ = {:.3}: P_V ≻ 0 and AᵀP_V + P_V A ≺ 0 by interval Cholesky (pivots ≥ {:.3e}, {:.3e}) at 1 witness point — {}; not verified: {NOT_PROOF_GRADE}",
                 f.c1, f.c2, f.kappa, f.p_pivot, f.vdot_pivot, v.enclosure
             ),
             {
                 let mut ev = ev;
+                ev["not_verified_because"] = json!(NOT_PROOF_GRADE);
                 ev["samples"] = json!(1);
                 ev["sampler"] = json!(
                     "one witness (c1, c2, κ) found by a zooming grid of the admissible box, checked by interval Cholesky"
@@ -207,10 +323,27 @@ mod tests {
         assert_eq!(sec_6_5_v_upper_bound(&ctx).verdict, Verdict::Verified);
         assert_eq!(sec_6_5_v_lower_bound(&ctx).verdict, Verdict::Violated);
         assert_eq!(app_e_sqrt_comparison(&ctx).verdict, Verdict::Verified);
+        for check in [
+            eq_6_23, eq_6_24, eq_6_44, eq_6_48, eq_6_49, eq_6_51, eq_6_52, eq_6_53, eq_6_54,
+            eq_6_57,
+        ] {
+            let o = check(&ctx);
+            assert_eq!(o.verdict, Verdict::Verified, "{}", o.summary);
+            assert!(o.evidence["negative_control"]["outcome"]["result"] == "refuted");
+        }
         assert_eq!(sec_6_5_thesis_v_near_hover(&ctx).verdict, Verdict::Violated);
-        assert_eq!(
-            sec_8_2_weighted_v_near_hover(&ctx).verdict,
-            Verdict::HoldsOnSamples
-        );
+        assert_eq!(vdot_bound_certified(&ctx).verdict, Verdict::Verified);
+        let w = sec_8_2_weighted_v_near_hover(&ctx);
+        assert_eq!(w.verdict, Verdict::HoldsOnSamples);
+        assert!(w.summary.contains("not verified"), "{}", w.summary);
+    }
+
+    /// A claim that stays sampled says why; a certified claim's sampled fallback does not.
+    #[test]
+    fn sampled_claims_say_why() {
+        let o = Outcome::holds_on_samples("x", json!({}));
+        let a = why_sampled("(6.26)", o.clone());
+        assert!(a.evidence["stays_sampled"].is_string() && a.summary.contains("stays sampled"));
+        assert_eq!(why_sampled("(6.57)", o.clone()).summary, o.summary);
     }
 }

@@ -36,22 +36,28 @@ pub fn fuzz_claim(ctx: &AuditContext, id: &str, weakened: bool) -> Outcome {
 
 /// (D.9): ‖ω_d‖ ≤ (1 + δ/(1 − δ²)) ‖ḟ̂_r‖ (premise |r̂1ᵀf̂_r| ≤ δ).
 pub fn eq_d_9(ctx: &AuditContext) -> Outcome {
-    fuzz_claim(ctx, "(D.9)", false).annotate("(D.9) is read with the rate of the unit vector f̂_r, as the line above it (‖w3 × ẇ3‖ ≤ ‖ẇ3‖ = ‖ḟ̂_r‖) and (D.10) require; the OCR shows ḟ_r")
+    crate::checks::certified::why_sampled(
+        "(D.9)",
+        fuzz_claim(ctx, "(D.9)", false).annotate("(D.9) is read with the rate of the unit vector f̂_r, as the line above it (‖w3 × ẇ3‖ ≤ ‖ẇ3‖ = ‖ḟ̂_r‖) and (D.10) require; the OCR shows ḟ_r"),
+    )
 }
 
 /// (D.11): the bound on ‖ω_d‖ through ḟ_r (premises |r̂1ᵀf̂_r| ≤ δ and ‖f_r‖ ≥ mg).
 pub fn eq_d_11(ctx: &AuditContext) -> Outcome {
-    fuzz_claim(ctx, "(D.11)", false)
+    crate::checks::certified::why_sampled("(D.11)", fuzz_claim(ctx, "(D.11)", false))
 }
 
 /// (6.27): ‖X‖ ≤ (k_p‖e_p‖ + k_v‖v‖ + mg)‖e_R‖ ≤ (…) e_R^max, on 𝒟 under (6.50).
 pub fn eq_6_27(ctx: &AuditContext) -> Outcome {
-    fuzz_claim(ctx, "(6.27)", false).annotate("sampled on D under (6.50), where e_R^max of (6.53) is defined; the first inequality needs only Psi <= 1")
+    crate::checks::certified::why_sampled(
+        "(6.27)",
+        fuzz_claim(ctx, "(6.27)", false).annotate("sampled on D under (6.50), where e_R^max of (6.53) is defined; the first inequality needs only Psi <= 1"),
+    )
 }
 
 /// (6.36): the bound on ‖ω_d‖ in the state norms.
 pub fn eq_6_36(ctx: &AuditContext) -> Outcome {
-    fuzz_claim(ctx, "(6.36)", false)
+    crate::checks::certified::why_sampled("(6.36)", fuzz_claim(ctx, "(6.36)", false))
 }
 
 // ---- samples of 𝒟 as printed -----------------------------------------------------------------
