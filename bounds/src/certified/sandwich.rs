@@ -195,7 +195,7 @@ fn v1<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
 /// The 36 boxes {a on a face of [−1, 1]³} × {b on a face of [−1, 1]³}, then `extra`.
 fn cube_faces_squared(extra: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
     let face = |k: usize| -> Vec<(f64, f64)> {
-        let (axis, side) = (k / 2, if k % 2 == 0 { -1.0 } else { 1.0 });
+        let (axis, side) = (k / 2, if k.is_multiple_of(2) { -1.0 } else { 1.0 });
         (0..3)
             .map(|i| if i == axis { (side, side) } else { (-1.0, 1.0) })
             .collect()
