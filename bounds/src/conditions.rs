@@ -184,7 +184,8 @@ impl Analysis {
         }
     }
 
-    /// (6.9), (6.10), (E.3)–(E.10): the c2 interval, for the chosen statement of W2.
+    /// (6.9), (6.10), (E.3), (E.4), (E.5), (E.10): the c2 interval where M21, M22 and W2 are positive
+    /// definite (App. E puts (E.3), (E.5) and (E.10) together), for the chosen statement of W2.
     pub fn c2_interval(&self, variant: W2Variant) -> Result<C2Interval, C2Empty> {
         let k = self.w2_coefficients(variant);
         let quadratic = self.det_w2_quadratic(variant);

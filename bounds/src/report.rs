@@ -168,8 +168,9 @@ impl GainsReport {
             .find(|c| c.criterion == criterion && c.kappa_free == kappa_free)
     }
 
-    /// The overall verdict on the gains, under the working statement of W2
-    /// ([`W2Variant::WORKING`]): whether some (c1, c2) meets (6.8)–(6.11), i.e. the gains are in 𝒢.
+    /// Prop 6.1, (6.8)–(6.11): whether the proposition's premises on the gains can hold — some (c1, c2)
+    /// meets (6.8)–(6.11), i.e. the gains are in 𝒢 — under the working statement of W2
+    /// ([`W2Variant::WORKING`]).
     pub fn admissibility(&self) -> Admissibility {
         if self.c1_interval.is_err() {
             return Admissibility::NoC1;
