@@ -298,27 +298,6 @@ mod tests {
     }
 
     #[test]
-    fn app_c_identities_are_verified() {
-        let c = ctx();
-        for (name, f) in [
-            ("5.8", eq_5_8 as fn(&AuditContext) -> Outcome),
-            ("5.9", eq_5_9),
-            ("C.1", eq_c_1),
-            ("C.2", eq_c_2),
-            ("C.3", eq_c_3),
-            ("C.5", eq_c_5),
-            ("C.6", eq_c_6),
-            ("C.7", eq_c_7),
-            ("rodrigues", app_c_c_rodrigues),
-            ("eigen", app_c_ctc_eigenvalues),
-        ] {
-            let o = f(&c);
-            assert_eq!(o.verdict, Verdict::Verified, "{name}: {}", o.summary);
-        }
-        assert_eq!(eq_c_4(&c).verdict, Verdict::HoldsOnSamples);
-    }
-
-    #[test]
     fn negative_controls_are_flagged() {
         let c = ctx();
         // C without the transpose on R_dᵀR (i.e. built from R_dᵀR instead of RᵀR_d).

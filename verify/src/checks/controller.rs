@@ -774,36 +774,12 @@ mod tests {
         AuditContext::thesis_default().with_budget(200)
     }
 
+    /// Remark 2 is violated on other platforms (its counterexample), but holds on the audited one
+    /// (the verdicts of this file's checks are pinned once, by tests/reviewed_verdicts.tsv and the
+    /// audit snapshots).
     #[test]
-    fn verdicts() {
-        let c = ctx();
-        for (name, f) in [
-            ("(4.7)", eq_4_7 as fn(&AuditContext) -> Outcome),
-            ("(5.2)", eq_5_2),
-            ("(5.4)", eq_5_4),
-            ("(5.6)", eq_5_6),
-            ("(5.10)", eq_5_10),
-            ("(5.11)", eq_5_11),
-            ("(5.12)", eq_5_12),
-            ("(5.13)", eq_5_13),
-            ("(5.14)", eq_5_14),
-            ("(5.15)", eq_5_15),
-            ("(5.16)", eq_5_16),
-            ("(5.21)", eq_5_21),
-            ("(5.24)", eq_5_24),
-        ] {
-            let o = f(&c);
-            // Pure transcriptions are conformance (verdict rule 4).
-            let conformance = ["(5.4)", "(5.10)", "(5.14)", "(5.15)", "(5.24)"];
-            let want = if conformance.contains(&name) {
-                Verdict::Conformance
-            } else {
-                Verdict::Verified
-            };
-            assert_eq!(o.verdict, want, "{name}: {}", o.summary);
-        }
-        let r2 = remark_2(&c);
-        assert_eq!(r2.verdict, Verdict::Violated, "{}", r2.summary);
+    fn remark_2_holds_on_the_audited_platform() {
+        let r2 = remark_2(&ctx());
         assert!(
             r2.evidence["worst_relative_defect_audited_platform"]
                 .as_f64()

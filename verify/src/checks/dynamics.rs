@@ -617,40 +617,11 @@ mod tests {
         AuditContext::thesis_default().with_budget(200)
     }
 
+    /// Prop 6.1's evidence: the slowest rate of the exact linearisation at hover (its verdict is pinned
+    /// by tests/reviewed_verdicts.tsv).
     #[test]
-    fn verdicts() {
-        let c = ctx();
-        for (name, f) in [
-            ("(2.1)", eq_2_1 as fn(&AuditContext) -> Outcome),
-            ("(2.2)", eq_2_2),
-            ("(2.20)", eq_2_20),
-            ("(2.21)", eq_2_21),
-            ("(2.22)", eq_2_22),
-            ("(4.1)", eq_4_1),
-            ("(5.18)", eq_5_18),
-            ("(5.22)", eq_5_22),
-            ("(6.2)", eq_6_2),
-            ("(7.1)", eq_7_1),
-        ] {
-            let o = f(&c);
-            // Pure transcriptions are conformance (verdict rule 4).
-            let conformance = ["(2.1)", "(2.2)", "(2.20)", "(2.21)", "(2.22)"];
-            let want = if conformance.contains(&name) {
-                Verdict::Conformance
-            } else if name == "Prop 6.1" {
-                // (6.11) cannot hold for the gains (7.6): the premise is undischarged (bottom line).
-                Verdict::Undischarged
-            } else {
-                Verdict::Verified
-            };
-            assert_eq!(o.verdict, want, "{name}: {} {}", o.summary, o.evidence);
-        }
-        // Prop 6.1 for gains (7.6): (6.11) cannot hold, so the implication does not cover them.
-        let p = prop_6_1(&c);
-        assert_eq!(p.verdict, Verdict::Undischarged, "{}", p.summary);
-        let d = def_4_1(&c);
-        assert_eq!(d.verdict, Verdict::Inconsistent, "{}", d.summary);
-        let p = prop_6_1(&c);
+    fn prop_6_1_reports_the_slowest_rate() {
+        let p = prop_6_1(&ctx());
         assert!((p.evidence["slowest_rate"].as_f64().unwrap() - 0.3433).abs() < 1e-3);
     }
 

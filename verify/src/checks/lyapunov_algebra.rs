@@ -290,21 +290,6 @@ mod tests {
     }
 
     #[test]
-    fn true_bounds_hold() {
-        let c = ctx();
-        // (6.23)–(6.57) and Sec 6.5 v-upper-bound are the fuzz claims' (checks::proof_chain).
-        let o = sec_6_5_vdot_bound(&c);
-        assert_eq!(o.verdict, Verdict::HoldsOnSamples, "vdot: {}", o.summary);
-        for (name, f) in [
-            ("6.43", eq_6_43 as fn(&AuditContext) -> Outcome),
-            ("R4", remark_4),
-            ("quad", sec_6_5_vdot_quadratic_form),
-        ] {
-            assert_eq!(f(&c).verdict, Verdict::Verified, "{name}");
-        }
-    }
-
-    #[test]
     fn printed_lower_bound_is_violated_and_the_halved_one_holds() {
         let c = ctx();
         let o = v_lower_bound(&c);

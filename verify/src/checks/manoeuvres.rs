@@ -671,41 +671,12 @@ mod tests {
         AuditContext::thesis_default().with_budget(100)
     }
 
+    /// Off the thesis platform the Ch. 7 manoeuvre claims are not checked, while (5.1)'s consistency
+    /// part runs on any platform (the verdicts on the thesis platform are pinned by
+    /// tests/reviewed_verdicts.tsv and the audit snapshots).
     #[test]
-    fn verdicts() {
-        let c = ctx();
-        for (name, f, want) in [
-            (
-                "(5.1)",
-                eq_5_1 as fn(&AuditContext) -> Outcome,
-                Verdict::Verified,
-            ),
-            ("(5.3)", eq_5_3, Verdict::Verified),
-            ("(5.7)", eq_5_7, Verdict::Verified),
-            ("(5.23)", eq_5_23, Verdict::Inconsistent),
-            ("(7.7)", eq_7_7, Verdict::Verified),
-            ("(7.8)", eq_7_8, Verdict::Verified),
-            ("7.3.1 psi", sec_7_3_1_psi_below_1, Verdict::HoldsOnSamples),
-            ("7.3.2 psi", sec_7_3_2_psi_below_1, Verdict::HoldsOnSamples),
-            ("7.3.3 psi", sec_7_3_3_psi_below_1, Verdict::HoldsOnSamples),
-            ("7.3.1 sat", sec_7_3_1_no_saturation, Verdict::Violated),
-            ("7.3.3 psi0", sec_7_3_3_psi0_0_985, Verdict::Inconsistent),
-            (
-                "7.3.2 sat",
-                sec_7_3_2_saturation_significant,
-                Verdict::Violated,
-            ),
-            (
-                "7.3.2 projection",
-                sec_7_3_2_projection_0_6_then_minus_0_2,
-                Verdict::Verified,
-            ),
-            ("7.3.3 rotors", sec_7_3_3_rotors_2_3_off, Verdict::Verified),
-        ] {
-            let o = f(&c);
-            assert_eq!(o.verdict, want, "{name}: {}", o.summary);
-        }
-        let mut other = c.clone();
+    fn other_platforms() {
+        let mut other = ctx();
         other.thesis_platform = false;
         assert_eq!(sec_7_3_1_psi_below_1(&other).verdict, Verdict::NotChecked);
         assert_eq!(

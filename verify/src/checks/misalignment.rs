@@ -238,23 +238,12 @@ mod tests {
         AuditContext::thesis_default().with_budget(300)
     }
 
+    /// The claimed ‖X‖ = ‖e_R‖ fails while its first equality (‖X‖ = sin β) holds, as the evidence
+    /// records (the verdicts of this file's checks are pinned by tests/reviewed_verdicts.tsv).
     #[test]
-    fn verdicts() {
-        let c = ctx();
-        assert_eq!(eq_5_20(&c).verdict, Verdict::Verified);
-        assert_eq!(
-            sec_6_3_1_misalignment_triple_product(&c).verdict,
-            Verdict::Verified
-        );
-        assert_eq!(sec_6_3_1_p_perp_norm_1(&c).verdict, Verdict::Verified);
-        assert_eq!(
-            sec_6_3_1_misalignment_norm_le_er(&c).verdict,
-            Verdict::HoldsOnSamples
-        );
-        let eq = sec_6_3_1_misalignment_norm_equals_er(&c);
-        assert_eq!(eq.verdict, Verdict::Violated);
+    fn misalignment_norm_first_equality_holds() {
+        let eq = sec_6_3_1_misalignment_norm_equals_er(&ctx());
         assert_eq!(eq.evidence["first_equality_norm_is_sin_beta"], true);
-        assert_eq!(sec_6_1_footnote_equilibrium(&c).verdict, Verdict::Violated);
     }
 
     #[test]

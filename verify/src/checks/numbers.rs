@@ -158,13 +158,11 @@ mod tests {
     use super::*;
     use crate::judge::Verdict;
 
+    /// Off the thesis platform, or on one that is not Table 7.1 (the verdicts on the thesis platform
+    /// are pinned by tests/reviewed_verdicts.tsv and the audit snapshots).
     #[test]
-    fn verdicts() {
+    fn other_platforms() {
         let c = AuditContext::thesis_default();
-        assert_eq!(table_7_1(&c).verdict, Verdict::Verified);
-        assert_eq!(sec_7_2_noise_std_0_89(&c).verdict, Verdict::Unstated);
-        assert_eq!(sec_7_3_3_r0_89deg(&c).verdict, Verdict::Verified);
-        assert_eq!(psi0(&c).verdict, Verdict::Inconsistent);
         let mut other = c.clone();
         other.thesis_platform = false;
         assert_eq!(psi0(&other).verdict, Verdict::NotChecked);

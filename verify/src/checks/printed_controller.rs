@@ -652,67 +652,6 @@ mod tests {
         AuditContext::thesis_default().with_budget(300)
     }
 
-    #[test]
-    fn verdicts() {
-        let c = ctx();
-        assert_eq!(eq_5_5(&c).verdict, Verdict::Violated);
-        assert_eq!(sec_5_3_1_rw_maps_e3_to_fr(&c).verdict, Verdict::Verified);
-        assert_eq!(sec_5_3_1_rb_maps_dstar_to_e3(&c).verdict, Verdict::Violated);
-        assert_eq!(sec_5_3_1_rd_maps_dstar_to_fr(&c).verdict, Verdict::Violated);
-        for (n, f) in [
-            ("5.17", eq_5_17 as fn(&AuditContext) -> Outcome),
-            ("clf", sec_5_3_3_closed_loop_force),
-            ("5.19", eq_5_19),
-            ("6.5", eq_6_5),
-            ("D.4", eq_d_4),
-            ("D.10", eq_d_10),
-            ("Da", sec_6_1_d_a_subset_d),
-        ] {
-            assert_eq!(f(&c).verdict, Verdict::Verified, "{n}: {}", f(&c).summary);
-        }
-        assert_eq!(eq_6_20(&c).verdict, Verdict::Inconsistent);
-        for (n, f) in [
-            (
-                "fr",
-                sec_6_3_1_fr_norm_bound as fn(&AuditContext) -> Outcome,
-            ),
-            ("v1", sec_6_3_1_v1_bound_after_emax),
-            ("sqrt", sqrt_comparison),
-        ] {
-            assert_eq!(
-                f(&c).verdict,
-                Verdict::HoldsOnSamples,
-                "{n}: {}",
-                f(&c).summary
-            );
-        }
-        for (n, f) in [
-            (
-                "frmin",
-                app_d_fr_min_mg_premise as fn(&AuditContext) -> Outcome,
-            ),
-            ("heading", app_d_heading_delta_premise),
-        ] {
-            assert_eq!(
-                f(&c).verdict,
-                Verdict::Undischarged,
-                "{n}: {}",
-                f(&c).summary
-            );
-        }
-        for (n, f) in [
-            (
-                "iff",
-                sec_5_4_spurious_iff_tau_zero as fn(&AuditContext) -> Outcome,
-            ),
-            ("namely", sec_6_4_2_projection_positive_namely_psi),
-            ("proj", sec_7_3_2_heading_projection_vs_delta),
-            ("psi0", sec_7_3_3_psi0_within_design_psi),
-        ] {
-            assert_eq!(f(&c).verdict, Verdict::Violated, "{n}: {}", f(&c).summary);
-        }
-    }
-
     /// The step substitutes ‖e_R‖ ≤ e_R^max and ‖e_p‖ ≤ e_p^max and nothing else, so at the tight end the two
     /// hand-expanded sides agree for every ‖v‖, ‖ω‖, c1, γ: this pins every term of both expansions, including
     /// the ones whose error would only make the sampled inequality easier.

@@ -397,19 +397,16 @@ mod tests {
     use super::*;
     use crate::judge::Verdict;
 
+    /// A generic F1 breaks (7.2)'s rank sum; Sec 7.2's ranks are not checked off the thesis platform
+    /// (the verdicts on it are pinned by tests/reviewed_verdicts.tsv and the audit snapshots).
     #[test]
-    fn verdicts_and_negative_control() {
+    fn negative_control_and_other_platform() {
         let c = AuditContext::thesis_default().with_budget(200);
-        assert_eq!(eq_7_2(&c).verdict, Verdict::Verified);
         assert_eq!(
             eq_7_2_with(&c, false).verdict,
             Verdict::Violated,
             "generic F1 must break the rank sum"
         );
-        assert_eq!(sec_7_1_spurious_iff(&c).verdict, Verdict::Violated);
-        assert_eq!(sec_7_2_ranks(&c).verdict, Verdict::Verified);
-        assert_eq!(eq_7_4(&c).verdict, Verdict::Verified);
-        assert_eq!(eq_7_5(&c).verdict, Verdict::Verified);
         let mut other = c.clone();
         other.thesis_platform = false;
         assert_eq!(sec_7_2_ranks(&other).verdict, Verdict::NotChecked);

@@ -202,24 +202,6 @@ mod tests {
     }
 
     #[test]
-    fn printed_properties_are_verified() {
-        let c = ctx();
-        for (name, f) in [
-            ("A.1", eq_a_1 as fn(&AuditContext) -> Outcome),
-            ("A.2", eq_a_2),
-            ("A.3", eq_a_3),
-            ("A.4", eq_a_4),
-            ("A.5", eq_a_5),
-            ("A.6", eq_a_6),
-            ("A.7", eq_a_7),
-            ("A.8", eq_a_8),
-        ] {
-            let o = f(&c);
-            assert_eq!(o.verdict, Verdict::Verified, "{name}: {}", o.summary);
-        }
-    }
-
-    #[test]
     fn negative_controls_are_flagged() {
         let c = ctx();
         let wrong = [

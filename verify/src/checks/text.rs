@@ -91,14 +91,13 @@ mod tests {
     use crate::judge::Verdict;
 
     #[test]
-    fn verdicts_on_the_thesis_and_on_a_text_that_states_g() {
+    fn a_text_that_states_g_and_no_text() {
         let c = AuditContext::thesis_default();
         assert!(
             c.thesis_text.is_some(),
             "thesis text must be found for the audit tests"
         );
-        assert_eq!(sec_7_2_g_unstated(&c).verdict, Verdict::Unstated);
-        assert_eq!(sec_3_2_uc_undefined(&c).verdict, Verdict::Inconsistent);
+        // The verdicts on the thesis text are pinned by tests/reviewed_verdicts.tsv.
         let mut stated = c.clone();
         stated.thesis_text = Some("with g = 9.81 m/s^2 the gravity".into());
         assert_eq!(

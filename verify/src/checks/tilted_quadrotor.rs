@@ -288,20 +288,16 @@ fn balanced(rng: &mut ChaCha8Rng) -> (DMatrix<f64>, DMatrix<f64>, Vector3<f64>) 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::judge::Verdict;
 
     #[test]
-    fn printed_sec_3_2_claims_hold() {
+    fn sec_3_2_examines_every_special_case() {
         let c = AuditContext::thesis_default().with_budget(400);
         let o = sec_3_2_tilted_quadrotor_claims(&c);
-        assert_eq!(o.verdict, Verdict::Verified, "{}", o.summary);
         // Every special case of the text was examined, not only the generic α.
         for case in ["rank_f2_1", "rank_f2_2", "sin_alpha_0", "cos_alpha_0"] {
             let hits = o.evidence["special_cases"][case].as_u64().unwrap();
             assert!(hits >= 10, "{case}: {hits} of 400");
         }
-        assert_eq!(eq_3_11(&c).verdict, Verdict::Verified);
-        assert_eq!(sec_3_1_f2f1t_decomposition(&c).verdict, Verdict::Verified);
     }
 
     #[test]

@@ -336,31 +336,6 @@ mod tests {
     }
 
     #[test]
-    fn appendix_e_verdicts() {
-        let c = ctx();
-        for (id, f) in [
-            ("(E.1)", eq_e_1 as fn(&AuditContext) -> Outcome),
-            ("(E.2)", eq_e_2),
-            ("(E.3)", eq_e_3),
-            ("(E.4)", eq_e_4),
-            ("(E.5)", eq_e_5),
-            ("(E.6)", eq_e_6),
-            ("(E.7)", eq_e_7),
-            ("(E.8)", eq_e_8),
-            ("(E.9)", eq_e_9),
-            ("(E.10)", eq_e_10),
-            ("Remark 6", remark_6),
-            ("(6.8)", eq_6_8),
-            ("(6.9)", eq_6_9),
-            ("(6.10)", eq_6_10),
-        ] {
-            let o = f(&c);
-            assert_eq!(o.verdict, Verdict::Verified, "{id}: {}", o.summary);
-        }
-        assert_eq!(sec_6_5_pd_conditions(&c).verdict, Verdict::HoldsOnSamples);
-    }
-
-    #[test]
     fn negative_controls_of_appendix_e() {
         let c = ctx();
         let v = |o: Outcome| o.verdict;

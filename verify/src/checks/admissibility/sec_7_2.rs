@@ -371,32 +371,11 @@ pub fn sec_7_2_design_psi_vs_simulations(ctx: &AuditContext) -> Outcome {
 mod tests {
     use super::*;
 
-    fn ctx() -> AuditContext {
-        AuditContext::thesis_default().with_budget(200)
-    }
-
+    /// What "the text states a value" means (the verdicts of the Sec 7.2 checks are pinned by
+    /// tests/reviewed_verdicts.tsv and the audit snapshots).
     #[test]
-    fn sec72_numbers_are_unstated() {
-        let c = ctx();
-        for f in [
-            sec_7_2_c1_max as fn(&AuditContext) -> Outcome,
-            sec_7_2_psi_unstated,
-        ] {
-            let o = f(&c);
-            assert_eq!(o.verdict, Verdict::Unstated, "{}", o.summary);
-        }
+    fn a_stated_value_is_found_and_a_subscripted_one_is_not() {
         assert!(!text_states_value("where \\psi_1 = 3 and \\psi^2", "\\psi"));
         assert!(text_states_value("we take \\psi = 0.1 here", "\\psi"));
-    }
-
-    #[test]
-    fn sec72_solvers_and_simulations() {
-        let c = ctx();
-        assert_eq!(sec_7_2_c2_interval(&c).verdict, Verdict::Unstated);
-        assert_eq!(sec_7_2_delta_omega_unstated(&c).verdict, Verdict::Unstated);
-        assert_eq!(
-            sec_7_2_design_psi_vs_simulations(&c).verdict,
-            Verdict::Inconsistent
-        );
     }
 }

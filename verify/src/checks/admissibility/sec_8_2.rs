@@ -210,12 +210,9 @@ mod tests {
     #[test]
     fn block_criterion_and_tuning() {
         let c = ctx();
-        let o = sec_8_2_block_criterion(&c);
-        assert_eq!(o.verdict, Verdict::HoldsOnSamples, "{}", o.summary);
         // Control: the converse (M ≻ 0 ⇒ (6.11)) is false and must be flagged.
         let o = check_block(&c, |final_holds, block_holds| !block_holds || final_holds);
         assert_eq!(o.verdict, Verdict::Violated);
-        assert_eq!(sec_8_2_tuning(&c).verdict, Verdict::HoldsOnSamples);
         // Control: a "tuner" that returns a corner of the box is beaten by the grid or illegal.
         let o = check_tuning(&c, |an, v| {
             let bx = bounds::tuning::search_box(an, v, Criterion::Final)?;

@@ -230,3 +230,66 @@ pub fn eq_d_7_with(ctx: &AuditContext, salt: &str, term: HeadingTerm) -> Outcome
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ctx() -> AuditContext {
+        AuditContext::thesis_default().with_budget(120)
+    }
+
+    /// (D.5), (D.6) with the bracket term's sign flipped or dropped are flagged (the verdicts of the
+    /// real checks are pinned once, by tests/reviewed_verdicts.tsv and the audit snapshots).
+    #[test]
+    fn app_d_negative_controls_fail() {
+        let c = ctx();
+        for sign in [-1.0, 0.0] {
+            assert_eq!(
+                eq_d_5_with(&c, sign).verdict,
+                Verdict::Violated,
+                "(D.5) sign {sign}"
+            );
+            assert_eq!(
+                eq_d_6_with(&c, sign).verdict,
+                Verdict::Violated,
+                "(D.6) sign {sign}"
+            );
+        }
+    }
+
+    #[test]
+    fn d7_printed_term_lacks_the_normalisation_and_the_rederived_one_matches() {
+        let c = ctx();
+        let printed = eq_d_7(&c);
+        assert!(
+            printed.summary.contains("lacks the factor"),
+            "{}",
+            printed.summary
+        );
+        assert_eq!(
+            eq_d_7_with(&c, "(D.7)", HeadingTerm::Derived).verdict,
+            Verdict::Verified
+        );
+        assert_eq!(
+            eq_d_7_with(&c, "(D.7)", HeadingTerm::Dropped).verdict,
+            Verdict::Violated
+        );
+        assert_eq!(
+            eq_d_7_with(&c, "(D.7)", HeadingTerm::SignFlipped).verdict,
+            Verdict::Violated
+        );
+    }
+
+    #[test]
+    fn counterexample_of_d7_reproduces() {
+        let c = ctx();
+        let o = eq_d_7(&c);
+        let cx = o.counterexample.expect("violated");
+        let exact: Vec<f64> = serde_json::from_value(cx["omega_d_exact"].clone()).unwrap();
+        let printed: Vec<f64> = serde_json::from_value(cx["omega_d_printed_D7"].clone()).unwrap();
+        let derived: Vec<f64> = serde_json::from_value(cx["omega_d_rederived"].clone()).unwrap();
+        assert!(rel(&exact, &printed) > 1e-6);
+        assert!(rel(&exact, &derived) < 1e-9);
+    }
+}

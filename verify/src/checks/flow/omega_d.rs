@@ -261,3 +261,45 @@ pub fn sec_6_1_origin_equilibrium_with(ctx: &AuditContext, offset: Vector3<f64>)
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ctx() -> AuditContext {
+        AuditContext::thesis_default().with_budget(120)
+    }
+
+    /// (6.3), (6.4), (6.6) under the other readings of the rate term and with wrong signs (the verdicts
+    /// of the real checks are pinned once, by tests/reviewed_verdicts.tsv and the audit snapshots).
+    #[test]
+    fn ch6_rates_readings_and_negative_controls() {
+        let c = ctx();
+        assert_eq!(eq_6_3_with(&c, RateReading::D10).verdict, Verdict::Verified);
+        assert_eq!(
+            eq_6_3_with(&c, RateReading::HatNormForceRate).verdict,
+            Verdict::Violated
+        );
+        assert_eq!(eq_6_4_with(&c, -1.0).verdict, Verdict::Violated);
+        let printed = eq_6_6(&c);
+        assert!(
+            printed.summary.contains("only the e_R-dot line fails"),
+            "{}",
+            printed.summary
+        );
+        assert_eq!(
+            eq_6_6_with(&c, RateReading::D10, 1.0).verdict,
+            Verdict::Verified
+        );
+        assert_eq!(
+            eq_6_6_with(&c, RateReading::D10, -1.0).verdict,
+            Verdict::Violated
+        );
+    }
+
+    #[test]
+    fn an_offset_origin_is_not_an_equilibrium() {
+        let off = sec_6_1_origin_equilibrium_with(&ctx(), Vector3::new(0.05, 0.0, 0.0));
+        assert_eq!(off.verdict, Verdict::Violated);
+    }
+}

@@ -149,3 +149,23 @@ pub fn eq_6_22_with(ctx: &AuditContext, keep_last: bool) -> Outcome {
         (vec![a.flow.v2_dot], vec![formula], json!({ "c2": c2 }))
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ctx() -> AuditContext {
+        AuditContext::thesis_default().with_budget(120)
+    }
+
+    /// (6.18)–(6.22) with a sign flipped or a term dropped are flagged (the verdicts of the real
+    /// checks are pinned once, by tests/reviewed_verdicts.tsv and the audit snapshots).
+    #[test]
+    fn lyapunov_rate_negative_controls() {
+        let c = ctx();
+        assert_eq!(eq_6_18_with(&c, -1.0).verdict, Verdict::Violated);
+        assert_eq!(eq_6_19_with(&c, false).verdict, Verdict::Violated);
+        assert_eq!(eq_6_21_with(&c, -1.0).verdict, Verdict::Violated);
+        assert_eq!(eq_6_22_with(&c, false).verdict, Verdict::Violated);
+    }
+}

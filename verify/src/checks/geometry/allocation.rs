@@ -429,3 +429,46 @@ pub fn eq_2_19_with(
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::judge::Verdict;
+
+    fn ctx() -> AuditContext {
+        AuditContext::thesis_default().with_budget(150)
+    }
+
+    /// Each check of this file flags an allocation with the drag sign flipped and F1 scaled, or a wrong
+    /// normalisation (the verdicts of the real checks are pinned once, by tests/reviewed_verdicts.tsv
+    /// and the audit snapshots).
+    #[test]
+    fn negative_controls() {
+        let c = ctx();
+        let v = Verdict::Violated;
+        // (2.9)–(2.18): an allocation with the drag sign flipped / F1 scaled.
+        let flipped = |p: &Platform| {
+            let mut q = p.clone();
+            for r in &mut q.rotors {
+                r.direction = -r.direction;
+            }
+            let mut a = Allocation::new(&q);
+            a.f1 = Allocation::new(p).f1 * 1.01;
+            a
+        };
+        for which in [Sum::Force, Sum::Drag, Sum::Moment] {
+            assert_eq!(sum_check_with(&c, which, flipped).verdict, v, "{which:?}");
+        }
+        assert_eq!(eq_2_13_with(&c, flipped).verdict, v);
+        for which in [
+            Matrices::F1Columns,
+            Matrices::Mu,
+            Matrices::F2Columns,
+            Matrices::Nu,
+        ] {
+            assert_eq!(matrices_with(&c, which, flipped).verdict, v, "{which:?}");
+        }
+        // (2.19): normalising with the wrong norm.
+        assert_eq!(eq_2_19_with(&c, |f1, u| v3(&(f1 * u)) / 2.0).verdict, v);
+    }
+}

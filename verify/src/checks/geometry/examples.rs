@@ -371,3 +371,63 @@ pub fn eq_7_3_on(platform: &Platform) -> Outcome {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::judge::Verdict;
+
+    fn ctx() -> AuditContext {
+        AuditContext::thesis_default().with_budget(150)
+    }
+
+    /// (3.12), (3.13): the printed closed form fed as the "construction" verifies, a garbage one fails
+    /// (the verdicts of eq_3_12, eq_3_13 themselves are pinned by tests/reviewed_verdicts.tsv).
+    #[test]
+    fn closed_form_check_accepts_the_printed_form_and_flags_a_wrong_one() {
+        let c = ctx();
+        let printed = |a: f64, l: f64, cf: f64, ct: f64| {
+            (
+                crate::checks::tilted_quadrotor::f1_printed(cf, a),
+                crate::checks::tilted_quadrotor::f2_printed(ct, a, l * cf / ct),
+            )
+        };
+        assert_eq!(
+            tilted_closed_form_with(&c, ClosedForm::F1, printed).verdict,
+            Verdict::Verified
+        );
+        assert_eq!(
+            tilted_closed_form_with(&c, ClosedForm::F2, printed).verdict,
+            Verdict::Verified
+        );
+        let garbage = |a: f64, l: f64, cf: f64, ct: f64| {
+            let t = tilted_quadrotor(a, l, cf, ct);
+            (t.f1.map(|x| x * 1.1), t.f2.map(|x| x * 1.1))
+        };
+        assert_eq!(
+            tilted_closed_form_with(&c, ClosedForm::F1, garbage).verdict,
+            Verdict::Violated
+        );
+    }
+
+    #[test]
+    fn negative_controls() {
+        let c = ctx();
+        // Sec 7.1: with collinear quadrotors admitted, a counterexample appears.
+        assert_eq!(
+            sec_7_1_quadrotor_spurious_with(&c, 1).verdict,
+            Verdict::Violated
+        );
+        // (7.3): k_1 = −1 must not reproduce the printed matrix.
+        let mut wrong = Platform::thesis_quadrotor();
+        wrong.rotors[0].direction = -1;
+        assert_eq!(eq_7_3_on(&wrong).verdict, Verdict::Violated);
+    }
+
+    #[test]
+    fn off_thesis_platform_skips_7_3() {
+        let mut c = ctx();
+        c.thesis_platform = false;
+        assert_eq!(eq_7_3(&c).verdict, Verdict::NotChecked);
+    }
+}

@@ -295,3 +295,62 @@ pub fn eq_2_8_with(
         },
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::judge::Verdict;
+
+    fn ctx() -> AuditContext {
+        AuditContext::thesis_default().with_budget(150)
+    }
+
+    /// Each check of this file flags a deliberately wrong construction (the verdicts of the real
+    /// checks are pinned once, by tests/reviewed_verdicts.tsv and the audit snapshots).
+    #[test]
+    fn negative_controls() {
+        let c = ctx();
+        let v = Verdict::Violated;
+        // Def 2.1: a column that depends on another rotor.
+        assert_eq!(
+            def_2_1_with(&c, |p| {
+                let mut f = Allocation::new(p).f();
+                let first = f.column(0).into_owned();
+                for j in 0..f.ncols() {
+                    f.column_mut(j).copy_from(&first);
+                    f[(0, j)] += j as f64;
+                }
+                f
+            })
+            .verdict,
+            v
+        );
+        // (2.3): the φ shift on the wrong rotors.
+        assert_eq!(
+            eq_2_3_with(&c, |i, n, phi| theta_printed(i + 1, n, phi)
+                - 2.0 * PI / n as f64)
+            .verdict,
+            v
+        );
+        // (2.4): the wrong order R_Z R_Y R_X.
+        assert_eq!(
+            eq_2_4_with(&c, |t, a, b| rot(Vector3::z(), t)
+                * rot(Vector3::y(), b)
+                * rot(Vector3::x(), a))
+            .verdict,
+            v
+        );
+        // (2.5): the unnormalised axis.
+        assert_eq!(eq_2_5_with(&c, |_, raw| raw.axis()).verdict, v);
+        // (2.6): thrust along k z.
+        assert_eq!(eq_2_6_with(&c, |cf, z, k| z * (cf * k)).verdict, v);
+        // (2.7): drag with the wrong sign.
+        assert_eq!(eq_2_7_with(&c, |ct, k, _, z| z * (k * ct)).verdict, v);
+        // (2.8): f × r.
+        assert_eq!(eq_2_8_with(&c, |cf, _, p, z| (z * cf).cross(p)).verdict, v);
+        // Coplanarity: lift one rotor.
+        let mut lifted = Platform::thesis_quadrotor();
+        lifted.rotors[0].position[2] = 0.1;
+        assert_eq!(sec_2_3_coplanar_premise_on(&c, &lifted).verdict, v);
+    }
+}

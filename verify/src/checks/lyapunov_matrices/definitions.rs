@@ -141,3 +141,44 @@ pub fn eq_6_39(ctx: &AuditContext) -> Outcome {
     // Verdict rule 4: our code = the printed formula is conformance, not a claim of the thesis.
     (scalar_definition(ctx, "(6.39)", Analysis::beta, |s| s.jmax * s.wmax)).as_conformance()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::judge::Verdict;
+
+    fn ctx() -> AuditContext {
+        AuditContext::thesis_default().with_budget(200)
+    }
+
+    #[test]
+    fn wrong_printed_matrix_is_flagged() {
+        // Negative controls: a sign slip, a dropped e_p^max term, λ_min for λ_max, a lost ½.
+        let c = ctx();
+        let wrong: [(CodeFn, PrintedFn); 4] = [
+            (|an, s| an.w1(s.c1), |s| w1_printed(s).map(|x| x.abs())),
+            (
+                |an, s| an.w12(s.c1),
+                |s| {
+                    let mut m = w12_printed(s);
+                    m[(1, 0)] -= s.kp * s.epmax;
+                    m
+                },
+            ),
+            (|an, s| an.w2(s.c2, W2Variant::Printed), w2_proposition),
+            (
+                |an, s| an.m22(s.c2),
+                |s| {
+                    let mut m = m22_printed(s);
+                    m[(0, 0)] = s.kr / (2.0 - s.psi);
+                    m
+                },
+            ),
+        ];
+        for (i, (code, printed)) in wrong.into_iter().enumerate() {
+            let o = matrix_definition(&c, "neg", code, printed);
+            assert_eq!(o.verdict, Verdict::Violated, "control {i}");
+            assert!(o.counterexample.is_some());
+        }
+    }
+}

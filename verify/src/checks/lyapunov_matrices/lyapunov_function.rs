@@ -121,3 +121,26 @@ pub fn eq_6_15(ctx: &AuditContext) -> Outcome {
     })
     .as_conformance()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::judge::Verdict;
+
+    fn ctx() -> AuditContext {
+        AuditContext::thesis_default().with_budget(200)
+    }
+
+    #[test]
+    fn wrong_printed_v_is_flagged() {
+        // Negative controls of the (6.16), (6.17) conformance checks: a lost ½, a flipped cross term.
+        let c = ctx();
+        let v1_wrong =
+            |m: f64, kp: f64, st: &State| v1_printed(m, kp, st) + 0.5 * kp * st.ep.norm_squared();
+        assert_eq!(eq_6_16_with(&c, v1_wrong).verdict, Verdict::Violated);
+        let v2_wrong = |j: &Matrix3<f64>, kr: f64, st: &State| {
+            v2_printed(j, kr, st) - 2.0 * st.c2 * attitude_error(&st.r, &st.rd).dot(&st.w)
+        };
+        assert_eq!(eq_6_17_with(&c, v2_wrong).verdict, Verdict::Violated);
+    }
+}

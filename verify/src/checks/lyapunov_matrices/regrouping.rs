@@ -227,3 +227,56 @@ pub fn eq_6_40(ctx: &AuditContext) -> Outcome {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::judge::Verdict;
+
+    fn ctx() -> AuditContext {
+        AuditContext::thesis_default().with_budget(200)
+    }
+
+    #[test]
+    fn regrouping_identities() {
+        let c = ctx();
+        for step in [&REGROUP_6_28, &REGROUP_6_37] {
+            let (w, ..) = worst_residual(&c, step.fuzz_id, step.residual);
+            assert!(w <= c.tolerance, "{}: {w}", step.fuzz_id);
+        }
+        // (6.37) → (6.40) with the printed σ is not an identity.
+        let (w, ..) = worst_residual(&c, "(6.40)", REGROUP_6_40.residual);
+        assert!(w > 1e-6, "{w}");
+        // Negative control: (6.37) against the printed W2 in place of the re-derived one.
+        let wrong = Regrouping {
+            fuzz_id: "(6.37)",
+            what: "wrong",
+            residual: |s, z1, z2| {
+                rel1(
+                    bound_637_printed(s, z1, z2),
+                    s.analysis().v2_dot_bound(z1, z2, s.c2, W2Variant::Printed),
+                )
+            },
+        };
+        let o = regrouped_inequality(&c, &wrong);
+        assert_eq!(o.verdict, Verdict::Violated);
+    }
+
+    #[test]
+    fn inequality_steps_use_the_fuzzer() {
+        let c = AuditContext::thesis_default().with_budget(100);
+        for f in [eq_6_28 as fn(&AuditContext) -> Outcome, eq_6_37, eq_6_40] {
+            let o = f(&c);
+            assert!(
+                matches!(o.verdict, Verdict::HoldsOnSamples | Verdict::Violated),
+                "{}",
+                o.summary
+            );
+            assert!(
+                o.evidence.get("inequality_over_D").is_some(),
+                "{}",
+                o.summary
+            );
+        }
+    }
+}

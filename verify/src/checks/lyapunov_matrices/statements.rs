@@ -241,3 +241,41 @@ pub(crate) fn check_6_1(an: &Analysis) -> Outcome {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::judge::Verdict;
+
+    fn ctx() -> AuditContext {
+        AuditContext::thesis_default().with_budget(200)
+    }
+
+    /// The controls of Prop 6.1 W2-statement and Sec 6.3.2 sigma-consistency (their own verdicts,
+    /// inconsistent, are pinned by tests/reviewed_verdicts.tsv).
+    #[test]
+    fn w2_statement_and_sigma_controls_agree() {
+        let c = ctx();
+        // Controls: with λ_min(J) = λ_max(J) the statements coincide; with γ = 1 σ agrees.
+        let mut an = audited_analysis(&c).unwrap();
+        an.plant.j_min = an.plant.j_max;
+        assert_eq!(check_w2_statement(&c, &an).verdict, Verdict::Verified);
+        let mut an = audited_analysis(&c).unwrap();
+        an.plant.gamma = 1.0;
+        assert_eq!(check_sigma(&c, &an).verdict, Verdict::Verified);
+    }
+
+    #[test]
+    fn eq_6_1_fails_for_thesis_gains_and_holds_for_weak_coupling() {
+        let c = ctx();
+        let o = eq_6_1(&c);
+        assert_eq!(o.verdict, Verdict::Violated, "{}", o.summary);
+        // The reported λ3 is the Sec. 6.5 quantity at the reported multipliers.
+        let an = audited_analysis(&c).unwrap();
+        let ce = o.counterexample.unwrap();
+        let (c1, c2) = (ce["c1"].as_f64().unwrap(), ce["c2"].as_f64().unwrap());
+        let l3 = an.final_condition(c1, c2, W2Variant::WORKING).lambda_min_q;
+        assert!((ce["lambda3"].as_f64().unwrap() - l3).abs() <= 1e-12 * l3.abs().max(1.0));
+        assert!(l3 < 0.0);
+    }
+}
