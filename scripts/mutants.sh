@@ -11,14 +11,16 @@
 # proportion. Shards K = 0..N-1 partition the population.
 #
 # Pass 1, per file: model, bounds, fuzz: the crate's whole suite (≈ 15 s for model; the build dominates);
-# verify: every lib unit test (≈ 9 s; a module's tests can sit in a sibling `tests` module, e.g.
-# checker::tests for checker/steps.rs) plus the verdict snapshot of only the claims whose check the
-# file defines (verify/tests/mutants_snapshot.rs with MUTANTS_MODULE), instead of the full audit. Pass 2: every mutant pass 1 missed, with the
+# verify: the lib unit tests of the file's unit (`checks::flow` for checks/flow/app_d.rs, `checker` for
+# checker/steps.rs: tests sit beside the code of their unit) plus the verdict snapshot of only the claims
+# whose check the unit defines (verify/tests/mutants_snapshot.rs with MUTANTS_MODULE), instead of every
+# lib test and the full audit. Pass 2: every mutant pass 1 missed, with the
 # crate's whole test suite (`cargo nextest run -p CRATE`: every unit and integration test, in verify the
 # full audit snapshots and the CLI tests), so a mutant counts as missed only if the full suite misses it.
 #
-# Runs --in-place in this checkout (no tree copy; needs a built target/) under nice -n 19, one
-# cargo job. An interrupted run can leave a mutated source file: check `git diff` afterwards.
+# Builds with the `mutants` profile of Cargo.toml (the test profile without debug info: a cheaper
+# rebuild and re-link per mutant; the first run builds the dependencies once into target/mutants/).
+# Runs --in-place in this checkout (no tree copy) under nice -n 19, one cargo job. An interrupted run can leave a mutated source file: check `git diff` afterwards.
 set -euo pipefail
 crate=${1:?crate: model, bounds, fuzz or verify}
 shard=${2:?shard K/N, e.g. 0/50}
@@ -26,9 +28,9 @@ list_only=${3:-}
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 export CARGO_BUILD_JOBS=${CARGO_BUILD_JOBS:-1}
-out=${MUTANTS_OUT:-$root/target/mutants}/$crate-${shard/\//-of-}
+out=${MUTANTS_OUT:-$root/target/mutants-runs}/$crate-${shard/\//-of-}
 mkdir -p "$out"
-mutants=(nice -n 19 cargo mutants --in-place --no-shuffle --test-tool nextest)
+mutants=(nice -n 19 cargo mutants --in-place --no-shuffle --test-tool nextest --profile mutants)
 excludes=()
 [ "$crate" = verify ] && excludes=(-e 'verify/src/cmd/**' -e verify/src/main.rs)
 
@@ -58,8 +60,11 @@ cat "$out/population.txt" | head -1
 
 # cargo-mutants' regexes: escape the metacharacters (what regex::escape escapes).
 regex_of() { sed -e 's/[][\\.+*?(){}|^$#&~-]/\\&/g' -e 's/^/^/' -e 's/$/$/'; }
-module_of() {  # crate/src/a/b.rs -> a::b ; a/mod.rs -> a ; lib.rs -> "" (every lib test)
-  local p=${1#"$crate"/src/}; p=${p%.rs}; p=${p%/mod}; [ "$p" = lib ] && p=""; echo "${p//\//::}"
+unit_of() {  # verify/src/checks/flow/app_d.rs -> checks::flow ; checks/controller.rs -> checks::controller ;
+            # checks/mod.rs -> checks ; checker/steps.rs -> checker ; lib.rs -> "" (every lib test, every claim)
+  local p=${1#"$crate"/src/}; p=${p%.rs}; p=${p%/mod}; [ "$p" = lib ] && p=""
+  local IFS=/; read -r -a parts <<< "$p"
+  if [ "${parts[0]:-}" = checks ] && [ "${#parts[@]}" -gt 1 ]; then echo "checks::${parts[1]}"; else echo "${parts[0]:-}"; fi
 }
 
 # run DIR FILE-ARGS TARGETS FILTER-ARGS...: one cargo-mutants invocation over the names in DIR/names.txt.
@@ -79,10 +84,11 @@ for file in $(cut -f1 "$out/sample.tsv" | sort -u); do
   mkdir -p "$dir"
   [ -f "$dir/mutants.out/outcomes.json" ] && continue   # resumable: a finished file is kept
   awk -F'\t' -v f="$file" '$1 == f { print $2 }' "$out/sample.tsv" > "$dir/names.txt"
-  mod=$(module_of "$file")
+  unit=$(unit_of "$file")
   if [ "$crate" = verify ]; then
-    MUTANTS_MODULE=$mod run "$dir" "-f $file" "--lib --test=mutants_snapshot" \
-        -E "kind(lib) | binary(mutants_snapshot)"
+    lib=${unit:+"kind(lib) & test(/^${unit}::/)"}
+    MUTANTS_MODULE=$unit run "$dir" "-f $file" "--lib --test=mutants_snapshot" \
+        -E "(${lib:-kind(lib)}) | binary(mutants_snapshot)"
   else
     run "$dir" "-f $file" ""
   fi
