@@ -233,7 +233,7 @@ fn vdot_bound<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
 /// W − λ_min I = [[d + r, b], [b, r − d]] and (d + r)(r − d) = b², so the form is
 /// (√(d + r)x + sgn(b)√(r − d)y)² — a square. `None` when sgn(b) is undecided on the box (the
 /// caller then keeps the difference form, which is sound and only wider).
-fn rayleigh_gap<T: Sc>(w: [T; 3], x: T, y: T, sign_b: Option<f64>) -> Option<T> {
+pub(super) fn rayleigh_gap<T: Sc>(w: [T; 3], x: T, y: T, sign_b: Option<f64>) -> Option<T> {
     let s = sign_b?;
     let h = T::cst(0.5);
     let d = (w[0] - w[2]) * h;

@@ -12,6 +12,8 @@
 
 pub mod claims;
 pub mod hover_quadratic;
+#[cfg(test)]
+mod identities;
 pub mod ilinalg;
 pub mod prover;
 pub mod psi_bounds;

@@ -19,7 +19,7 @@ use super::scalar::Sc;
 const NAMES: &[&str] = &["Psi"];
 
 /// ‖e_R‖² = Ψ(2 − Ψ) (C.6).
-fn er2<T: Sc>(p: T) -> T {
+pub(super) fn er2<T: Sc>(p: T) -> T {
     p * (T::cst(2.0) - p)
 }
 
@@ -33,7 +33,7 @@ fn under_650(c: &Consts) -> Vec<Vec<(f64, f64)>> {
 }
 
 /// (6.49): ½‖e_R‖² ≤ Ψ, margin Ψ − ½Ψ(2 − Ψ) = ½Ψ² (weakened: the ½ dropped).
-fn eq_649<T: Sc, const WEAK: bool>(_c: &Consts, x: &[T]) -> (T, T) {
+pub(super) fn eq_649<T: Sc, const WEAK: bool>(_c: &Consts, x: &[T]) -> (T, T) {
     let p = x[0];
     if WEAK {
         return (er2(p), p);
@@ -42,7 +42,7 @@ fn eq_649<T: Sc, const WEAK: bool>(_c: &Consts, x: &[T]) -> (T, T) {
 }
 
 /// Margin of (6.51): ‖e_R‖²/(2 − ψ) − Ψ = Ψ(2 − Ψ − (2 − ψ))/(2 − ψ) = Ψ(ψ − Ψ)/(2 − ψ).
-fn margin_651<T: Sc>(c: &Consts, p: T) -> T {
+pub(super) fn margin_651<T: Sc>(c: &Consts, p: T) -> T {
     let psi = T::cst(c.psi);
     p * (psi - p) / (T::cst(2.0) - psi)
 }
@@ -76,10 +76,13 @@ fn eq_653<T: Sc, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
     if WEAK {
         return (lhs, T::cst(0.5) * emax);
     }
-    (
-        T::cst(0.0),
-        (psi - p) * (T::cst(2.0) - psi - p) / (emax + lhs),
-    )
+    (T::cst(0.0), numerator_653(c, p) / (emax + lhs))
+}
+
+/// (6.53): the numerator of the factored margin, (ψ − Ψ)(2 − ψ − Ψ) = ψ(2 − ψ) − Ψ(2 − Ψ).
+pub(super) fn numerator_653<T: Sc>(c: &Consts, p: T) -> T {
+    let psi = T::cst(c.psi);
+    (psi - p) * (T::cst(2.0) - psi - p)
 }
 
 macro_rules! pair {

@@ -27,13 +27,13 @@ use super::prover::{Consts, ScalarForm};
 use super::scalar::{Sc, point};
 
 /// q = 1/(2 − ψ) − ½ = ψ/(2(2 − ψ)) ≥ 0, written so that its enclosure has a non-negative lower end.
-fn q_phi<T: Sc>(c: &Consts) -> T {
+pub(super) fn q_phi<T: Sc>(c: &Consts) -> T {
     let p = T::cst(c.psi);
     p / (T::cst(2.0) * (T::cst(2.0) - p))
 }
 
 /// Δ = λ_max(J) − λ_min(J) ≥ 0.
-fn delta_j<T: Sc>(c: &Consts) -> T {
+pub(super) fn delta_j<T: Sc>(c: &Consts) -> T {
     T::cst(c.j_max) - T::cst(c.j_min)
 }
 
@@ -85,7 +85,7 @@ fn v_reduced<T: Sc>(c: &Consts, x: &[T]) -> T {
 
 /// The printed sides of (6.57): (½z1ᵀM11z1 + ½z2ᵀM21z2, V, ½z1ᵀM12z1 + ½z2ᵀM22z2); `half1`
 /// is the factor on z1ᵀM11z1 (½ as printed, 1 in the weakened control).
-fn v657_printed<T: Sc>(c: &Consts, x: &[T], half1: f64) -> (T, T, T) {
+pub(super) fn v657_printed<T: Sc>(c: &Consts, x: &[T], half1: f64) -> (T, T, T) {
     let (ep, v, er, w, c1, c2) = (x[0], x[1], x[2], x[3], x[4], x[5]);
     let (h, two) = (T::cst(0.5), T::cst(2.0));
     let (kp, m, kr) = (T::cst(c.kp), T::cst(c.m), T::cst(c.kr));
@@ -106,7 +106,7 @@ fn v657_printed<T: Sc>(c: &Consts, x: &[T], half1: f64) -> (T, T, T) {
 /// V − lhs = c1(1 + s1)‖e_p‖‖v‖ + ½uΔ‖ω‖² + k_R t q‖e_R‖² + c2(1 + s2)‖e_R‖‖ω‖,
 /// rhs − V = c1(1 − s1)‖e_p‖‖v‖ + ½(1 − u)Δ‖ω‖² + k_R(1 − t)q‖e_R‖² + c2(1 − s2)‖e_R‖‖ω‖
 /// (k_R/(2 − ψ) − k_Rφ = k_R(1 − t)q). Returns the two margins.
-fn v657_margins<T: Sc>(c: &Consts, x: &[T]) -> (T, T) {
+pub(super) fn v657_margins<T: Sc>(c: &Consts, x: &[T]) -> (T, T) {
     let (ep, v, er, w, c1, c2) = (x[0], x[1], x[2], x[3], x[4], x[5]);
     let (s1, s2, u, t) = (x[6], x[7], x[8], x[9]);
     let (one, h) = (T::cst(1.0), T::cst(0.5));
@@ -152,7 +152,7 @@ fn realize_v(c: &Consts, x: &[f64]) -> Vec<Interval> {
 /// of degree 1 in a and in b separately, so the claim holds on ℝ³ × ℝ³ iff it holds with a and b on
 /// the surface of the cube [−1, 1]³ (a = 0 or b = 0: 0 ≤ 0), where ‖a‖, ‖b‖ ≥ 1 and the divisions
 /// are safe; and of degree 1 in c1, so c1 ∈ [0, 1] covers every c1 ≥ 0 ((6.8) has c1 > 0).
-fn cs_margins<T: Sc>(x: &[T]) -> (T, T) {
+pub(super) fn cs_margins<T: Sc>(x: &[T]) -> (T, T) {
     let (a, b) = ([x[0], x[1], x[2]], [x[3], x[4], x[5]]);
     let na = (a[0].sqr() + a[1].sqr() + a[2].sqr()).sqrt();
     let nb = (b[0].sqr() + b[1].sqr() + b[2].sqr()).sqrt();
@@ -167,7 +167,7 @@ fn cs_margins<T: Sc>(x: &[T]) -> (T, T) {
 }
 
 /// The printed (6.44): (½z1ᵀM11z1, V1, ½z1ᵀM12z1), `half1` on the lower side.
-fn v1_printed<T: Sc>(c: &Consts, x: &[T], half1: f64) -> (T, T, T) {
+pub(super) fn v1_printed<T: Sc>(c: &Consts, x: &[T], half1: f64) -> (T, T, T) {
     let (a, b, c1) = ([x[0], x[1], x[2]], [x[3], x[4], x[5]], x[6]);
     let na = (a[0].sqr() + a[1].sqr() + a[2].sqr()).sqrt();
     let nb = (b[0].sqr() + b[1].sqr() + b[2].sqr()).sqrt();
@@ -310,7 +310,7 @@ fn v2_region(c: &Consts) -> Vec<Vec<(f64, f64)>> {
 }
 
 /// (6.54) through (6.57) with z1 = 0 (V1 = 0): the variables of V2 placed into V's.
-fn v2_as_v<T: Sc>(x: &[T]) -> [T; 10] {
+pub(super) fn v2_as_v<T: Sc>(x: &[T]) -> [T; 10] {
     let z = T::cst(0.0);
     [z, z, x[0], x[1], z, x[2], z, x[3], x[4], x[5]]
 }
