@@ -45,6 +45,9 @@ use crate::test_support::thesis_analysis;
 
 type Q = BigRational;
 
+/// The sides of an identity at a point: (factored margin, printed difference) pairs.
+type Sides<'a> = Box<dyn Fn(&[Exact]) -> Vec<(Exact, Exact)> + 'a>;
+
 thread_local! {
     /// The values of the live [`Exact`]s (a handle type, so that it can be `Copy` as `Sc` needs),
     /// with a generation number so that a handle from an earlier evaluation is caught.
@@ -169,7 +172,7 @@ struct Identity<'a> {
     degrees: Vec<usize>,
     /// Variables that must stay positive (they enter a √ of a square).
     positive: Vec<usize>,
-    sides: Box<dyn Fn(&[Exact]) -> Vec<(Exact, Exact)> + 'a>,
+    sides: Sides<'a>,
 }
 
 impl Identity<'_> {
@@ -428,16 +431,22 @@ fn the_psi_margins_are_the_printed_differences_exactly() {
     assert_eq!(identity_psi(&c).check(), Ok(3));
 }
 
-#[test]
-fn the_cauchy_schwarz_margins_are_the_printed_differences_exactly() {
+/// 2 · 5 · 5 · 2 · 5 · 5 · 2 = 5000 grid points each.
+fn check_cs(labels: [&'static str; 2]) {
     let c = consts();
-    for label in ["(6.23)", "(6.24)", "(6.44)", "(6.48)"] {
-        assert_eq!(
-            identity_cs(&c, label).check(),
-            Ok(2 * 2 * 2 * 625),
-            "{label}"
-        );
+    for label in labels {
+        assert_eq!(identity_cs(&c, label).check(), Ok(5000), "{label}");
     }
+}
+
+#[test]
+fn the_623_624_margins_are_the_printed_differences_exactly() {
+    check_cs(["(6.23)", "(6.24)"]);
+}
+
+#[test]
+fn the_644_648_margins_are_the_printed_differences_exactly() {
+    check_cs(["(6.44)", "(6.48)"]);
 }
 
 #[test]

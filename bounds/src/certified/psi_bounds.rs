@@ -7,7 +7,8 @@
 //!
 //! Each margin is exactly 0 at an end of its interval (Ψ = 0, and Ψ = ψ for (6.51), (6.53)), so it
 //! is proved in a factored form (products of factors non-negative on the region), equal to the
-//! printed rhs − lhs by the algebra in each doc comment (tested at random points); the weakened
+//! printed rhs − lhs by the algebra in each doc comment (checked exactly in rational arithmetic,
+//! `identities`, for (6.49), (6.51), (6.52) and (6.53)'s numerator; tested at random points); the weakened
 //! controls stay printed and must be refuted.
 
 use inari::Interval;

@@ -8,8 +8,10 @@
 //! reaches 0 there, so such a claim is proved as 0 ≤ m(x) with m written as a sum of products of
 //! factors that are non-negative on the region — inari's product of non-negative intervals has a
 //! lower end ≥ 0, its square of any interval too. Each factored m is the printed rhs − lhs by an
-//! algebraic identity, derived in the doc comment and tested at random points (f64) and by the
-//! printed form's interval evaluation at point boxes (`tests`). The weakened copies (negative
+//! algebraic identity, derived in the doc comment, checked exactly in rational arithmetic on a
+//! tensor grid of degree + 1 nodes per variable (`identities`, a polynomial identity argument), and
+//! tested at random points (f64) and by the printed form's interval evaluation at point boxes
+//! (`tests`). The weakened copies (negative
 //! controls) stay in the printed difference form and must be refuted.
 //!
 //! Reductions (sound for proofs): j = ωᵀJω/‖ω‖² ∈ [λ_min(J), λ_max(J)] (Rayleigh, (6.47)) is
