@@ -377,6 +377,11 @@ fn identity_cs<'a>(c: &'a Consts, label: &'static str) -> Identity<'a> {
                     let (lo, v, hi) = v1_printed(c, &x, 0.5);
                     vec![(k * plus, v - lo), (k * minus, hi - v)]
                 }
+                // negative control: the two Cauchy–Schwarz factors swapped
+                "(6.44) swapped" => {
+                    let (lo, v, _) = v1_printed(c, &x, 0.5);
+                    vec![(k * minus, v - lo)]
+                }
                 "(6.48)" => vec![
                     (k * plus, k * dot + k * na * nb),
                     (k * minus, k * na * nb - k * dot),
@@ -471,8 +476,11 @@ fn a_wrong_margin_or_a_wrong_degree_fails_the_exact_check() {
     let e = low.check();
     assert!(e.as_ref().is_err_and(|e| e.contains("degree")), "{e:?}");
     let mut low = identity_cs(&c, "(6.44)");
-    low.degrees[1] = 3;
-    assert!(low.check().is_err());
+    low.degrees[1] = 3; // u enters with degree 4 after the factor D_a²D_b²
+    let e = low.check();
+    assert!(e.as_ref().is_err_and(|e| e.contains("degree")), "{e:?}");
+    let e = identity_cs(&c, "(6.44) swapped").check();
+    assert!(e.as_ref().is_err_and(|e| e.contains("factored")), "{e:?}");
     let abs = std::panic::catch_unwind(|| {
         fresh();
         Exact::cst(2.0).abs()
