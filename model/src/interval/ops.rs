@@ -13,6 +13,22 @@ fn zero() -> Interval {
     point(0.0)
 }
 
+/// The singleton {0}.
+const ZERO: Interval = inari::const_interval!(0.0, 0.0);
+/// The singleton {1}.
+const ONE: Interval = inari::const_interval!(1.0, 1.0);
+
+/// True when every partial derivative is exactly {0} (a constant: a lifted f64 or a product of them).
+///
+/// Speed only: the arithmetic below skips the chain-rule terms that are products with {0}. Each skip
+/// gives the same enclosure as the full formula, because for a nonempty X, {0}·X = {0} and Y + {0} = Y
+/// exactly in inari (the operands' emptiness is checked where it would matter), so the certificates
+/// are bit for bit those of the full formulas.
+#[inline]
+fn zero_grad<const N: usize>(d: &[Interval; N]) -> bool {
+    d.iter().all(|x| *x == ZERO)
+}
+
 /// Records a domain event when an enclosure came out empty.
 fn check(i: Interval) -> Interval {
     if i.is_empty() {
@@ -26,8 +42,11 @@ impl<const N: usize> Add for Ival<N> {
     #[inline]
     fn add(self, o: Self) -> Self {
         let mut d = self.d;
-        for (a, b) in d.iter_mut().zip(o.d) {
-            *a += b;
+        // Adding a constant: each derivative plus {0} is itself (speed only, see `zero_grad`).
+        if !zero_grad(&o.d) {
+            for (a, b) in d.iter_mut().zip(o.d) {
+                *a += b;
+            }
         }
         Ival {
             re: self.re + o.re,
@@ -41,8 +60,10 @@ impl<const N: usize> Sub for Ival<N> {
     #[inline]
     fn sub(self, o: Self) -> Self {
         let mut d = self.d;
-        for (a, b) in d.iter_mut().zip(o.d) {
-            *a -= b;
+        if !zero_grad(&o.d) {
+            for (a, b) in d.iter_mut().zip(o.d) {
+                *a -= b;
+            }
         }
         Ival {
             re: self.re - o.re,
@@ -67,6 +88,21 @@ impl<const N: usize> Mul for Ival<N> {
     type Output = Self;
     #[inline]
     fn mul(self, o: Self) -> Self {
+        // A constant factor (speed only, see `zero_grad`): {1}·v = v exactly, and (c v)' = c v'
+        // because the other term {0}·v is {0} for a nonempty v. nalgebra's matrix products multiply
+        // by the constants 1 (α, β of gemv) at every entry, and the model by its f64 parameters.
+        if !o.re.is_empty() && zero_grad(&self.d) {
+            if self.re == ONE {
+                return o;
+            }
+            return self.scaled_by(o);
+        }
+        if !self.re.is_empty() && zero_grad(&o.d) {
+            if o.re == ONE {
+                return self;
+            }
+            return o.scaled_by(self);
+        }
         let mut d = self.d;
         for (a, b) in d.iter_mut().zip(o.d) {
             // (uv)' = u' v + u v'.
@@ -88,6 +124,13 @@ impl<const N: usize> Div for Ival<N> {
         }
         let re = check(self.re / o.re);
         let mut d = self.d;
+        if !re.is_empty() && zero_grad(&o.d) {
+            // Dividing by a constant: (u/v)' = u'/v, the term (u/v)·{0} being {0} (speed only).
+            for a in d.iter_mut() {
+                *a = *a / o.re;
+            }
+            return Ival { re, d };
+        }
         for (a, b) in d.iter_mut().zip(o.d) {
             // (u/v)' = (u' − (u/v) v') / v: the enclosure of u/v stands for the quotient itself.
             *a = (*a - re * b) / o.re;
@@ -192,6 +235,19 @@ fn decide<const N: usize>(yes: bool, no: bool, a: &Ival<N>, b: &Ival<N>) -> bool
 }
 
 impl<const N: usize> Ival<N> {
+    /// `self` a constant (zero derivatives), times `o`: value self·o, derivatives self·o'.
+    #[inline]
+    fn scaled_by(self, o: Self) -> Self {
+        let mut d = o.d;
+        for b in d.iter_mut() {
+            *b = self.re * *b;
+        }
+        Ival {
+            re: self.re * o.re,
+            d,
+        }
+    }
+
     /// Scales every part by the interval `k` (used by the chain rule of unary functions).
     #[inline]
     fn chain(self, re: Interval, slope: Interval) -> Self {

@@ -73,6 +73,9 @@ fn exact_negative_definite(s: &IntervalMatrix, mu: f64) -> bool {
     if d.iter().any(|x| !x.is_finite()) {
         return false;
     }
+    if pd_by_residual(&mid, &d) {
+        return true;
+    }
     let m: Vec<Vec<BigRational>> = (0..12)
         .map(|i| {
             (0..12)
@@ -88,6 +91,49 @@ fn exact_negative_definite(s: &IntervalMatrix, mu: f64) -> bool {
         })
         .collect();
     is_pd_sylvester(m)
+}
+
+/// The fast path of [`exact_negative_definite`]: A = −mid − diag(d) ≻ 0 by an a-posteriori residual
+/// bound, in three lines of linear algebra. L is *any* real matrix (here a plain f64 Cholesky factor of
+/// A − sI, computed without any rounding control), so L Lᵀ ⪰ 0 exactly; E = A − sI − L Lᵀ is
+/// enclosed entrywise in interval arithmetic (outward rounding, from A's exact f64 data), and since E
+/// is symmetric, ‖E‖₂ ≤ ‖E‖_∞ ≤ max_i Σ_j |E_ij| (rounded upward). Then
+/// xᵀAx = ‖Lᵀx‖² + s‖x‖² + xᵀEx ≥ (s − ‖E‖₂)‖x‖² > 0 for x ≠ 0 once that bound is < s.
+/// Sufficient only: `false` (Cholesky breaks down, or λ_min(A) is below the shift s = 2⁻³⁶ max A_ii)
+/// sends the caller to the exact test. Unlike the certifier's interval Cholesky, nothing here is
+/// propagated through the factorisation: one floating-point factorisation, one rigorous residual.
+fn pd_by_residual(mid: &Mat, d: &[f64]) -> bool {
+    let a = |i: usize, j: usize| {
+        let v = -point(mid[(i, j)]);
+        if i == j { v - point(d[i]) } else { v }
+    };
+    let approx = Mat::from_fn(|i, j| a(i, j).mid());
+    let top = (0..12).fold(0.0f64, |m, i| m.max(approx[(i, i)]));
+    if !(top > 0.0) || !top.is_finite() {
+        return false;
+    }
+    // A power of two: exact in f64 and in the interval arithmetic below.
+    let s = 2f64.powi(top.log2().floor() as i32 - 36);
+    let Some(ch) = nalgebra::Cholesky::new(approx - Mat::identity() * s) else {
+        return false;
+    };
+    let l = ch.l();
+    if l.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
+    let mut worst = 0.0f64;
+    for i in 0..12 {
+        let mut row = point(0.0);
+        for j in 0..12 {
+            let llt = (0..=i.min(j)).fold(point(0.0), |acc, k| {
+                acc + point(l[(i, k)]) * point(l[(j, k)])
+            });
+            let shift = if i == j { point(s) } else { point(0.0) };
+            row += point((a(i, j) - shift - llt).mag());
+        }
+        worst = worst.max(row.sup());
+    }
+    worst < s
 }
 
 /// Positive definiteness of a symmetric matrix of dyadic rationals, exactly: scaled to integers by a
@@ -481,5 +527,64 @@ mod exact_tests {
         }
         // Both outcomes occurred (the test is not vacuous).
         assert!(agreed[0] > 0 && agreed[1] > 0, "{agreed:?}");
+    }
+
+    fn rationals(a: &Mat) -> Vec<Vec<BigRational>> {
+        (0..12)
+            .map(|i| {
+                (0..12)
+                    .map(|j| BigRational::from_float(a[(i, j)]).unwrap())
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_residual_fast_path_claims_only_what_the_exact_test_proves() {
+        // A = −mid − diag(d) with d = 0: the fast path on −A must agree with exact Sylvester whenever
+        // it says yes, and say yes on the comfortably definite matrices.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let (mut yes, mut no) = (0, 0);
+        for _ in 0..200 {
+            let b = Mat::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let shift = rng.random_range(-1.0..3.0);
+            let a = b * b.transpose() * 0.2 + Mat::identity() * shift;
+            let fast = pd_by_residual(&(-a), &[0.0; 12]);
+            let exact = is_pd_sylvester(rationals(&a));
+            assert!(
+                !fast || exact,
+                "fast path claimed a matrix the exact test refutes"
+            );
+            let lmin = nalgebra::SymmetricEigen::new(a).eigenvalues.min();
+            if lmin > 1e-6 * a.norm() {
+                assert!(fast, "fast path missed a definite matrix (λ_min {lmin})");
+            }
+            if fast { yes += 1 } else { no += 1 }
+        }
+        assert!(yes > 0 && no > 0, "{yes} {no}");
+    }
+
+    #[test]
+    fn the_residual_fast_path_refutes_a_matrix_just_below_definite() {
+        // Negative controls at the rounding level: λ_min = −1e-14 and exactly 0 (singular) are not
+        // positive definite, and must not pass however small the defect is.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let b = Mat::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let a = b * b.transpose();
+        let e = nalgebra::SymmetricEigen::new(a);
+        for target in [-1e-14, 0.0, 1e-16] {
+            let m = a - Mat::identity() * (e.eigenvalues.min() - target);
+            let fast = pd_by_residual(&(-m), &[0.0; 12]);
+            if target <= 0.0 {
+                assert!(!fast, "λ_min ≈ {target} passed");
+            }
+            assert!(!fast || is_pd_sylvester(rationals(&m)));
+        }
+        // d is part of the matrix: a positive definite −mid with d pushing it below 0 fails.
+        let m = Mat::identity();
+        assert!(pd_by_residual(&(-m), &[0.5; 12]));
+        let mut d = [0.5; 12];
+        d[7] = 1.0 + 1e-12;
+        assert!(!pd_by_residual(&(-m), &d));
     }
 }
