@@ -356,3 +356,67 @@ impl<const N: usize> Ival<N> {
 pub(super) fn zero_interval() -> Interval {
     zero()
 }
+
+#[cfg(test)]
+mod constant_operand_tests {
+    use super::*;
+    use crate::interval::interval;
+    use rand::{Rng, SeedableRng};
+
+    fn same(a: Interval, b: Interval) -> bool {
+        (a.is_empty() && b.is_empty()) || (a.inf() == b.inf() && a.sup() == b.sup())
+    }
+
+    fn random_dual(rng: &mut rand_chacha::ChaCha8Rng) -> Ival<3> {
+        let mut iv = || {
+            let c: f64 = rng.random_range(-3.0..3.0);
+            let r: f64 = rng.random_range(0.0..1.0);
+            interval(c - r, c + r).unwrap()
+        };
+        Ival {
+            re: iv(),
+            d: [iv(), iv(), iv()],
+        }
+    }
+
+    /// The shortcuts for a constant operand give exactly the enclosures of the full chain-rule
+    /// formulas (so they change speed only), for constants {0}, {1}, thin and wide intervals, and
+    /// derivatives that are unbounded.
+    #[test]
+    fn the_constant_shortcuts_give_the_full_formulas_enclosures() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for k in 0..2000 {
+            let mut u = random_dual(&mut rng);
+            if k % 7 == 0 {
+                u.d[1] = Interval::ENTIRE;
+            }
+            let c = match k % 4 {
+                0 => ZERO,
+                1 => ONE,
+                2 => point(rng.random_range(-2.0..2.0)),
+                _ => random_dual(&mut rng).re,
+            };
+            let cc = Ival::<3>::constant(c);
+            let full_mul = |a: Ival<3>, b: Ival<3>| {
+                let d: [Interval; 3] = std::array::from_fn(|i| a.d[i] * b.re + a.re * b.d[i]);
+                (a.re * b.re, d)
+            };
+            for (got, (re, d)) in [(u * cc, full_mul(u, cc)), (cc * u, full_mul(cc, u))] {
+                assert!(same(got.re, re), "{k}: value");
+                assert!((0..3).all(|i| same(got.d[i], d[i])), "{k}: {got:?} vs {d:?}");
+            }
+            for (got, want) in [
+                (u + cc, std::array::from_fn::<_, 3, _>(|i| u.d[i] + ZERO)),
+                (u - cc, std::array::from_fn(|i| u.d[i] - ZERO)),
+            ] {
+                assert!((0..3).all(|i| same(got.d[i], want[i])), "{k}: ±");
+            }
+            if !c.contains(0.0) {
+                let q = u / cc;
+                let re = u.re / c;
+                assert!(same(q.re, re));
+                assert!((0..3).all(|i| same(q.d[i], (u.d[i] - re * ZERO) / c)), "{k}: ÷");
+            }
+        }
+    }
+}
