@@ -127,7 +127,7 @@ impl<const N: usize> Div for Ival<N> {
         if !re.is_empty() && zero_grad(&o.d) {
             // Dividing by a constant: (u/v)' = u'/v, the term (u/v)·{0} being {0} (speed only).
             for a in d.iter_mut() {
-                *a = *a / o.re;
+                *a /= o.re;
             }
             return Ival { re, d };
         }
@@ -403,7 +403,10 @@ mod constant_operand_tests {
             };
             for (got, (re, d)) in [(u * cc, full_mul(u, cc)), (cc * u, full_mul(cc, u))] {
                 assert!(same(got.re, re), "{k}: value");
-                assert!((0..3).all(|i| same(got.d[i], d[i])), "{k}: {got:?} vs {d:?}");
+                assert!(
+                    (0..3).all(|i| same(got.d[i], d[i])),
+                    "{k}: {got:?} vs {d:?}"
+                );
             }
             for (got, want) in [
                 (u + cc, std::array::from_fn::<_, 3, _>(|i| u.d[i] + ZERO)),
@@ -415,7 +418,10 @@ mod constant_operand_tests {
                 let q = u / cc;
                 let re = u.re / c;
                 assert!(same(q.re, re));
-                assert!((0..3).all(|i| same(q.d[i], (u.d[i] - re * ZERO) / c)), "{k}: ÷");
+                assert!(
+                    (0..3).all(|i| same(q.d[i], (u.d[i] - re * ZERO) / c)),
+                    "{k}: ÷"
+                );
             }
         }
     }
