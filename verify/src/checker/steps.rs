@@ -480,19 +480,20 @@ pub fn run(cert: &Certificate) -> Result<CheckedValues, CheckError> {
     }
     let mu = (point(2.0) * point(residual(&ctx)?) / point(ctx.rho)).sup();
     // In parallel; the first failing box in the file's order is reported (the same whatever the
-    // number of threads).
-    let results: Vec<Result<bool, CheckError>> = cert
+    // number of threads: `find_first`), and boxes after a failure found need not be checked.
+    let is_outside = |b: &bounds::certify::region::Leaf| {
+        b.verdict == bounds::certify::region::LeafVerdict::Outside
+    };
+    let failure = cert
         .boxes
         .par_iter()
-        .map(|b| {
-            let outside = b.verdict == bounds::certify::region::LeafVerdict::Outside;
-            step_box(&ctx, &b.path, outside, mu).map(|()| !outside)
-        })
-        .collect();
-    let mut decreasing = 0;
-    for r in results {
-        decreasing += usize::from(r?);
+        .map(|b| step_box(&ctx, &b.path, is_outside(b), mu))
+        .find_first(|r| r.is_err());
+    if let Some(Err(e)) = failure {
+        return Err(e);
     }
+    // Every box held: each one listed as decreasing was proved so.
+    let decreasing = cert.boxes.iter().filter(|b| !is_outside(b)).count();
     Ok(CheckedValues {
         c: ctx.c,
         lambda: ctx.lambda,
