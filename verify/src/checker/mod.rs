@@ -3,9 +3,10 @@
 //!
 //! Differences from `bounds::certify` on purpose: the LES step is checked in chart coordinates on
 //! AᵀP + PA with P = L Lᵀ enclosed entrywise (the certifier works on the whitened Jacobian); every
-//! definiteness test is exact (Sylvester's criterion by fraction-free elimination in integers) on the
-//! midpoint minus a rigorous diagonal (Collatz–Wielandt) radius from this module's own entrywise
-//! radius (the certifier uses interval Cholesky); boxes are checked in parallel, the first failure in file order
+//! definiteness test is on the midpoint minus a rigorous diagonal (Collatz–Wielandt) radius from this
+//! module's own entrywise radius, proved by a floating-point Cholesky factor and a rigorous residual
+//! bound, or else exactly (Sylvester's criterion by fraction-free elimination in integers) — the
+//! certifier uses interval Cholesky; boxes are checked in parallel, the first failure in file order
 //! is reported; the whitening x = L⁻ᵀ y is this module's own; coverage is
 //! checked structurally on the listed partition; there is no search of any kind.
 
