@@ -13,6 +13,22 @@ fn zero() -> Interval {
     point(0.0)
 }
 
+/// The singleton {0}.
+const ZERO: Interval = inari::const_interval!(0.0, 0.0);
+/// The singleton {1}.
+const ONE: Interval = inari::const_interval!(1.0, 1.0);
+
+/// True when every partial derivative is exactly {0} (a constant: a lifted f64 or a product of them).
+///
+/// Speed only: the arithmetic below skips the chain-rule terms that are products with {0}. Each skip
+/// gives the same enclosure as the full formula, because for a nonempty X, {0}·X = {0} and Y + {0} = Y
+/// exactly in inari (the operands' emptiness is checked where it would matter), so the certificates
+/// are bit for bit those of the full formulas.
+#[inline]
+fn zero_grad<const N: usize>(d: &[Interval; N]) -> bool {
+    d.iter().all(|x| *x == ZERO)
+}
+
 /// Records a domain event when an enclosure came out empty.
 fn check(i: Interval) -> Interval {
     if i.is_empty() {
@@ -26,8 +42,11 @@ impl<const N: usize> Add for Ival<N> {
     #[inline]
     fn add(self, o: Self) -> Self {
         let mut d = self.d;
-        for (a, b) in d.iter_mut().zip(o.d) {
-            *a += b;
+        // Adding a constant: each derivative plus {0} is itself (speed only, see `zero_grad`).
+        if !zero_grad(&o.d) {
+            for (a, b) in d.iter_mut().zip(o.d) {
+                *a += b;
+            }
         }
         Ival {
             re: self.re + o.re,
@@ -41,8 +60,10 @@ impl<const N: usize> Sub for Ival<N> {
     #[inline]
     fn sub(self, o: Self) -> Self {
         let mut d = self.d;
-        for (a, b) in d.iter_mut().zip(o.d) {
-            *a -= b;
+        if !zero_grad(&o.d) {
+            for (a, b) in d.iter_mut().zip(o.d) {
+                *a -= b;
+            }
         }
         Ival {
             re: self.re - o.re,
@@ -67,6 +88,21 @@ impl<const N: usize> Mul for Ival<N> {
     type Output = Self;
     #[inline]
     fn mul(self, o: Self) -> Self {
+        // A constant factor (speed only, see `zero_grad`): {1}·v = v exactly, and (c v)' = c v'
+        // because the other term {0}·v is {0} for a nonempty v. nalgebra's matrix products multiply
+        // by the constants 1 (α, β of gemv) at every entry, and the model by its f64 parameters.
+        if !o.re.is_empty() && zero_grad(&self.d) {
+            if self.re == ONE {
+                return o;
+            }
+            return self.scaled_by(o);
+        }
+        if !self.re.is_empty() && zero_grad(&o.d) {
+            if o.re == ONE {
+                return self;
+            }
+            return o.scaled_by(self);
+        }
         let mut d = self.d;
         for (a, b) in d.iter_mut().zip(o.d) {
             // (uv)' = u' v + u v'.
@@ -88,6 +124,13 @@ impl<const N: usize> Div for Ival<N> {
         }
         let re = check(self.re / o.re);
         let mut d = self.d;
+        if !re.is_empty() && zero_grad(&o.d) {
+            // Dividing by a constant: (u/v)' = u'/v, the term (u/v)·{0} being {0} (speed only).
+            for a in d.iter_mut() {
+                *a /= o.re;
+            }
+            return Ival { re, d };
+        }
         for (a, b) in d.iter_mut().zip(o.d) {
             // (u/v)' = (u' − (u/v) v') / v: the enclosure of u/v stands for the quotient itself.
             *a = (*a - re * b) / o.re;
@@ -192,6 +235,19 @@ fn decide<const N: usize>(yes: bool, no: bool, a: &Ival<N>, b: &Ival<N>) -> bool
 }
 
 impl<const N: usize> Ival<N> {
+    /// `self` a constant (zero derivatives), times `o`: value self·o, derivatives self·o'.
+    #[inline]
+    fn scaled_by(self, o: Self) -> Self {
+        let mut d = o.d;
+        for b in d.iter_mut() {
+            *b = self.re * *b;
+        }
+        Ival {
+            re: self.re * o.re,
+            d,
+        }
+    }
+
     /// Scales every part by the interval `k` (used by the chain rule of unary functions).
     #[inline]
     fn chain(self, re: Interval, slope: Interval) -> Self {
@@ -299,4 +355,74 @@ impl<const N: usize> Ival<N> {
 
 pub(super) fn zero_interval() -> Interval {
     zero()
+}
+
+#[cfg(test)]
+mod constant_operand_tests {
+    use super::*;
+    use crate::interval::interval;
+    use rand::{Rng, SeedableRng};
+
+    fn same(a: Interval, b: Interval) -> bool {
+        (a.is_empty() && b.is_empty()) || (a.inf() == b.inf() && a.sup() == b.sup())
+    }
+
+    fn random_dual(rng: &mut rand_chacha::ChaCha8Rng) -> Ival<3> {
+        let mut iv = || {
+            let c: f64 = rng.random_range(-3.0..3.0);
+            let r: f64 = rng.random_range(0.0..1.0);
+            interval(c - r, c + r).unwrap()
+        };
+        Ival {
+            re: iv(),
+            d: [iv(), iv(), iv()],
+        }
+    }
+
+    /// The shortcuts for a constant operand give exactly the enclosures of the full chain-rule
+    /// formulas (so they change speed only), for constants {0}, {1}, thin and wide intervals, and
+    /// derivatives that are unbounded.
+    #[test]
+    fn the_constant_shortcuts_give_the_full_formulas_enclosures() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for k in 0..2000 {
+            let mut u = random_dual(&mut rng);
+            if k % 7 == 0 {
+                u.d[1] = Interval::ENTIRE;
+            }
+            let c = match k % 4 {
+                0 => ZERO,
+                1 => ONE,
+                2 => point(rng.random_range(-2.0..2.0)),
+                _ => random_dual(&mut rng).re,
+            };
+            let cc = Ival::<3>::constant(c);
+            let full_mul = |a: Ival<3>, b: Ival<3>| {
+                let d: [Interval; 3] = std::array::from_fn(|i| a.d[i] * b.re + a.re * b.d[i]);
+                (a.re * b.re, d)
+            };
+            for (got, (re, d)) in [(u * cc, full_mul(u, cc)), (cc * u, full_mul(cc, u))] {
+                assert!(same(got.re, re), "{k}: value");
+                assert!(
+                    (0..3).all(|i| same(got.d[i], d[i])),
+                    "{k}: {got:?} vs {d:?}"
+                );
+            }
+            for (got, want) in [
+                (u + cc, std::array::from_fn::<_, 3, _>(|i| u.d[i] + ZERO)),
+                (u - cc, std::array::from_fn(|i| u.d[i] - ZERO)),
+            ] {
+                assert!((0..3).all(|i| same(got.d[i], want[i])), "{k}: ±");
+            }
+            if !c.contains(0.0) {
+                let q = u / cc;
+                let re = u.re / c;
+                assert!(same(q.re, re));
+                assert!(
+                    (0..3).all(|i| same(q.d[i], (u.d[i] - re * ZERO) / c)),
+                    "{k}: ÷"
+                );
+            }
+        }
+    }
 }
