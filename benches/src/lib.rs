@@ -35,7 +35,10 @@ pub fn closed_loop_step(
 ) -> State<f64> {
     let u = ctrl.control(s, reference);
     let (force, moment) = ctrl.plant.body_wrench(&u);
-    rkmk4_step(s, h, |x| {
-        ctrl.plant.derivative_from_wrench(x, &force, &moment)
-    })
+    rkmk4_step(
+        s,
+        h,
+        #[inline(always)]
+        |x| ctrl.plant.derivative_from_wrench(x, &force, &moment),
+    )
 }

@@ -17,7 +17,7 @@ use crate::gains::Gains;
 use crate::platform::{MAX_ROTORS, Platform};
 use crate::scalar::{Real, lift};
 use crate::so3::vee;
-use crate::state::{PinvMatrix, RotorVector, State};
+use crate::state::{PinvMatrix, RotorVector, State, by_rotor_count};
 
 /// Prop 4.2, (4.9), (5.2): the hover direction, b̂ ∈ ker F2 with F1 b̂ ≠ 0 and d* = F1 b̂ / ‖F1 b̂‖.
 #[derive(Clone, Debug, PartialEq)]
@@ -309,11 +309,11 @@ pub fn attitude_error_rate_matrix<T: Real>(r: &Matrix3<T>, r_d: &Matrix3<T>) -> 
 #[inline(always)]
 pub fn reference_moment<T: Real>(
     gains: &ScalarGains<T>,
-    inertia: &Matrix3<T>,
+    plant: &Plant<T>,
     omega: &Vector3<T>,
     e_r: &Vector3<T>,
 ) -> Vector3<T> {
-    omega.cross(&(inertia * omega)) - e_r * gains.kr - omega * gains.kw
+    omega.cross(&plant.inertia_times(omega)) - e_r * gains.kr - omega * gains.kw
 }
 
 /// (5.24): Lee's τ̃_r = ω × Jω − K_R e_R − K_ω e_ω − J(ω × Rᵀ R_d ω_d − Rᵀ R_d ω̇_d).
@@ -535,10 +535,13 @@ impl<T: Real> HoverController<T> {
         let thrust_dir = r * self.d_star;
         let residual = f_r - r * (self.f1_f2_pinv * tau_r);
         let c = residual.dot(&thrust_dir) / self.f1_b_norm;
-        let mut u = self.moment_input(tau_r);
-        for i in 0..self.rotors() {
-            u[i] += self.b_hat[i] * c;
-        }
+        let u = by_rotor_count!(self.rotors(), n => {
+            let mut u = self.moment_input_over(n, tau_r);
+            for i in 0..n {
+                u[i] += self.b_hat[i] * c;
+            }
+            u
+        });
         (u, c)
     }
 
@@ -547,9 +550,15 @@ impl<T: Real> HoverController<T> {
     /// not the 12 of the padded type.
     #[inline(always)]
     pub fn moment_input(&self, tau_r: &Vector3<T>) -> RotorVector<T> {
+        by_rotor_count!(self.rotors(), n => self.moment_input_over(n, tau_r))
+    }
+
+    /// (5.14) over the first `n` rotors (n ≤ [`MAX_ROTORS`]): the body of [`Self::moment_input`].
+    #[inline(always)]
+    fn moment_input_over(&self, n: usize, tau_r: &Vector3<T>) -> RotorVector<T> {
         let p = &self.f2_pinv;
         let mut u = RotorVector::zeros();
-        for i in 0..self.rotors() {
+        for i in 0..n {
             u[i] = p[(i, 0)] * tau_r[0] + p[(i, 1)] * tau_r[1] + p[(i, 2)] * tau_r[2];
         }
         u
@@ -567,7 +576,7 @@ impl<T: Real> HoverController<T> {
         let mut flags = ControlFlags::default();
         let (f_r, r_d) = self.desired_attitude(s, reference, &mut flags);
         let e_r = attitude_error(&s.r, &r_d);
-        let tau_r = reference_moment(&self.gains, &self.plant.inertia, &s.omega, &e_r);
+        let tau_r = reference_moment(&self.gains, &self.plant, &s.omega, &e_r);
         self.wrench_mapper(&s.r, &f_r, &tau_r).0
     }
 
@@ -610,7 +619,7 @@ impl<T: Real> HoverController<T> {
         let psi = attitude_error_function(&s.r, &r_d);
         let e_r = attitude_error(&s.r, &r_d);
         let tau_r = match lee_feedforward {
-            None => reference_moment(&self.gains, &self.plant.inertia, &s.omega, &e_r),
+            None => reference_moment(&self.gains, &self.plant, &s.omega, &e_r),
             Some((w_d, w_d_dot)) => lee_reference_moment(
                 &self.gains,
                 &self.plant.inertia,

@@ -6,7 +6,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::allocation::Allocation;
 use crate::platform::{MAX_ROTORS, Platform};
 use crate::scalar::{Real, lift};
-use crate::state::{InputMatrix, RotorVector, State, Tangent};
+use crate::state::{InputMatrix, RotorVector, State, Tangent, by_rotor_count};
 
 /// The rigid body and its actuators, in the scalar `T`, precomputed once per platform.
 #[derive(Clone, Copy, Debug)]
@@ -29,6 +29,9 @@ pub struct Plant<T: Real> {
     pub u_max: RotorVector<T>,
     /// Number of rotors n.
     pub n: usize,
+    /// J (hence J⁻¹) is diagonal: its off-diagonal entries are exact zeros (set by [`Plant::new`] from
+    /// the f64 values, so no comparison is ever made on an interval or a dual number).
+    pub inertia_is_diagonal: bool,
 }
 
 impl Plant<f64> {
@@ -61,6 +64,8 @@ impl Plant<f64> {
             u_min,
             u_max,
             n,
+            inertia_is_diagonal: (0..3)
+                .all(|r| (0..3).all(|c| r == c || platform.inertia[(r, c)] == 0.0)),
         }
     }
 
@@ -77,11 +82,26 @@ impl Plant<f64> {
             u_min: self.u_min.map(lift),
             u_max: self.u_max.map(lift),
             n: self.n,
+            inertia_is_diagonal: self.inertia_is_diagonal,
         }
     }
 }
 
 impl<T: Real> Plant<T> {
+    /// J ω. For a diagonal J only the three diagonal products are formed: the product's other six
+    /// terms are exact zeros (0·ω_j), so the sum is the same bits up to the sign of a zero, and the
+    /// diagonal platforms (the thesis's, every built-in one) skip 12 of 15 flops per use.
+    #[inline(always)]
+    pub fn inertia_times(&self, omega: &Vector3<T>) -> Vector3<T> {
+        diagonal_or_full(&self.inertia, self.inertia_is_diagonal, omega)
+    }
+
+    /// J⁻¹ x, as [`Plant::inertia_times`] (J⁻¹ of a diagonal J is diagonal).
+    #[inline(always)]
+    pub fn inertia_inv_times(&self, x: &Vector3<T>) -> Vector3<T> {
+        diagonal_or_full(&self.inertia_inv, self.inertia_is_diagonal, x)
+    }
+
     /// (2.22): the state derivative under input `u` (held constant).
     #[inline]
     pub fn derivative(&self, s: &State<T>, u: &RotorVector<T>) -> Tangent<T> {
@@ -95,28 +115,33 @@ impl<T: Real> Plant<T> {
     /// the work on a quadrotor).
     #[inline(always)]
     pub fn body_wrench(&self, u: &RotorVector<T>) -> (Vector3<T>, Vector3<T>) {
-        let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
-        for i in 0..self.n.min(MAX_ROTORS) {
-            force += self.f1.column(i) * u[i];
-            moment += self.f2.column(i) * u[i];
-        }
-        (force, moment)
+        by_rotor_count!(self.n.min(MAX_ROTORS), n => {
+            let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
+            for i in 0..n {
+                force += self.f1.column(i) * u[i];
+                moment += self.f2.column(i) * u[i];
+            }
+            (force, moment)
+        })
     }
 
-    /// (2.22): the state derivative given the body force F1 u and moment F2 u directly.
-    #[inline]
+    /// (2.22): the state derivative given the body force F1 u and moment F2 u directly. Always inlined:
+    /// an RK step calls it once per stage, and a call boundary would pass the state through memory and
+    /// keep the stages from sharing F1 u / m.
+    #[inline(always)]
     pub fn derivative_from_wrench(
         &self,
         s: &State<T>,
         force_body: &Vector3<T>,
         moment: &Vector3<T>,
     ) -> Tangent<T> {
-        let gravity = Vector3::new(T::zero(), T::zero(), -self.gravity);
         // F1 u / m does not depend on the state: written first, the four stages of an RK step share it
-        // (one division per component per step instead of per stage, once inlined).
-        let v_dot = gravity + s.r * (force_body / self.mass);
-        let jw = self.inertia * s.omega;
-        let omega_dot = self.inertia_inv * (moment - s.omega.cross(&jw));
+        // (one division per component per step instead of per stage, once inlined). −g e3 is added to
+        // the z component only (adding its two zeros would change nothing but the sign of a zero).
+        let mut v_dot = s.r * (force_body / self.mass);
+        v_dot.z -= self.gravity;
+        let jw = self.inertia_times(&s.omega);
+        let omega_dot = self.inertia_inv_times(&(moment - s.omega.cross(&jw)));
         Tangent {
             p_dot: s.v,
             v_dot,
@@ -141,5 +166,15 @@ impl<T: Real> Plant<T> {
         half * self.mass * s.v.norm_squared()
             + half * s.omega.dot(&(self.inertia * s.omega))
             + self.mass * self.gravity * s.p.z
+    }
+}
+
+/// M x, reading only the diagonal of M when `diagonal` says the rest is zero.
+#[inline(always)]
+fn diagonal_or_full<T: Real>(m: &Matrix3<T>, diagonal: bool, x: &Vector3<T>) -> Vector3<T> {
+    if diagonal {
+        Vector3::new(m[(0, 0)] * x.x, m[(1, 1)] * x.y, m[(2, 2)] * x.z)
+    } else {
+        m * x
     }
 }

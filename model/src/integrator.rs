@@ -9,27 +9,66 @@
 //! [`crate::so3::reorthonormalize`] is there for callers who integrate far longer.
 //! Allocation-free and generic over the scalar.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::scalar::{Real, lift};
 use crate::so3::exp_so3;
 use crate::state::{State, Tangent};
 
-/// dexp⁻¹_ξ(ω) truncated after the second bracket (sufficient for order four).
+/// x + y·k, each component one fused multiply–add (one rounding instead of two; a single
+/// instruction on the FMA targets the workspace builds for). Dual numbers and intervals implement
+/// `mul_add` as y·k + x, so for them this is the unfused expression.
+#[inline(always)]
+fn add_scaled<T: Real>(x: &Vector3<T>, y: &Vector3<T>, k: T) -> Vector3<T> {
+    Vector3::new(
+        y.x.mul_add(k, x.x),
+        y.y.mul_add(k, x.y),
+        y.z.mul_add(k, x.z),
+    )
+}
+
+/// a × b with each component a·b − c·d formed as fma(a, b, −c·d).
+#[inline(always)]
+fn cross<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(
+        a.y.mul_add(b.z, -(a.z * b.y)),
+        a.z.mul_add(b.x, -(a.x * b.z)),
+        a.x.mul_add(b.y, -(a.y * b.x)),
+    )
+}
+
+/// R E for the stage and step attitudes, each entry r_i0 e_0j + r_i1 e_1j + r_i2 e_2j as two fused
+/// multiply–adds.
+#[inline(always)]
+fn rotate<T: Real>(r: &Matrix3<T>, e: &Matrix3<T>) -> Matrix3<T> {
+    Matrix3::from_fn(|i, j| {
+        r[(i, 2)].mul_add(
+            e[(2, j)],
+            r[(i, 1)].mul_add(e[(1, j)], r[(i, 0)] * e[(0, j)]),
+        )
+    })
+}
+
+/// dexp⁻¹_ξ(ω) truncated after the second bracket (sufficient for order four):
+/// ω + ½ ξ × ω + (1/12) ξ × (ξ × ω).
 #[inline(always)]
 fn dexp_inv<T: Real>(xi: &Vector3<T>, omega: &Vector3<T>) -> Vector3<T> {
-    let c = xi.cross(omega);
-    omega + c * lift::<T>(0.5) + xi.cross(&c) * lift::<T>(1.0 / 12.0)
+    let c = cross(xi, omega);
+    add_scaled(
+        &add_scaled(omega, &c, lift::<T>(0.5)),
+        &cross(xi, &c),
+        lift::<T>(1.0 / 12.0),
+    )
 }
 
 /// The stage state s₀ ⊕ (h k, ξ): Euclidean parts advanced by h·k, attitude by R₀ exp(S(ξ)).
 #[inline(always)]
 fn advance<T: Real>(s0: &State<T>, h: T, k: &Tangent<T>, xi: &Vector3<T>) -> State<T> {
     State {
-        p: s0.p + k.p_dot * h,
-        v: s0.v + k.v_dot * h,
-        r: s0.r * exp_so3(xi),
-        omega: s0.omega + k.omega_dot * h,
+        p: add_scaled(&s0.p, &k.p_dot, h),
+        v: add_scaled(&s0.v, &k.v_dot, h),
+        r: rotate(&s0.r, &exp_so3(xi)),
+        omega: add_scaled(&s0.omega, &k.omega_dot, h),
     }
 }
 
@@ -52,15 +91,20 @@ pub fn rkmk4_step<T: Real, F: FnMut(&State<T>) -> Tangent<T>>(
 
     let two: T = lift(2.0);
     let sixth = h / lift::<T>(6.0);
+    // (h/6)(a + 2(b + c) + d), as a + d + 2(b + c) with the doubling fused.
     let comb = |a: Vector3<T>, b: Vector3<T>, c: Vector3<T>, d: Vector3<T>| {
-        (a + (b + c) * two + d) * sixth
+        add_scaled(&(a + d), &(b + c), two)
     };
-    let xi = comb(xi1, xi2, xi3, xi4);
+    let xi = comb(xi1, xi2, xi3, xi4) * sixth;
     State {
-        p: s0.p + comb(k1.p_dot, k2.p_dot, k3.p_dot, k4.p_dot),
-        v: s0.v + comb(k1.v_dot, k2.v_dot, k3.v_dot, k4.v_dot),
-        r: s0.r * exp_so3(&xi),
-        omega: s0.omega + comb(k1.omega_dot, k2.omega_dot, k3.omega_dot, k4.omega_dot),
+        p: add_scaled(&s0.p, &comb(k1.p_dot, k2.p_dot, k3.p_dot, k4.p_dot), sixth),
+        v: add_scaled(&s0.v, &comb(k1.v_dot, k2.v_dot, k3.v_dot, k4.v_dot), sixth),
+        r: rotate(&s0.r, &exp_so3(&xi)),
+        omega: add_scaled(
+            &s0.omega,
+            &comb(k1.omega_dot, k2.omega_dot, k3.omega_dot, k4.omega_dot),
+            sixth,
+        ),
     }
 }
 

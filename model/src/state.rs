@@ -68,3 +68,31 @@ pub struct Tangent<T: Real> {
     pub omega: Vector3<T>,
     pub omega_dot: Vector3<T>,
 }
+
+/// Runs `$body` with `$n` bound to the rotor count, as a literal for the common counts (4, 6, 8) and
+/// as the runtime value otherwise. The body is the one implementation; the literal arms only let the
+/// compiler unroll and vectorise its loops over the rotors (the padded types are 12 long), with the
+/// same operations in the same order, hence the same bits.
+macro_rules! by_rotor_count {
+    ($count:expr, $n:ident => $body:expr) => {
+        match $count {
+            4 => {
+                let $n: usize = 4;
+                $body
+            }
+            6 => {
+                let $n: usize = 6;
+                $body
+            }
+            8 => {
+                let $n: usize = 8;
+                $body
+            }
+            other => {
+                let $n: usize = other;
+                $body
+            }
+        }
+    };
+}
+pub(crate) use by_rotor_count;

@@ -286,8 +286,16 @@ impl Simulator {
             if k == steps {
                 break;
             }
+            // Zero-order hold: F1 u and F2 u are constant over the period, so formed once (the same bits
+            // as `plant.derivative` forming them per stage). The closure is inlined into the four stages.
+            let (force, moment) = plant.body_wrench(&u);
             for _ in 0..sc.substeps {
-                s = rkmk4_step(&s, h, |x| plant.derivative(x, &u));
+                s = rkmk4_step(
+                    &s,
+                    h,
+                    #[inline(always)]
+                    |x| plant.derivative_from_wrench(x, &force, &moment),
+                );
             }
             if !s.is_finite()
                 || s.p.norm() > DIVERGENCE_RADIUS
