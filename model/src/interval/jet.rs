@@ -23,6 +23,7 @@ use std::ops::{
 
 use inari::Interval;
 
+use super::ops::{decide, decided_cmp, enclosure_order};
 use super::{point, record_domain, record_undecided, record_unsupported};
 
 /// Enclosures of g, Dg·u and ½D²g[u, u] over a box of base points and directions.
@@ -72,6 +73,11 @@ impl Jet2 {
         }
     }
 
+    /// The value enclosure.
+    pub fn value(&self) -> Interval {
+        self.v
+    }
+
     /// True if every part is non-empty and bounded.
     pub fn is_bounded(&self) -> bool {
         let ok = |i: &Interval| !i.is_empty() && i.inf().is_finite() && i.sup().is_finite();
@@ -94,7 +100,7 @@ impl Jet2 {
     }
 
     /// x²: (v², 2 v d1, 2 v d2 + d1²).
-    pub fn jsqr(self) -> Self {
+    pub fn isqr(self) -> Self {
         let two = point(2.0);
         Jet2 {
             v: self.v.sqr(),
@@ -104,7 +110,7 @@ impl Jet2 {
     }
 
     /// √x: r0 = √v, r1 = d1/(2 r0), r2 = (d2 − r1²)/(2 r0); a domain event unless v > 0 on the box.
-    pub fn jsqrt(self) -> Self {
+    pub fn isqrt(self) -> Self {
         if self.v.is_empty() || self.v.inf() <= 0.0 {
             record_domain();
         }
@@ -120,12 +126,12 @@ impl Jet2 {
     }
 
     /// 1/x.
-    pub fn jrecip(self) -> Self {
+    pub fn irecip(self) -> Self {
         Jet2::from_f64(1.0) / self
     }
 
     /// |x| where the sign is decided on the box; an undecided event otherwise (a kink).
-    pub fn jabs(self) -> Self {
+    pub fn iabs(self) -> Self {
         if self.v.inf() > 0.0 || (self.v.inf() >= 0.0 && self.is_zero_jet()) {
             self
         } else if self.v.sup() < 0.0 {
@@ -147,7 +153,7 @@ impl Jet2 {
     }
 
     /// max(a, b) where one operand is decided strictly larger on the box; an undecided event otherwise.
-    pub fn jmax(self, o: Self) -> Self {
+    pub fn imax(self, o: Self) -> Self {
         if self.v.inf() > o.v.sup() {
             self
         } else if o.v.inf() > self.v.sup() {
@@ -162,13 +168,13 @@ impl Jet2 {
         }
     }
 
-    /// min(a, b), as [`Jet2::jmax`].
-    pub fn jmin(self, o: Self) -> Self {
-        -((-self).jmax(-o))
+    /// min(a, b), as [`Jet2::imax`].
+    pub fn imin(self, o: Self) -> Self {
+        -((-self).imax(-o))
     }
 
     /// x^n by repeated multiplication (n < 0 through 1/x).
-    pub fn jpowi(self, n: i32) -> Self {
+    pub fn ipowi(self, n: i32) -> Self {
         let mut acc = Jet2::from_f64(1.0);
         let mut base = self;
         let mut k = n.unsigned_abs();
@@ -176,20 +182,15 @@ impl Jet2 {
             if k & 1 == 1 {
                 acc *= base;
             }
-            base = base.jsqr();
+            base = base.isqr();
             k >>= 1;
         }
-        if n < 0 { acc.jrecip() } else { acc }
+        if n < 0 { acc.irecip() } else { acc }
     }
 
     /// x ≥ 0 decided by the enclosure (undecided event otherwise).
     pub fn decided_nonnegative(self) -> bool {
-        decide(
-            self.v.inf() >= 0.0,
-            self.v.sup() < 0.0,
-            &self,
-            &Jet2::from_f64(0.0),
-        )
+        decide(self.v.inf() >= 0.0, self.v.sup() < 0.0, self.v, point(0.0))
     }
 }
 
@@ -270,81 +271,7 @@ impl Rem for Jet2 {
     }
 }
 
-macro_rules! assign {
-    ($tr:ident, $f:ident, $op:tt) => {
-        impl $tr for Jet2 {
-            #[inline]
-            fn $f(&mut self, o: Self) {
-                *self = *self $op o;
-            }
-        }
-    };
-}
-assign!(AddAssign, add_assign, +);
-assign!(SubAssign, sub_assign, -);
-assign!(MulAssign, mul_assign, *);
-assign!(DivAssign, div_assign, /);
-assign!(RemAssign, rem_assign, %);
-
-/// The decided order of two value enclosures, or `None` (and an undecided event).
-fn decided_cmp(a: Interval, b: Interval) -> Option<Ordering> {
-    if a.is_empty() || b.is_empty() {
-        record_domain();
-        return None;
-    }
-    if a.sup() < b.inf() {
-        Some(Ordering::Less)
-    } else if a.inf() > b.sup() {
-        Some(Ordering::Greater)
-    } else if a.is_singleton() && b.is_singleton() && a.inf() == b.inf() {
-        Some(Ordering::Equal)
-    } else {
-        record_undecided();
-        None
-    }
-}
-
-/// Compares value parts only, and only when the intervals decide it.
-impl PartialEq for Jet2 {
-    fn eq(&self, o: &Self) -> bool {
-        decided_cmp(self.v, o.v) == Some(Ordering::Equal)
-    }
-}
-
-impl PartialOrd for Jet2 {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        decided_cmp(self.v, o.v)
-    }
-    fn lt(&self, o: &Self) -> bool {
-        decide(self.v.sup() < o.v.inf(), self.v.inf() >= o.v.sup(), self, o)
-    }
-    fn le(&self, o: &Self) -> bool {
-        decide(self.v.sup() <= o.v.inf(), self.v.inf() > o.v.sup(), self, o)
-    }
-    fn gt(&self, o: &Self) -> bool {
-        o.lt(self)
-    }
-    fn ge(&self, o: &Self) -> bool {
-        o.le(self)
-    }
-}
-
-/// `true` if `yes` holds for every pair of points, `false` if `no` does; otherwise an undecided
-/// event and `false`.
-fn decide(yes: bool, no: bool, a: &Jet2, b: &Jet2) -> bool {
-    if a.v.is_empty() || b.v.is_empty() {
-        record_domain();
-        return false;
-    }
-    if yes {
-        true
-    } else {
-        if !no {
-            record_undecided();
-        }
-        false
-    }
-}
+enclosure_order!([] Jet2);
 
 #[cfg(test)]
 mod tests;

@@ -147,9 +147,46 @@ impl<const N: usize> Rem for Ival<N> {
     }
 }
 
-macro_rules! assign {
-    ($tr:ident, $f:ident, $op:tt) => {
-        impl<const N: usize> $tr for Ival<N> {
+/// The compound assignments and the decided comparisons of an interval enclosure type `$t` with
+/// generics `[$g]` (its `value()` is compared), written once for [`Ival`] and [`super::Jet2`]. The
+/// invoking module imports the assignment traits, `Ordering`, `decided_cmp` and `decide`.
+macro_rules! enclosure_order {
+    ([$($g:tt)*] $t:ty) => {
+        enclosure_order!(@assign [$($g)*] $t, AddAssign, add_assign, +);
+        enclosure_order!(@assign [$($g)*] $t, SubAssign, sub_assign, -);
+        enclosure_order!(@assign [$($g)*] $t, MulAssign, mul_assign, *);
+        enclosure_order!(@assign [$($g)*] $t, DivAssign, div_assign, /);
+        enclosure_order!(@assign [$($g)*] $t, RemAssign, rem_assign, %);
+
+        /// Compares value parts only (like `num-dual`), and only when the intervals decide it.
+        impl<$($g)*> PartialEq for $t {
+            fn eq(&self, o: &Self) -> bool {
+                decided_cmp(self.value(), o.value()) == Some(Ordering::Equal)
+            }
+        }
+
+        impl<$($g)*> PartialOrd for $t {
+            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+                decided_cmp(self.value(), o.value())
+            }
+            fn lt(&self, o: &Self) -> bool {
+                let (x, y) = (self.value(), o.value());
+                decide(x.sup() < y.inf(), x.inf() >= y.sup(), x, y)
+            }
+            fn le(&self, o: &Self) -> bool {
+                let (x, y) = (self.value(), o.value());
+                decide(x.sup() <= y.inf(), x.inf() > y.sup(), x, y)
+            }
+            fn gt(&self, o: &Self) -> bool {
+                o.lt(self)
+            }
+            fn ge(&self, o: &Self) -> bool {
+                o.le(self)
+            }
+        }
+    };
+    (@assign [$($g:tt)*] $t:ty, $tr:ident, $f:ident, $op:tt) => {
+        impl<$($g)*> $tr for $t {
             #[inline]
             fn $f(&mut self, o: Self) {
                 *self = *self $op o;
@@ -157,15 +194,13 @@ macro_rules! assign {
         }
     };
 }
-assign!(AddAssign, add_assign, +);
-assign!(SubAssign, sub_assign, -);
-assign!(MulAssign, mul_assign, *);
-assign!(DivAssign, div_assign, /);
-assign!(RemAssign, rem_assign, %);
+pub(super) use enclosure_order;
+
+enclosure_order!([const N: usize] Ival<N>);
 
 /// The decided order of two value enclosures, or `None` (and an undecided event) when they overlap
 /// and are not the same singleton.
-fn decided_cmp(a: Interval, b: Interval) -> Option<Ordering> {
+pub(super) fn decided_cmp(a: Interval, b: Interval) -> Option<Ordering> {
     if a.is_empty() || b.is_empty() {
         record_domain();
         return None;
@@ -182,45 +217,10 @@ fn decided_cmp(a: Interval, b: Interval) -> Option<Ordering> {
     }
 }
 
-/// Compares value parts only (like `num-dual`), and only when the intervals decide it.
-impl<const N: usize> PartialEq for Ival<N> {
-    fn eq(&self, o: &Self) -> bool {
-        decided_cmp(self.re, o.re) == Some(Ordering::Equal)
-    }
-}
-
-impl<const N: usize> PartialOrd for Ival<N> {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        decided_cmp(self.re, o.re)
-    }
-    fn lt(&self, o: &Self) -> bool {
-        decide(
-            self.re.sup() < o.re.inf(),
-            self.re.inf() >= o.re.sup(),
-            self,
-            o,
-        )
-    }
-    fn le(&self, o: &Self) -> bool {
-        decide(
-            self.re.sup() <= o.re.inf(),
-            self.re.inf() > o.re.sup(),
-            self,
-            o,
-        )
-    }
-    fn gt(&self, o: &Self) -> bool {
-        o.lt(self)
-    }
-    fn ge(&self, o: &Self) -> bool {
-        o.le(self)
-    }
-}
-
-/// `true` if `yes` holds for every pair of points, `false` if `no` holds for every pair; otherwise an
-/// undecided event and `false`.
-fn decide<const N: usize>(yes: bool, no: bool, a: &Ival<N>, b: &Ival<N>) -> bool {
-    if a.re.is_empty() || b.re.is_empty() {
+/// `true` if `yes` holds for every pair of points of the value enclosures a, b, `false` if `no`
+/// holds for every pair; otherwise an undecided event and `false`.
+pub(super) fn decide(yes: bool, no: bool, a: Interval, b: Interval) -> bool {
+    if a.is_empty() || b.is_empty() {
         record_domain();
         return false;
     }
@@ -347,8 +347,8 @@ impl<const N: usize> Ival<N> {
         decide(
             self.re.inf() >= 0.0,
             self.re.sup() < 0.0,
-            &self,
-            &Ival::from_f64(0.0),
+            self.re,
+            point(0.0),
         )
     }
 }

@@ -15,7 +15,7 @@ fn the_three_coefficients_enclose_value_slope_and_half_curvature() {
     let ub = interval(0.5, 1.5).unwrap();
     let x = Jet2::seed(b, ub);
     let one = Jet2::from_f64(1.0);
-    let f = certified(|| x * x * x.jsqrt() / (one + x)).unwrap();
+    let f = certified(|| x * x * x.isqrt() / (one + x)).unwrap();
     for k in 0..=50 {
         for l in 0..=4 {
             let t = 0.5 + 1.5 * k as f64 / 50.0;
@@ -38,19 +38,19 @@ fn the_three_coefficients_enclose_value_slope_and_half_curvature() {
 fn kinks_and_the_edge_of_sqrt_void_the_evaluation() {
     // Negative controls: a second-order form is wrong across a kink, so each must void the jet.
     let x = Jet2::seed(interval(-1.0, 1.0).unwrap(), point(1.0));
-    assert!(certified(|| x.jabs()).is_err());
-    assert!(certified(|| x.jmax(Jet2::from_f64(0.5))).is_err());
+    assert!(certified(|| x.iabs()).is_err());
+    assert!(certified(|| x.imax(Jet2::from_f64(0.5))).is_err());
     assert!(certified(|| RealField::clamp(x, Jet2::from_f64(-0.5), Jet2::from_f64(2.0))).is_err());
     let y = Jet2::seed(interval(0.0, 1.0).unwrap(), point(1.0));
-    assert!(certified(|| y.jsqrt()).is_err());
+    assert!(certified(|| y.isqrt()).is_err());
     assert!(certified(|| Jet2::from_f64(1.0) / x).is_err());
     // The same operations decided away from the kink are clean (the controls are not vacuous).
     let z = Jet2::seed(interval(0.5, 1.0).unwrap(), point(1.0));
     assert!(
         certified(|| (
-            z.jabs(),
-            z.jmax(Jet2::from_f64(0.1)),
-            z.jsqrt(),
+            z.iabs(),
+            z.imax(Jet2::from_f64(0.1)),
+            z.isqrt(),
             Jet2::from_f64(1.0) / z
         ))
         .is_ok()
