@@ -172,26 +172,6 @@ impl Jet2 {
     pub fn imin(self, o: Self) -> Self {
         -((-self).imax(-o))
     }
-
-    /// x^n by repeated multiplication (n < 0 through 1/x).
-    pub fn ipowi(self, n: i32) -> Self {
-        let mut acc = Jet2::from_f64(1.0);
-        let mut base = self;
-        let mut k = n.unsigned_abs();
-        while k > 0 {
-            if k & 1 == 1 {
-                acc *= base;
-            }
-            base = base.isqr();
-            k >>= 1;
-        }
-        if n < 0 { acc.irecip() } else { acc }
-    }
-
-    /// x ≥ 0 decided by the enclosure (undecided event otherwise).
-    pub fn decided_nonnegative(self) -> bool {
-        decide(self.v.inf() >= 0.0, self.v.sup() < 0.0, self.v, point(0.0))
-    }
 }
 
 impl Add for Jet2 {

@@ -149,7 +149,8 @@ impl<const N: usize> Rem for Ival<N> {
 
 /// The compound assignments and the decided comparisons of an interval enclosure type `$t` with
 /// generics `[$g]` (its `value()` is compared), written once for [`Ival`] and [`super::Jet2`]. The
-/// invoking module imports the assignment traits, `Ordering`, `decided_cmp` and `decide`.
+/// invoking module imports the assignment traits, `Ordering`, `point`, `decided_cmp` and `decide`.
+/// Also the two inherent operations that only need those: `ipowi` and `decided_nonnegative`.
 macro_rules! enclosure_order {
     ([$($g:tt)*] $t:ty) => {
         enclosure_order!(@assign [$($g)*] $t, AddAssign, add_assign, +);
@@ -182,6 +183,29 @@ macro_rules! enclosure_order {
             }
             fn ge(&self, o: &Self) -> bool {
                 o.le(self)
+            }
+        }
+
+        impl<$($g)*> $t {
+            /// x^n by repeated squaring (n < 0 through 1/x).
+            pub fn ipowi(self, n: i32) -> Self {
+                let mut acc = <$t>::from_f64(1.0);
+                let mut base = self;
+                let mut k = n.unsigned_abs();
+                while k > 0 {
+                    if k & 1 == 1 {
+                        acc *= base;
+                    }
+                    base = base.isqr();
+                    k >>= 1;
+                }
+                if n < 0 { acc.irecip() } else { acc }
+            }
+
+            /// The sign test x ≥ 0 decided by the value enclosure (undecided event otherwise).
+            pub fn decided_nonnegative(self) -> bool {
+                let x = self.value();
+                decide(x.inf() >= 0.0, x.sup() < 0.0, x, point(0.0))
             }
         }
     };
@@ -321,35 +345,10 @@ impl<const N: usize> Ival<N> {
         -((-self).imax(-o))
     }
 
-    /// x^n by repeated multiplication (n < 0 through 1/x).
-    pub fn ipowi(self, n: i32) -> Self {
-        let mut acc = Ival::constant(point(1.0));
-        let mut base = self;
-        let mut k = n.unsigned_abs();
-        while k > 0 {
-            if k & 1 == 1 {
-                acc *= base;
-            }
-            base = base.isqr();
-            k >>= 1;
-        }
-        if n < 0 { acc.irecip() } else { acc }
-    }
-
     /// A function with no sound enclosure here: an unsupported event and the entire line.
     pub fn unsupported(self) -> Self {
         record_unsupported();
         Ival::entire()
-    }
-
-    /// The sign test x ≥ 0 decided by the enclosure (undecided event otherwise).
-    pub fn decided_nonnegative(self) -> bool {
-        decide(
-            self.re.inf() >= 0.0,
-            self.re.sup() < 0.0,
-            self.re,
-            point(0.0),
-        )
     }
 }
 
