@@ -13,6 +13,9 @@ pub mod lyapunov;
 pub mod rays;
 pub mod region;
 pub mod sampling;
+pub mod second_order;
+#[cfg(test)]
+pub(crate) mod test_support;
 pub mod weights;
 pub mod whitened;
 
@@ -53,11 +56,14 @@ impl Default for CertifyOptions {
             shift_fraction: 0.5,
             region: RegionOptions {
                 lambda: 0.0,
-                t_splits: vec![0.0, 0.25, 0.5, 0.75, 1.0],
+                // One piece: the second-order test closes nearly as far with it (c 0.173 vs 0.188
+                // with two pieces on the thesis platform) at half the cost.
+                t_splits: vec![0.0, 1.0],
                 max_boxes: 4000,
                 max_depth: 40,
                 bisection_steps: 8,
                 split: region::SplitRule::Sensitivity,
+                second_order: true,
             },
             search_q: true,
             sampling: Some(SamplingOptions::default()),

@@ -24,6 +24,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::imat::{midpoint_and_radius, negative_definite_margin, perron_vector, radius_diagonal};
+use super::second_order::{HessLoop, ball_radius, centred_decrease_margin};
 use super::whitened::Whitened;
 
 /// Options of the branch-and-bound.
@@ -42,6 +43,10 @@ pub struct RegionOptions {
     /// Which side of a box is halved.
     #[serde(default)]
     pub split: SplitRule,
+    /// Where the first-order test fails, try the second-order centred form
+    /// ([`super::second_order`]) before splitting.
+    #[serde(default)]
+    pub second_order: bool,
 }
 
 /// Which side of a box that neither closes nor lies outside is halved.
@@ -72,6 +77,8 @@ pub enum LeafVerdict {
     Outside,
     /// M + Mᵀ + λI ≼ −μ I on the box's mean-value enclosure.
     Decreasing,
+    /// The same, on the box's second-order centred enclosure ([`super::second_order`]).
+    DecreasingSecondOrder,
 }
 
 /// A certified level and its partition.
@@ -154,7 +161,7 @@ pub fn residual_norm(w: &Whitened<'_>) -> Option<f64> {
 /// What examining one box found.
 enum Examined {
     Outside,
-    Decreasing(f64),
+    Decreasing(f64, LeafVerdict),
     Split(usize),
 }
 
@@ -184,6 +191,7 @@ pub fn split_weights(w: &Whitened<'_>, root: f64, opts: &RegionOptions) -> [f64;
 
 fn examine(
     w: &Whitened<'_>,
+    hl: Option<&HessLoop>,
     c: f64,
     root: f64,
     path: &[u8],
@@ -194,8 +202,14 @@ fn examine(
     if min_norm_sq(&y) > c {
         return Examined::Outside;
     }
-    match decrease_margin(w, &y, opts) {
-        Some(mu) => Examined::Decreasing(mu),
+    if let Some(mu) = decrease_margin(w, &y, opts) {
+        return Examined::Decreasing(mu, LeafVerdict::Decreasing);
+    }
+    let second = hl.and_then(|hl| {
+        centred_decrease_margin(hl, &y, &opts.t_splits, opts.lambda, ball_radius(&y, c))
+    });
+    match second {
+        Some(mu) => Examined::Decreasing(mu, LeafVerdict::DecreasingSecondOrder),
         None => Examined::Split(split_side(&y, weights)),
     }
 }
@@ -216,6 +230,11 @@ pub fn certify_level(
     let h0 = residual_norm(w)?;
     let root = point(c).sqrt().sup();
     let weights = split_weights(w, root, opts);
+    let hess = if opts.second_order {
+        Some(HessLoop::new(w)?)
+    } else {
+        None
+    };
     let mut generation: Vec<Vec<u8>> = vec![Vec::new()];
     let mut leaves = Vec::new();
     let mut examined = 0usize;
@@ -226,7 +245,7 @@ pub fn certify_level(
         }
         let outcomes: Vec<Examined> = generation
             .par_iter()
-            .map(|path| examine(w, c, root, path, opts, &weights))
+            .map(|path| examine(w, hess.as_ref(), c, root, path, opts, &weights))
             .collect();
         examined += generation.len();
         progress(examined);
@@ -237,13 +256,10 @@ pub fn certify_level(
                     path,
                     verdict: LeafVerdict::Outside,
                 }),
-                Examined::Decreasing(mu) => {
+                Examined::Decreasing(mu, verdict) => {
                     // Twice the bound the margin gives: slack for a checker that bounds h(0) its own way.
                     inner = inner.max((point(4.0) * point(h0) / point(mu)).sup());
-                    leaves.push(Leaf {
-                        path,
-                        verdict: LeafVerdict::Decreasing,
-                    });
+                    leaves.push(Leaf { path, verdict });
                 }
                 Examined::Split(d) => {
                     if path.len() >= opts.max_depth {

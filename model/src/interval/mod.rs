@@ -19,11 +19,13 @@
 //!   enclosure of Clarke's generalised gradient, which is what the mean-value form needs for a
 //!   Lipschitz function).
 
+mod hess;
 mod jet;
 mod jet_traits;
 mod ops;
 mod traits;
 
+pub use hess::{HESS_DIM, HESS_ENTRIES, IvHess, hess_index};
 pub use jet::Jet2;
 
 use std::cell::Cell;

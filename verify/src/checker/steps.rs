@@ -4,10 +4,11 @@ use std::collections::BTreeMap;
 
 use bounds::certify::certificate::Certificate;
 use bounds::certify::controller_for;
+use bounds::certify::region::LeafVerdict;
 use inari::Interval;
 use model::chart::{ChartLoop, IntervalMatrix};
-use model::interval::{IvDual, certified, interval, point};
-use model::{Gains, Platform, Reference};
+use model::interval::{IvDual, IvHess, certified, interval, point};
+use model::{Gains, HoverController, Platform, Real, Reference};
 use nalgebra::{SMatrix, SVector, Vector3};
 use num_rational::BigRational;
 use rayon::prelude::*;
@@ -177,18 +178,44 @@ fn is_pd_sylvester(m: Vec<Vec<BigRational>>) -> bool {
     true
 }
 
-/// This module's own whitening: x = L⁻ᵀ y by forward… back substitution on Lᵀ.
-fn unwhiten<const N: usize>(l: &Mat, y: &SVector<IvDual<N>, 12>) -> SVector<IvDual<N>, 12> {
-    let mut x = SVector::<IvDual<N>, 12>::from_element(IvDual::from_f64(0.0));
+/// This module's own whitening: x = L⁻ᵀ y by back substitution on Lᵀ, in any scalar.
+fn unwhiten<T: Real>(l: &Mat, y: &SVector<T, 12>) -> SVector<T, 12> {
+    let mut x = SVector::<T, 12>::from_element(T::zero());
     for i in (0..12).rev() {
         let mut acc = y[i];
         for j in i + 1..12 {
             // (Lᵀ)_ij = L_ji.
-            acc -= IvDual::from_f64(l[(j, i)]) * x[j];
+            acc -= model::lift::<T>(l[(j, i)]) * x[j];
         }
-        x[i] = acc / IvDual::from_f64(l[(i, i)]);
+        x[i] = acc / model::lift::<T>(l[(i, i)]);
     }
     x
+}
+
+/// h(y) = Lᵀ f(L⁻ᵀ y) in any scalar, with the closed loop cast to it.
+fn whitened_field<T: Real>(
+    ctx: &Ctx,
+    loop_t: &ClosedLoopIn<T>,
+    y: &SVector<T, 12>,
+) -> SVector<T, 12> {
+    let x = unwhiten(&ctx.l, y);
+    let f = model::chart::chart_field(&loop_t.0, &loop_t.1, &loop_t.2, &x);
+    SVector::<T, 12>::from_fn(|i, _| {
+        (i..12).fold(T::zero(), |acc, j| {
+            acc + model::lift::<T>(ctx.l[(j, i)]) * f[j]
+        })
+    })
+}
+
+/// The chart closed loop's controller, reference and R_eq in the scalar T.
+type ClosedLoopIn<T> = (HoverController<T>, Reference<T>, nalgebra::Matrix3<T>);
+
+fn cast_loop<T: Real>(chart: &ChartLoop) -> ClosedLoopIn<T> {
+    (
+        chart.controller.cast(),
+        chart.reference.cast(),
+        chart.r_eq.map(model::lift),
+    )
 }
 
 struct Ctx {
@@ -402,8 +429,79 @@ fn residual(ctx: &Ctx) -> Result<f64, CheckError> {
     Ok(sum.sqrt().sup())
 }
 
-/// One box: outside the ball, or M + Mᵀ + λI ≼ −μ I with μ = 2‖h(0)‖/ρ on its mean-value enclosure.
-fn step_box(ctx: &Ctx, path: &[u8], outside: bool, mu: f64) -> Result<(), CheckError> {
+/// What the second-order boxes need, computed once: A = Dh(0) by this module's own thin evaluation,
+/// and the closed loop in the interval hyper-dual scalar.
+struct SecondOrder {
+    a: IntervalMatrix,
+    hess: ClosedLoopIn<IvHess>,
+}
+
+fn second_order_ctx(ctx: &Ctx) -> Result<SecondOrder, CheckError> {
+    let dual: ClosedLoopIn<IvDual<12>> = cast_loop(&ctx.chart);
+    let y0 = SVector::<IvDual<12>, 12>::from_fn(|i, _| IvDual::variable(point(0.0), i));
+    let h = certified(|| whitened_field(ctx, &dual, &y0))
+        .map_err(|e| fail("decreasing boxes", format!("Dh(0): {e}")))?;
+    Ok(SecondOrder {
+        a: std::array::from_fn(|i| h[i].d),
+        hess: cast_loop(&ctx.chart),
+    })
+}
+
+/// The second-order centred enclosure of M(y) = ∫₀¹ Dh(ty) dt over y ∈ Y, ‖y‖ ≤ √c:
+/// M_ij ∈ A_ij + Σ_pieces ((t_b² − t_a²)/2) (Σ_k [∂_k∂_j h_i](hull(0, t_b Y)) Y_k ∩ [−b, b]),
+/// b = ‖|∂_·∂_j h_i|‖₂ · sup ‖y‖ (Cauchy–Schwarz), by this module's own evaluation.
+fn centred_enclosure(
+    ctx: &Ctx,
+    so: &SecondOrder,
+    path: &[u8],
+    y: &[Interval; 12],
+) -> Result<IntervalMatrix, CheckError> {
+    let box_sq = y.iter().fold(point(0.0), |acc, v| acc + v.sqr());
+    let radius = box_sq.sqrt().sup().min(point(ctx.c).sqrt().sup());
+    let mut m = so.a;
+    for k in 0..ctx.t.len() - 1 {
+        let (ta, tb) = (point(ctx.t[k]), point(ctx.t[k + 1]));
+        let weight = (tb.sqr() - ta.sqr()) / point(2.0);
+        let yv = SVector::<IvHess, 12>::from_fn(|i, _| {
+            IvHess::variable((tb * y[i]).convex_hull(point(0.0)), i)
+        });
+        let hs = certified(|| whitened_field(ctx, &so.hess, &yv))
+            .map_err(|e| fail("decreasing boxes", format!("box {path:?}: {e}")))?;
+        for i in 0..12 {
+            for j in 0..12 {
+                let (mut acc, mut norm_sq) = (point(0.0), point(0.0));
+                for (l, yl) in y.iter().enumerate() {
+                    let h = hs[i].second(j, l);
+                    acc += h * *yl;
+                    norm_sq += point(h.mag()).sqr();
+                }
+                let b = (norm_sq.sqrt() * point(radius)).sup();
+                let clipped = interval(-b, b).map(|cs| acc.intersection(cs));
+                match clipped {
+                    Some(v) if !v.is_empty() => m[i][j] += weight * v,
+                    _ => {
+                        return Err(fail(
+                            "decreasing boxes",
+                            format!("box {path:?}: an empty enclosure"),
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    Ok(m)
+}
+
+/// One box: outside the ball, or M + Mᵀ + λI ≼ −μ I with μ = 2‖h(0)‖/ρ on its mean-value enclosure
+/// (first order, or second order for [`LeafVerdict::DecreasingSecondOrder`]).
+fn step_box(
+    ctx: &Ctx,
+    second: Option<&SecondOrder>,
+    path: &[u8],
+    verdict: LeafVerdict,
+    mu: f64,
+) -> Result<(), CheckError> {
+    let outside = verdict == LeafVerdict::Outside;
     let y = box_of(ctx.root, path);
     let min_sq = y.iter().fold(point(0.0), |acc, v| acc + v.sqr()).inf();
     if outside {
@@ -416,7 +514,6 @@ fn step_box(ctx: &Ctx, path: &[u8], outside: bool, mu: f64) -> Result<(), CheckE
             ))
         };
     }
-    let mut m = [[point(0.0); 12]; 12];
     if ctx.t.len() < 2
         || ctx.t[0] != 0.0
         || *ctx.t.last().unwrap() != 1.0
@@ -427,26 +524,33 @@ fn step_box(ctx: &Ctx, path: &[u8], outside: bool, mu: f64) -> Result<(), CheckE
             "t_splits must increase from 0 to 1",
         ));
     }
-    for k in 0..ctx.t.len() - 1 {
-        let t = interval(ctx.t[k], ctx.t[k + 1]).unwrap();
-        let yv = SVector::<IvDual<12>, 12>::from_fn(|i, _| IvDual::variable(t * y[i], i));
-        let h = certified(|| {
-            let x = unwhiten(&ctx.l, &yv);
-            let f = ctx.chart.dual_field(&x);
-            SVector::<IvDual<12>, 12>::from_fn(|i, _| {
-                (i..12).fold(IvDual::from_f64(0.0), |acc, j| {
-                    acc + IvDual::from_f64(ctx.l[(j, i)]) * f[j]
+    let m = if verdict == LeafVerdict::DecreasingSecondOrder {
+        let so = second.ok_or_else(|| fail("decreasing boxes", "no second-order context"))?;
+        centred_enclosure(ctx, so, path, &y)?
+    } else {
+        let mut m = [[point(0.0); 12]; 12];
+        for k in 0..ctx.t.len() - 1 {
+            let t = interval(ctx.t[k], ctx.t[k + 1]).unwrap();
+            let yv = SVector::<IvDual<12>, 12>::from_fn(|i, _| IvDual::variable(t * y[i], i));
+            let h = certified(|| {
+                let x = unwhiten(&ctx.l, &yv);
+                let f = ctx.chart.dual_field(&x);
+                SVector::<IvDual<12>, 12>::from_fn(|i, _| {
+                    (i..12).fold(IvDual::from_f64(0.0), |acc, j| {
+                        acc + IvDual::from_f64(ctx.l[(j, i)]) * f[j]
+                    })
                 })
             })
-        })
-        .map_err(|e| fail("decreasing boxes", format!("box {path:?}: {e}")))?;
-        let dt = point(ctx.t[k + 1]) - point(ctx.t[k]);
-        for i in 0..12 {
-            for j in 0..12 {
-                m[i][j] += dt * h[i].d[j];
+            .map_err(|e| fail("decreasing boxes", format!("box {path:?}: {e}")))?;
+            let dt = point(ctx.t[k + 1]) - point(ctx.t[k]);
+            for i in 0..12 {
+                for j in 0..12 {
+                    m[i][j] += dt * h[i].d[j];
+                }
             }
         }
-    }
+        m
+    };
     let s: IntervalMatrix = std::array::from_fn(|i| {
         std::array::from_fn(|j| {
             let v = m[i][j] + m[j][i];
@@ -481,13 +585,20 @@ pub fn run(cert: &Certificate) -> Result<CheckedValues, CheckError> {
     let mu = (point(2.0) * point(residual(&ctx)?) / point(ctx.rho)).sup();
     // In parallel; the first failing box in the file's order is reported (the same whatever the
     // number of threads: `find_first`), and boxes after a failure found need not be checked.
-    let is_outside = |b: &bounds::certify::region::Leaf| {
-        b.verdict == bounds::certify::region::LeafVerdict::Outside
+    let is_outside = |b: &bounds::certify::region::Leaf| b.verdict == LeafVerdict::Outside;
+    let second = if cert
+        .boxes
+        .iter()
+        .any(|b| b.verdict == LeafVerdict::DecreasingSecondOrder)
+    {
+        Some(second_order_ctx(&ctx)?)
+    } else {
+        None
     };
     let failure = cert
         .boxes
         .par_iter()
-        .map(|b| step_box(&ctx, &b.path, is_outside(b), mu))
+        .map(|b| step_box(&ctx, second.as_ref(), &b.path, b.verdict, mu))
         .find_first(|r| r.is_err());
     if let Some(Err(e)) = failure {
         return Err(e);

@@ -105,6 +105,22 @@ fn a_missing_box_is_rejected() {
 }
 
 #[test]
+fn a_second_order_box_relabelled_first_order_is_rejected() {
+    // Negative control of the second-order step: the first-order test does not close where only the
+    // centred form does, so the same partition with the labels swapped fails.
+    let mut c = cert();
+    let mut swapped = 0;
+    for b in c.boxes.iter_mut() {
+        if b.verdict == LeafVerdict::DecreasingSecondOrder {
+            b.verdict = LeafVerdict::Decreasing;
+            swapped += 1;
+        }
+    }
+    assert!(swapped > 0, "the test certificate has second-order boxes");
+    assert_eq!(step_of(check(&c.seal())), "decreasing boxes");
+}
+
+#[test]
 fn a_box_falsely_listed_outside_is_rejected() {
     let mut c = cert();
     for b in c.boxes.iter_mut() {
