@@ -22,6 +22,7 @@ fn diagnose_rays() {
         max_depth: 60,
         bisection_steps: 0,
         split: Default::default(),
+        second_order: false,
     };
     let sw: f64 = std::env::var("SW")
         .ok()
