@@ -17,7 +17,7 @@
 use inari::Interval;
 use model::chart::cayley;
 use model::controller::{ControlFlags, Reference, attitude_error, attitude_error_function};
-use model::interval::{IvDual, certified};
+use model::interval::{IvDual, Jet2, certified};
 use model::so3::exp_so3;
 use model::{HoverController, Real, State, lift};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
@@ -30,21 +30,43 @@ use super::scalar::point;
 pub type M12 = SMatrix<f64, 12, 12>;
 
 /// The four pieces of V whose Hessians P_V is affine in:
-/// [½m‖v‖² + ½k_p‖e_p‖², e_pᵀv, ½ωᵀJω + k_RΨ, e_Rᵀω].
+/// [½m‖v‖² + ½k_p‖e_p‖², e_pᵀv, ½ωᵀJω + k_RΨ, e_Rᵀω], in the exponential chart R = R_eq exp(S(ξ)).
 pub fn v_pieces<T: Real>(
     c: &HoverController<T>,
     reference: &Reference<T>,
     r_eq: &Matrix3<T>,
     x: &SVector<T, 12>,
 ) -> [T; 4] {
+    let xi = Vector3::new(x[6], x[7], x[8]);
+    pieces_at(c, reference, x, *r_eq * exp_so3(&xi))
+}
+
+/// (6.16)–(6.17): the same four pieces in the Cayley chart of `model::chart`
+/// (R = R_eq cay(η), x = (e_p, v, η, ω)) — algebraic, so it runs on the interval jets.
+pub fn v_pieces_cayley<T: Real>(
+    c: &HoverController<T>,
+    reference: &Reference<T>,
+    r_eq: &Matrix3<T>,
+    x: &SVector<T, 12>,
+) -> [T; 4] {
+    let eta = Vector3::new(x[6], x[7], x[8]);
+    pieces_at(c, reference, x, *r_eq * cayley(&eta))
+}
+
+/// The pieces at e_p = x[0..3], v = x[3..6], attitude `r`, ω = x[9..12].
+fn pieces_at<T: Real>(
+    c: &HoverController<T>,
+    reference: &Reference<T>,
+    x: &SVector<T, 12>,
+    r: Matrix3<T>,
+) -> [T; 4] {
     let e_p = Vector3::new(x[0], x[1], x[2]);
     let v = Vector3::new(x[3], x[4], x[5]);
-    let xi = Vector3::new(x[6], x[7], x[8]);
     let omega = Vector3::new(x[9], x[10], x[11]);
     let s = State {
         p: reference.position + e_p,
         v,
-        r: *r_eq * exp_so3(&xi),
+        r,
         omega,
     };
     let mut flags = ControlFlags::default();
@@ -214,6 +236,59 @@ pub fn rigorous_piece_hessians(
         orthogonality_defect,
         base_point_defect,
     })
+}
+
+/// (6.16)–(6.17) over a box, in the Cayley chart: enclosures of the Hessians and gradients of the
+/// four pieces at *every* point of the box X (so at the exact equilibrium when X is its Krawczyk
+/// box; no premise R_d(0) = R_eq is needed). Each entry comes from the model's own
+/// `desired_attitude`, Ψ (5.8) and e_R (5.9) — algebraic in the Cayley chart — run on
+/// [`Jet2`] with base points X and a point direction u: d1 ∋ ∇q(ξ)·u and d2 ∋ ½uᵀHess q(ξ)u for
+/// every ξ ∈ X. Polarisation gives H_ii = 2 d2(e_i) and H_ij = d2(e_i + e_j) − d2(e_i) − d2(e_j),
+/// each term enclosing its value at the same ξ, hence the difference encloses H_ij(ξ).
+/// `None` when an evaluation is voided (an undecided branch or a domain event).
+#[derive(Clone, Debug)]
+pub struct BoxHessians {
+    /// Enclosures of H0, H1, H2, H3 over X.
+    pub h: [IMat; 4],
+    /// Enclosures of the gradients ∇q_k over X (k = piece, then coordinate).
+    pub grad: [[Interval; 12]; 4],
+}
+
+/// See [`BoxHessians`].
+pub fn piece_hessians_over_box(
+    c: &HoverController<f64>,
+    reference: &Reference<f64>,
+    r_eq: &Matrix3<f64>,
+    b: &[Interval; 12],
+) -> Option<BoxHessians> {
+    let cj: HoverController<Jet2> = c.cast();
+    let rj: Reference<Jet2> = reference.cast();
+    let req = r_eq.map(lift::<Jet2>);
+    let d = |u: &dyn Fn(usize) -> f64| -> Option<[Jet2; 4]> {
+        let x = SVector::<Jet2, 12>::from_fn(|k, _| Jet2::seed(b[k], point(u(k))));
+        let q = certified(|| v_pieces_cayley(&cj, &rj, &req, &x)).ok()?;
+        q.iter().all(Jet2::is_bounded).then_some(q)
+    };
+    let diag: Vec<[Jet2; 4]> = (0..12)
+        .map(|i| d(&|k| if k == i { 1.0 } else { 0.0 }))
+        .collect::<Option<_>>()?;
+    let two = point(2.0);
+    let mut h = [0, 1, 2, 3].map(|_| IMat::zeros(12));
+    for i in 0..12 {
+        for p in 0..4 {
+            h[p].set(i, i, two * diag[i][p].d2);
+        }
+        for j in i + 1..12 {
+            let m = d(&|k| if k == i || k == j { 1.0 } else { 0.0 })?;
+            for p in 0..4 {
+                let hij = m[p].d2 - diag[i][p].d2 - diag[j][p].d2;
+                h[p].set(i, j, hij);
+                h[p].set(j, i, hij);
+            }
+        }
+    }
+    let grad = [0, 1, 2, 3].map(|p| std::array::from_fn(|i| diag[i][p].d1));
+    Some(BoxHessians { h, grad })
 }
 
 /// P_V(y) = H0 + c1 H1 + κ H2 + (κc2) H3 for y = (c1, κ, κc2).

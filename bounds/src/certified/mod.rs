@@ -3,6 +3,7 @@
 //!
 //! * [`scalar`]: the one scalar trait (f64 and inari intervals) the claims are written against.
 //! * [`ilinalg`]: interval matrices and the interval-Cholesky proof of positive definiteness.
+//! * [`equilibrium`]: the Krawczyk box around the exact equilibrium of the chart closed loop.
 //! * [`hover_quadratic`]: the Hessian of V (6.15)–(6.17) at hover and V̇'s quadratic form.
 //! * [`prover`], [`claims`]: interval branch-and-bound and the scalar forms of the claims;
 //!   [`sandwich`] ((6.44), (6.48), (6.54), (6.57)) and [`psi_bounds`] ((6.49), (6.51)–(6.53)) hold
@@ -11,6 +12,7 @@
 //!   hover? A certified answer either way.
 
 pub mod claims;
+pub mod equilibrium;
 pub mod hover_quadratic;
 #[cfg(test)]
 mod identities;

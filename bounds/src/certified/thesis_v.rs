@@ -23,7 +23,10 @@ use model::{Allocation, Gains, HoverController, HoverDirection, Platform, Refere
 use nalgebra::{SVector, Vector3};
 use serde::Serialize;
 
-use super::hover_quadratic::{M12, lyapunov_form, p_of, piece_hessians, rigorous_piece_hessians};
+use super::equilibrium::{EquilibriumBox, enclose_equilibrium, krawczyk};
+use super::hover_quadratic::{
+    M12, lyapunov_form, p_of, piece_hessians, piece_hessians_over_box, rigorous_piece_hessians,
+};
 use super::ilinalg::{IMat, prove_pd};
 use super::scalar::{ball, point};
 use crate::params::AnalysisParams;
@@ -115,6 +118,53 @@ pub struct ThesisVVerdict {
     pub spectral_abscissa: f64,
     /// How A and the Hessians were enclosed.
     pub enclosure: String,
+    /// The proved box around the exact equilibrium that A and the Hessians are enclosed over
+    /// (`None`: the Krawczyk test or an evaluation over the box failed, and the enclosures are
+    /// those at the chart point x = 0, which is not the exact equilibrium).
+    pub equilibrium: Option<EquilibriumEvidence>,
+    /// The negative controls, run on the same enclosures (`None` without an equilibrium box).
+    pub controls: Option<NegativeControls>,
+}
+
+/// What the enclosures at the exact equilibrium rest on.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EquilibriumEvidence {
+    /// The Krawczyk box X ∋ x* (unique zero of the chart field in X).
+    pub krawczyk: EquilibriumBox,
+    /// The coordinates of A, the Hessians and the LMI.
+    pub chart: &'static str,
+    /// Largest width of an entry of the enclosure of A = Df over X.
+    pub a_width: f64,
+    /// Largest width of an entry of the four Hessian enclosures over X.
+    pub h_width: f64,
+    /// sup over X of |∂q_k/∂x_i| over the four pieces q_k of V: the size of V's linear part at
+    /// x* (V's minimiser and x* differ by rounding; see [`thesis_v_near_hover`]).
+    pub piece_gradient_bound: f64,
+}
+
+/// Deliberately wrong variants the same tests must reject (computed at run time).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct NegativeControls {
+    /// The Krawczyk test on the same centre with δ/1000 fails.
+    pub small_box_rejected: bool,
+    /// The Krawczyk test on the box of radius δ moved by 3δ (which cannot hold x*) fails.
+    pub moved_box_rejected: bool,
+    /// The κ-free witness (c1, c2) with κ = 1 (outside the feasible set: the κ = 1 slice is
+    /// refuted) fails the interval Cholesky (`None`: no κ-free witness to perturb).
+    pub witness_at_kappa_one_rejected: Option<bool>,
+    /// The κ = 1 Farkas certificate on the box widened to κ ∈ [1, κ_witness] (which holds a
+    /// feasible point) has sup ≥ 0 (`None`: no κ = 1 certificate or no witness).
+    pub farkas_widened_rejected: Option<bool>,
+}
+
+impl NegativeControls {
+    /// Every control that applies was rejected.
+    pub fn all_rejected(&self) -> bool {
+        self.small_box_rejected
+            && self.moved_box_rejected
+            && self.witness_at_kappa_one_rejected != Some(false)
+            && self.farkas_widened_rejected != Some(false)
+    }
 }
 
 /// What the LMI needs: the Hessians of the four pieces of V and A, as f64 and as enclosures.
@@ -158,6 +208,47 @@ impl HoverLmi {
         let contains = (0..12).all(|i| (0..12).all(|j| a_enc.at(i, j).contains(self.a[(i, j)])));
         (a_enc.n == 12 && contains).then(|| {
             self.a_enc = a_enc;
+            self
+        })
+    }
+
+    /// The same f64 matrices in the Cayley chart of `model::chart` (x_η = S x_ξ to first order,
+    /// S = diag(I, I, ½I, I)): A_η = S A_ξ S⁻¹, H_η = S⁻¹ H_ξ S⁻¹ (congruence; exact at a critical
+    /// point, and these f64 matrices only steer the search: the verdicts rest on the enclosures).
+    /// The pending enclosures are rebuilt around the mapped matrices.
+    pub fn in_cayley_chart(self) -> Self {
+        let s = |i: usize| if (6..9).contains(&i) { 0.5 } else { 1.0 };
+        let a = M12::from_fn(|i, j| self.a[(i, j)] * s(i) / s(j));
+        let h = self
+            .h
+            .map(|m| M12::from_fn(|i, j| m[(i, j)] / (s(i) * s(j))));
+        HoverLmi {
+            h_enc: [0, 1, 2, 3].map(|k| enclose_pending(&h[k])),
+            a_enc: enclose_pending(&a),
+            h,
+            a,
+        }
+    }
+
+    /// Swaps in enclosures of A and of the four Hessians over a box (the Krawczyk box of the exact
+    /// equilibrium). Returns `None` unless each agrees with its f64 counterpart at x = 0 (same chart)
+    /// to 1e-9 relative: the box is ≲ 1e-12 wide, so a larger gap is a wrong chart, order or
+    /// derivation, which must not certify.
+    pub fn with_box_enclosures(mut self, a_enc: IMat, h_enc: [IMat; 4]) -> Option<Self> {
+        let near = |e: &IMat, m: &M12| {
+            e.n == 12
+                && (0..12).all(|i| {
+                    (0..12).all(|j| {
+                        let (e, h) = (e.at(i, j), m[(i, j)]);
+                        let tol = 1e-9 * (1.0 + h.abs());
+                        !e.is_empty() && e.inf() - tol <= h && h <= e.sup() + tol
+                    })
+                })
+        };
+        let ok = near(&a_enc, &self.a) && (0..4).all(|k| near(&h_enc[k], &self.h[k]));
+        ok.then(|| {
+            self.a_enc = a_enc;
+            self.h_enc = h_enc;
             self
         })
     }
@@ -466,9 +557,33 @@ pub fn thesis_v_near_hover(
     let plant = PlantConstants::from_platform(platform).ok()?;
     let an = Analysis::new(plant, *gains, *params);
     let (lmi, abscissa) = HoverLmi::new(&controller);
-    // (6.15)–(6.17) near hover: A from the interval-dual closed loop of `model::chart` when it
-    // encloses the f64 Jacobian (same state order and chart), the Hessians from
-    // `rigorous_piece_hessians` when they agree with the hyper-dual ones; else the pending radius.
+    let free = admissible_box(&an, KAPPA_RANGE);
+    let one = AdmissibleBox {
+        kappa: (1.0, 1.0),
+        ..free
+    };
+    // (6.15)–(6.17) at the exact equilibrium: A and the Hessians enclosed over the Krawczyk box of
+    // the zero of the chart field (Cayley chart). Fallback, when that fails: at the chart point
+    // x = 0 — A from the interval-dual closed loop of `model::chart` when it encloses the f64
+    // Jacobian, the Hessians from `rigorous_piece_hessians` when they agree with the hyper-dual
+    // ones, else the pending radius — which is not the exact equilibrium (the verdict says so).
+    if let Some((lmi, eq, chart)) = equilibrium_lmi(&controller) {
+        let (free_kappa, kappa_one) = (decide(&lmi, &free), decide(&lmi, &one));
+        let controls = negative_controls(&lmi, &chart, &eq, &one, &free_kappa, &kappa_one);
+        let enclosure = format!(
+            "{AT_EQUILIBRIUM} (δ = {:.1e}, ‖x̃‖∞ = {:.1e}; widths: A ≤ {:.1e}, Hessians ≤ {:.1e})",
+            eq.krawczyk.test.radius, eq.krawczyk.centre_offset, eq.a_width, eq.h_width
+        );
+        return Some(ThesisVVerdict {
+            free_kappa,
+            kappa_one,
+            admissible: free,
+            spectral_abscissa: abscissa,
+            enclosure,
+            equilibrium: Some(eq),
+            controls: Some(controls),
+        });
+    }
     let (lmi, enclosure) = match rigorous_jacobian(&controller) {
         Some(a_enc) => match lmi.with_jacobian_enclosure(a_enc) {
             Some(l) => with_rigorous_hessians(l, &controller),
@@ -476,18 +591,79 @@ pub fn thesis_v_near_hover(
         },
         None => (lmi, PENDING_ALL.into()),
     };
-    let free = admissible_box(&an, KAPPA_RANGE);
-    let one = AdmissibleBox {
-        kappa: (1.0, 1.0),
-        ..free
-    };
     Some(ThesisVVerdict {
         free_kappa: decide(&lmi, &free),
         kappa_one: decide(&lmi, &one),
         admissible: free,
         spectral_abscissa: abscissa,
         enclosure,
+        equilibrium: None,
+        controls: None,
     })
+}
+
+const AT_EQUILIBRIUM: &str = "at the exact equilibrium x* (the zero of the chart closed loop on the f64 platform data, proved to exist and be unique in the Krawczyk box X = x̃ + [−δ, δ]¹²): A = Df enclosed over X by interval dual numbers over the model's own closed loop (model::chart, Cayley chart η), the Hessians of V's pieces over X by interval Taylor jets (model::interval::Jet2) over the model's own R_d, Ψ, e_R in the same chart — so they contain Df(x*) and Hess V(x*) with no premise R_d(0) = R_eq";
+
+/// The LMI data enclosed over the Krawczyk box of the exact equilibrium, in the Cayley chart.
+fn equilibrium_lmi(
+    controller: &HoverController<f64>,
+) -> Option<(HoverLmi, EquilibriumEvidence, model::chart::ChartLoop)> {
+    let reference = Reference::hover_at(Vector3::zeros());
+    let chart = model::chart::ChartLoop::new(controller, &reference);
+    let eq = enclose_equilibrium(&chart)?;
+    let x = eq.intervals();
+    let (_, a) = chart.jacobian_enclosure(&x).ok()?;
+    let a_enc = IMat::from_fn(12, |i, j| a[i][j]);
+    let hb = piece_hessians_over_box(controller, &reference, &chart.r_eq, &x)?;
+    let width = |m: &IMat| m.a.iter().fold(0.0f64, |w, e| w.max(e.wid()));
+    let evidence = EquilibriumEvidence {
+        chart: "Cayley chart of model::chart: x = (e_p, v, η, ω), R = R_eq cay(η)",
+        a_width: width(&a_enc),
+        h_width: hb.h.iter().map(width).fold(0.0, f64::max),
+        piece_gradient_bound: hb.grad.iter().flatten().fold(0.0f64, |g, e| g.max(e.mag())),
+        krawczyk: eq,
+    };
+    let lmi = HoverLmi::new(controller)
+        .0
+        .in_cayley_chart()
+        .with_box_enclosures(a_enc, hb.h)?;
+    Some((lmi, evidence, chart))
+}
+
+/// [`NegativeControls`] on the enclosures and the Krawczyk box the verdicts use.
+fn negative_controls(
+    lmi: &HoverLmi,
+    chart: &model::chart::ChartLoop,
+    eq: &EquilibriumEvidence,
+    one: &AdmissibleBox,
+    free_kappa: &LmiVerdict,
+    kappa_one: &LmiVerdict,
+) -> NegativeControls {
+    let k = &eq.krawczyk;
+    let centre: [f64; 12] = std::array::from_fn(|i| k.test.centre[i]);
+    let r = k.test.radius;
+    let mut moved = centre;
+    moved[0] += 3.0 * r;
+    let witness = match free_kappa {
+        LmiVerdict::Feasible(f) => Some(*f),
+        _ => None,
+    };
+    NegativeControls {
+        small_box_rejected: !krawczyk(chart, &centre, r * 1e-3, &k.preconditioner).contained,
+        moved_box_rejected: !krawczyk(chart, &moved, r, &k.preconditioner).contained,
+        witness_at_kappa_one_rejected: witness
+            .map(|f| certify_point(lmi, f.c1, f.c2, 1.0).is_none()),
+        farkas_widened_rejected: match (kappa_one, witness) {
+            (LmiVerdict::Infeasible(c), Some(f)) => {
+                let wide = AdmissibleBox {
+                    kappa: (1.0, f.kappa),
+                    ..*one
+                };
+                Some(farkas_sup(lmi, &wide, &c.directions) >= 0.0)
+            }
+            _ => None,
+        },
+    }
 }
 
 const RIGOROUS_A: &str = "A: rigorous (interval dual numbers over the model's own closed loop, model::chart, Cayley chart η mapped to ξ = 2η by the exact similarity diag(I, I, 2I, I)); the Hessians of V's pieces: f64 (hyper-dual) with relative radius 1e-9 (PENDING: their interval evaluation was voided or disagreed with the hyper-dual one)";
@@ -617,6 +793,48 @@ mod tests {
         assert!(f.c2 > v.admissible.c2.0 && f.c2 < v.admissible.c2.1);
         assert!(v.kappa_one.is_infeasible(), "{:?}", v.kappa_one);
         assert!(v.spectral_abscissa < 0.0);
+        // Both rest on the enclosures over the Krawczyk box of the exact equilibrium, and every
+        // negative control run on those enclosures was rejected.
+        let eq = v.equilibrium.as_ref().expect("equilibrium box");
+        assert!(eq.krawczyk.test.contained && eq.krawczyk.test.radius < 1e-12);
+        assert!(eq.a_width < 1e-6 && eq.h_width < 1e-6, "{eq:?}");
+        assert!(v.enclosure.starts_with("at the exact equilibrium"));
+        let c = v.controls.expect("controls");
+        assert!(c.all_rejected(), "{c:?}");
+        assert_eq!(c.witness_at_kappa_one_rejected, Some(true));
+        assert_eq!(c.farkas_widened_rejected, Some(true));
+    }
+
+    /// The box enclosures are refused when they do not belong to the LMI's chart: the Jacobian over
+    /// the Krawczyk box mapped to the exponential chart (factor 2 on the η rows/columns), and H2
+    /// scaled by 1.01.
+    #[test]
+    fn box_enclosures_in_a_wrong_chart_are_refused() {
+        let c = HoverController::thesis();
+        let (lmi, eq, chart) = equilibrium_lmi(&c).expect("equilibrium LMI");
+        let x = eq.krawczyk.intervals();
+        let (_, a) = chart.jacobian_enclosure(&x).unwrap();
+        let reference = Reference::hover_at(Vector3::zeros());
+        let hb = piece_hessians_over_box(&c, &reference, &chart.r_eq, &x).unwrap();
+        let t = |i: usize| if (6..9).contains(&i) { 2.0 } else { 1.0 };
+        let fresh = || HoverLmi::new(&c).0.in_cayley_chart();
+        let a_enc = IMat::from_fn(12, |i, j| a[i][j]);
+        assert!(
+            fresh()
+                .with_box_enclosures(a_enc.clone(), hb.h.clone())
+                .is_some()
+        );
+        let exp_chart = IMat::from_fn(12, |i, j| a[i][j] * point(t(i) / t(j)));
+        assert!(
+            fresh()
+                .with_box_enclosures(exp_chart, hb.h.clone())
+                .is_none()
+        );
+        let mut scaled = hb.h.clone();
+        scaled[2] = scaled[2].scale(point(1.01));
+        assert!(fresh().with_box_enclosures(a_enc, scaled).is_none());
+        // The LMI built from them certifies the κ-free witness and refutes κ = 1.
+        assert!(lmi.a_enc.at(0, 3).contains(1.0));
     }
 
     /// Negative controls: the κ = 1 certificate is rejected once tampered (a weight made negative,
@@ -699,6 +917,12 @@ mod tests {
     #[test]
     #[ignore = "prints the thesis numbers (a few seconds)"]
     fn print_thesis_verdict() {
+        let eq = enclose_equilibrium(&model::chart::ChartLoop::new(
+            &HoverController::thesis(),
+            &Reference::hover_at(Vector3::zeros()),
+        ))
+        .unwrap();
+        println!("{:?}", eq.test);
         let v = thesis_v_near_hover(
             &Platform::thesis_quadrotor(),
             &Gains::THESIS,
