@@ -16,7 +16,9 @@
 //! through `model::interval::certified`: an undecided comparison voids the test.
 
 use inari::Interval;
-use model::chart::{ChartLoop, DIM, IntervalMatrix};
+use model::chart::{ChartLoop, DIM, IntervalMatrix, chart_field};
+use model::interval::{Jet2, certified};
+use model::{HoverController, Reference, lift};
 use nalgebra::{SMatrix, SVector};
 use serde::Serialize;
 
@@ -112,6 +114,15 @@ pub struct EquilibriumBox {
     pub upper: Vec<f64>,
     /// ‖x̃‖_∞: how far from the chart origin x = 0 the f64 estimate is.
     pub centre_offset: f64,
+    /// The chart field is C² on X: one evaluation of the model's closed loop on [`Jet2`] over X
+    /// ran with every comparison decided and every kink (rotor saturation's clamp, abs, min, max)
+    /// and √'s 0 strictly away from X, so one smooth branch of the code is f on all of X — what the
+    /// second-order expansion of V̇ at x* needs (the Krawczyk test itself needs only Lipschitz).
+    pub smooth: bool,
+    /// sup |R_eqᵀR_eq − I| over the entries (interval): R_eq is the f64 matrix, so the chart loop is
+    /// the model's dynamics on R_eq·SO(3) (invariant under Ṙ = R S(ω)), which is SO(3) only up
+    /// to this defect.
+    pub r_eq_orthogonality_defect: f64,
     /// The preconditioner Y (f64, row-major): the negative controls reuse it.
     #[serde(skip)]
     pub preconditioner: SMatrix<f64, 12, 12>,
@@ -122,6 +133,29 @@ impl EquilibriumBox {
     pub fn intervals(&self) -> [Interval; DIM] {
         std::array::from_fn(|i| span(self.lower[i], self.upper[i]))
     }
+}
+
+/// True if the chart field runs on [`Jet2`] over the box `b` with no voiding event (see
+/// [`EquilibriumBox::smooth`]).
+pub fn smooth_on(chart: &ChartLoop, b: &[Interval; DIM]) -> bool {
+    let c: HoverController<Jet2> = chart.controller.cast();
+    let r: Reference<Jet2> = chart.reference.cast();
+    let q = chart.r_eq.map(lift::<Jet2>);
+    let x = SVector::<Jet2, 12>::from_fn(|i, _| Jet2::seed(b[i], point(1.0)));
+    certified(|| chart_field(&c, &r, &q, &x)).is_ok_and(|f| f.iter().all(Jet2::is_bounded))
+}
+
+/// sup over the entries of |MᵀM − I|, in interval arithmetic.
+pub fn orthogonality_defect(m: &nalgebra::Matrix3<f64>) -> f64 {
+    let mut d = 0.0f64;
+    for i in 0..3 {
+        for j in 0..3 {
+            let e = (0..3).fold(point(0.0), |a, k| a + point(m[(k, i)]) * point(m[(k, j)]))
+                - point(if i == j { 1.0 } else { 0.0 });
+            d = d.max(e.mag());
+        }
+    }
+    d
 }
 
 /// The radii tried: δ = 4 × (the Newton step's size, floored at 1e-15) × 10^k, k = 0, …, 6.
@@ -149,6 +183,8 @@ pub fn enclose_equilibrium(chart: &ChartLoop) -> Option<EquilibriumBox> {
             let x = box_around(&centre, radius);
             EquilibriumBox {
                 test,
+                smooth: smooth_on(chart, &x),
+                r_eq_orthogonality_defect: orthogonality_defect(&chart.r_eq),
                 lower: x.iter().map(|v| v.inf()).collect(),
                 upper: x.iter().map(|v| v.sup()).collect(),
                 centre_offset: xt.amax(),
@@ -161,7 +197,6 @@ pub fn enclose_equilibrium(chart: &ChartLoop) -> Option<EquilibriumBox> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use model::{HoverController, Reference};
     use nalgebra::Vector3;
 
     fn thesis_chart() -> ChartLoop {
@@ -178,7 +213,8 @@ mod tests {
         let chart = thesis_chart();
         let eq = enclose_equilibrium(&chart).expect("Krawczyk box");
         eprintln!("{eq:?}");
-        assert!(eq.test.contained && eq.test.voided.is_none());
+        assert!(eq.test.contained && eq.test.voided.is_none() && eq.smooth);
+        assert!(eq.r_eq_orthogonality_defect < 1e-14);
         assert!(eq.test.radius <= 1e-12, "{:?}", eq.test);
         assert!(eq.test.contraction < 1e-6, "{:?}", eq.test);
         assert!(eq.test.image_radius < eq.test.radius);
@@ -208,6 +244,10 @@ mod tests {
         moved[7] -= 3.0 * r;
         assert!(!krawczyk(&chart, &moved, r, &y).contained);
         assert!(!krawczyk(&chart, &c, r, &SMatrix::zeros()).contained);
+        // The smoothness test flags a box that reaches a kink: a rotor driven to its limit by a
+        // large attitude error (a box this wide straddles the clamp or voids some comparison).
+        let wide: [Interval; DIM] = std::array::from_fn(|_| span(-0.9, 0.9));
+        assert!(!smooth_on(&chart, &wide));
     }
 
     /// The enclosed zero is where the f64 field vanishes to rounding, and Df over the box contains

@@ -611,6 +611,9 @@ fn equilibrium_lmi(
     let reference = Reference::hover_at(Vector3::zeros());
     let chart = model::chart::ChartLoop::new(controller, &reference);
     let eq = enclose_equilibrium(&chart)?;
+    if !eq.smooth {
+        return None;
+    }
     let x = eq.intervals();
     let (_, a) = chart.jacobian_enclosure(&x).ok()?;
     let a_enc = IMat::from_fn(12, |i, j| a[i][j]);

@@ -6,7 +6,7 @@
 
 use bounds::certified::claims::{ClaimCertificate, certified_claim, certify};
 use bounds::certified::prover::{Budget, ProofOutcome};
-use bounds::certified::thesis_v::{LmiVerdict, thesis_v_near_hover};
+use bounds::certified::thesis_v::{LmiVerdict, ThesisVVerdict, thesis_v_near_hover};
 use serde_json::{Value, json};
 
 use crate::checks::lyapunov_matrices::audited_analysis;
@@ -229,29 +229,59 @@ fn lmi_json(v: &LmiVerdict) -> Value {
     serde_json::to_value(v).unwrap_or(Value::Null)
 }
 
-/// Sec 6.5 thesis-V-near-hover: Part 5, κ = 1 (the thesis's V, Prop 6.1): does any admissible (c1, c2) make V decrease near
-/// hover? Violated with the Farkas certificate when no (c1, c2) does.
+/// What the κ-verdicts rest on, in words: the exact equilibrium (Krawczyk box) or, in the
+/// fallback, the chart point x = 0.
+fn premise(v: &ThesisVVerdict) -> String {
+    match &v.equilibrium {
+        Some(e) => format!(
+            "at the exact equilibrium x*, enclosed with its Jacobian and V's Hessians in a Krawczyk box of radius δ = {:.1e} (Cayley chart)",
+            e.krawczyk.test.radius
+        ),
+        None => format!("not proof-grade: {FALLBACK_NOT_PROOF_GRADE}"),
+    }
+}
+
+/// Evidence common to both κ-verdicts.
+fn thesis_v_evidence(v: &ThesisVVerdict) -> Value {
+    json!({ "kappa_one": lmi_json(&v.kappa_one), "free_kappa": lmi_json(&v.free_kappa),
+        "admissible": v.admissible, "spectral_abscissa": v.spectral_abscissa,
+        "enclosure": v.enclosure, "equilibrium": v.equilibrium, "negative_control": v.controls })
+}
+
+/// Sec 6.5 thesis-V-near-hover: Part 5, κ = 1 (the thesis's V, Prop 6.1): does any admissible (c1, c2)
+/// make V decrease near hover? Violated with the Farkas certificate when no (c1, c2) does. The
+/// certificate is evaluated on A and V's Hessians enclosed over the Krawczyk box of the exact
+/// equilibrium x* (so at Df(x*), Hess V(x*)): for every admissible (c1, c2) some listed u has
+/// uᵀ(AᵀP_V + P_V A)u > 0 at x*, i.e. V̇ — less the rounding-level linear part of V at x* — is
+/// positive along x* + εu for small ε. Without that box (the fallback) the summary says it is not
+/// proof-grade.
 pub fn sec_6_5_thesis_v_near_hover(ctx: &AuditContext) -> Outcome {
     let Some(v) = thesis_v_near_hover(&ctx.platform, &ctx.gains, &ctx.params) else {
         return Outcome::not_checked("the platform is not hoverable or has no γ: no V to test");
     };
-    let ev = json!({ "kappa_one": lmi_json(&v.kappa_one), "free_kappa": lmi_json(&v.free_kappa),
-        "admissible": v.admissible, "spectral_abscissa": v.spectral_abscissa, "enclosure": v.enclosure });
+    let ev = thesis_v_evidence(&v);
+    if let Some(c) = v.controls.filter(|c| !c.all_rejected()) {
+        return Outcome::not_checked(format!(
+            "a negative control of the near-hover LMI was not rejected: {c:?}"
+        ));
+    }
     match &v.kappa_one {
         LmiVerdict::Infeasible(c) => Outcome::violated(
             format!(
-                "for no (c1, c2) in (6.8)–(6.10) is V̇ < 0 near hover: Farkas certificate with {} directions, certified sup {:.3e} < 0 (best λ-margin {:.3e}); {}",
+                "for no (c1, c2) in (6.8)–(6.10) is V̇ < 0 near hover: Farkas certificate with {} directions, certified sup {:.3e} < 0 (best λ-margin {:.3e}), {}; {}",
                 c.directions.len(),
                 c.certified_sup,
                 c.best_margin,
+                premise(&v),
                 if v.free_kappa.is_feasible() {
                     "a weight κ on V2 repairs it (Sec 8.2)"
                 } else {
                     "no κ repairs it either"
                 }
             ),
-            ev.clone(),
-            json!({ "directions_with_Vdot_positive": c.directions, "enclosure": v.enclosure }),
+            ev,
+            json!({ "directions_with_Vdot_positive": c.directions, "enclosure": v.enclosure,
+                "equilibrium": v.equilibrium }),
         ),
         LmiVerdict::Feasible(f) => Outcome::holds_on_samples(
             format!(
@@ -266,31 +296,60 @@ pub fn sec_6_5_thesis_v_near_hover(ctx: &AuditContext) -> Outcome {
     }
 }
 
-/// Why the κ-free witness is not proof-grade (said in its evidence).
-pub const NOT_PROOF_GRADE: &str = "A and the Hessians are enclosed at the chart point based at R_eq (the f64 R_d at rest), not at the exact equilibrium R_d(0), which differs by the measured base-point defect; that offset is not propagated into the enclosures (the Hessian derivation assumes R_d(0) = R_eq)";
+/// Why a κ-verdict is not proof-grade when the exact equilibrium could not be enclosed (the
+/// fallback of `thesis_v_near_hover`; said in the summary and the evidence).
+pub const FALLBACK_NOT_PROOF_GRADE: &str = "no Krawczyk box of the exact equilibrium was found, so A and the Hessians are enclosed at the chart point based at R_eq (the f64 R_d at rest), not at the exact equilibrium R_d(0), which differs by the measured base-point defect; that offset is not propagated into the enclosures (the Hessian derivation assumes R_d(0) = R_eq)";
 
-/// Sec 8.2 weighted-V-near-hover: Part 5, κ free (Sec 8.2): some admissible (c1, c2) and κ ∈ [1e-4, 1e4] make V decrease near hover.
-/// `holds_on_samples`, not `verified`: A and the Hessians of V are enclosed rigorously, but at the
-/// chart point x = 0 whose base is R_eq, the f64 value of R_d at rest; the exact equilibrium
-/// attitude R_d(0) differs from it by the enclosed `base_point_defect` (≈ 2e-15), and neither A
-/// nor P_V is enclosed at the exact equilibrium (no existence box for it, no bound on the
-/// chart change; the Hessian derivation takes R_d(0) = R_eq as a premise). See [`NOT_PROOF_GRADE`].
+/// Sec 8.2 weighted-V-near-hover: Part 5, κ free (Sec 8.2): some admissible (c1, c2) and κ ∈ [1e-4, 1e4]
+/// make V decrease near hover. `verified` when the witness is certified on enclosures over the
+/// Krawczyk box of the exact equilibrium x* of the chart closed loop (f64 platform data, exact
+/// arithmetic) and every run-time negative control is rejected: then P_V(x*) = Hess V(x*) ≻ 0 and
+/// Hess V(x*) Df(x*) + Df(x*)ᵀ Hess V(x*) ≺ 0, i.e. Ṽ = V − ∇V(x*)ᵀ(x − x*) (V less its linear
+/// part at x*, which is rounding: x* and V's minimiser differ because the f64 data satisfy the
+/// thesis's identities only to ≈ 1e-15) is a strict local Lyapunov function of x* (∇Ṽ(x*) = 0,
+/// Hess Ṽ̇(x*) = P_V A + AᵀP_V exactly). `holds_on_samples` in the fallback (enclosures at x = 0,
+/// [`FALLBACK_NOT_PROOF_GRADE`]).
 pub fn sec_8_2_weighted_v_near_hover(ctx: &AuditContext) -> Outcome {
     let Some(v) = thesis_v_near_hover(&ctx.platform, &ctx.gains, &ctx.params) else {
         return Outcome::not_checked("the platform is not hoverable or has no γ: no V to test");
     };
-    let ev = json!({ "free_kappa": lmi_json(&v.free_kappa), "admissible": v.admissible,
-        "spectral_abscissa": v.spectral_abscissa, "enclosure": v.enclosure });
-    match &v.free_kappa {
-        // One witness point, checked by interval Cholesky; not `verified` (NOT_PROOF_GRADE).
-        LmiVerdict::Feasible(f) => Outcome::holds_on_samples(
+    let ev = thesis_v_evidence(&v);
+    if let Some(c) = v.controls.filter(|c| !c.all_rejected()) {
+        return Outcome::not_checked(format!(
+            "a negative control of the near-hover LMI was not rejected: {c:?}"
+        ));
+    }
+    match (&v.free_kappa, &v.equilibrium) {
+        (LmiVerdict::Feasible(f), Some(e)) => Outcome::verified(
             format!(
-                "V = V1 + κV2 decreases near hover at c1 = {:.4}, c2 = {:.4}, κ = {:.3}: P_V ≻ 0 and AᵀP_V + P_V A ≺ 0 by interval Cholesky (pivots ≥ {:.3e}, {:.3e}) at 1 witness point — {}; not verified: {NOT_PROOF_GRADE}",
-                f.c1, f.c2, f.kappa, f.p_pivot, f.vdot_pivot, v.enclosure
+                "V = V1 + κV2 decreases near hover at c1 = {:.4}, c2 = {:.4}, κ = {:.3}: P_V ≻ 0 and AᵀP_V + P_V A ≺ 0 by interval Cholesky (pivots ≥ {:.3e}, {:.3e}) {} — Hess V(x*), Df(x*) enclosed over it (widths ≤ {:.1e}, {:.1e}); to second order at x*, V less its rounding-level linear part there (|∇ of V's pieces| ≤ {:.1e} on the box) is a strict local Lyapunov function",
+                f.c1,
+                f.c2,
+                f.kappa,
+                f.p_pivot,
+                f.vdot_pivot,
+                premise(&v),
+                e.h_width,
+                e.a_width,
+                e.piece_gradient_bound
+            ),
+            ev,
+        ),
+        // One witness point at x = 0, which is not the exact equilibrium: not `verified`.
+        (LmiVerdict::Feasible(f), None) => Outcome::holds_on_samples(
+            format!(
+                "V = V1 + κV2 decreases near hover at c1 = {:.4}, c2 = {:.4}, κ = {:.3}: P_V ≻ 0 and AᵀP_V + P_V A ≺ 0 by interval Cholesky (pivots ≥ {:.3e}, {:.3e}) at 1 witness point — {}; {}",
+                f.c1,
+                f.c2,
+                f.kappa,
+                f.p_pivot,
+                f.vdot_pivot,
+                v.enclosure,
+                premise(&v)
             ),
             {
                 let mut ev = ev;
-                ev["not_verified_because"] = json!(NOT_PROOF_GRADE);
+                ev["not_verified_because"] = json!(FALLBACK_NOT_PROOF_GRADE);
                 ev["samples"] = json!(1);
                 ev["sampler"] = json!(
                     "one witness (c1, c2, κ) found by a zooming grid of the admissible box, checked by interval Cholesky"
@@ -298,15 +357,16 @@ pub fn sec_8_2_weighted_v_near_hover(ctx: &AuditContext) -> Outcome {
                 ev
             },
         ),
-        LmiVerdict::Infeasible(c) => Outcome::violated(
+        (LmiVerdict::Infeasible(c), _) => Outcome::violated(
             format!(
-                "no admissible (c1, c2, κ) makes V decrease near hover: Farkas certificate, sup {:.3e} < 0",
-                c.certified_sup
+                "no admissible (c1, c2, κ) makes V decrease near hover: Farkas certificate, sup {:.3e} < 0, {}",
+                c.certified_sup,
+                premise(&v)
             ),
-            ev.clone(),
-            json!({ "directions": c.directions }),
+            ev,
+            json!({ "directions": c.directions, "equilibrium": v.equilibrium }),
         ),
-        LmiVerdict::Inconclusive { why, .. } => {
+        (LmiVerdict::Inconclusive { why, .. }, _) => {
             Outcome::not_checked(format!("inconclusive: {why}"))
         }
     }
@@ -334,8 +394,18 @@ mod tests {
         assert_eq!(sec_6_5_thesis_v_near_hover(&ctx).verdict, Verdict::Violated);
         assert_eq!(vdot_bound_certified(&ctx).verdict, Verdict::Verified);
         let w = sec_8_2_weighted_v_near_hover(&ctx);
-        assert_eq!(w.verdict, Verdict::HoldsOnSamples);
-        assert!(w.summary.contains("not verified"), "{}", w.summary);
+        assert_eq!(w.verdict, Verdict::Verified, "{}", w.summary);
+        assert!(w.summary.contains("exact equilibrium"), "{}", w.summary);
+        let t = sec_6_5_thesis_v_near_hover(&ctx);
+        assert!(t.summary.contains("exact equilibrium"), "{}", t.summary);
+        for o in [&w, &t] {
+            let k = &o.evidence["equilibrium"]["krawczyk"]["test"];
+            assert_eq!(k["contained"], true);
+            assert!(k["radius"].as_f64().unwrap() < 1e-12);
+            for c in ["small_box_rejected", "moved_box_rejected"] {
+                assert_eq!(o.evidence["negative_control"][c], true, "{c}");
+            }
+        }
     }
 
     /// A claim that stays sampled says why; a certified claim's sampled fallback does not.
