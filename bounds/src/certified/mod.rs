@@ -3,6 +3,7 @@
 //!
 //! * [`scalar`]: the one scalar trait (f64 and inari intervals) the claims are written against.
 //! * [`ilinalg`]: interval matrices and the interval-Cholesky proof of positive definiteness.
+//! * [`admissible`]: the (c1, c2) intervals (6.8)–(6.10) enclosed in interval arithmetic.
 //! * [`equilibrium`]: the Krawczyk box around the exact equilibrium of the chart closed loop.
 //! * [`hover_quadratic`]: the Hessian of V (6.15)–(6.17) at hover and V̇'s quadratic form.
 //! * [`prover`], [`claims`]: interval branch-and-bound and the scalar forms of the claims;
@@ -11,6 +12,7 @@
 //! * [`thesis_v`]: Sec. 8.2 / Prop 6.1 — does any admissible (c1, c2, κ) make V decrease near
 //!   hover? A certified answer either way.
 
+pub mod admissible;
 pub mod claims;
 pub mod equilibrium;
 pub mod hover_quadratic;

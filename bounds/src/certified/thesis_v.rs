@@ -23,6 +23,7 @@ use model::{Allocation, Gains, HoverController, HoverDirection, Platform, Refere
 use nalgebra::{SVector, Vector3};
 use serde::Serialize;
 
+use super::admissible::AdmissibleEnclosure;
 use super::equilibrium::{EquilibriumBox, enclose_equilibrium, krawczyk};
 use super::hover_quadratic::{
     M12, lyapunov_form, p_of, piece_hessians, piece_hessians_over_box, rigorous_piece_hessians,
@@ -124,6 +125,15 @@ pub struct ThesisVVerdict {
     pub equilibrium: Option<EquilibriumEvidence>,
     /// The negative controls, run on the same enclosures (`None` without an equilibrium box).
     pub controls: Option<NegativeControls>,
+    /// (6.8)–(6.10) enclosed in interval arithmetic (`None`: not decided, e.g. the printed c2
+    /// interval is empty). With an equilibrium box, the κ = 1 Farkas certificate is computed on
+    /// its outer box ([`AdmissibleEnclosure::outer`], which contains the exact admissible set).
+    pub admissible_enclosure: Option<AdmissibleEnclosure>,
+    /// The κ-free witness lies in the open admissible set for every value the enclosures allow
+    /// (`None`: no witness or no enclosure).
+    pub witness_admissible: Option<bool>,
+    /// The box the κ = 1 verdict was decided on.
+    pub kappa_one_box: AdmissibleBox,
 }
 
 /// What the enclosures at the exact equilibrium rest on.
@@ -567,8 +577,20 @@ pub fn thesis_v_near_hover(
     // x = 0 — A from the interval-dual closed loop of `model::chart` when it encloses the f64
     // Jacobian, the Hessians from `rigorous_piece_hessians` when they agree with the hyper-dual
     // ones, else the pending radius — which is not the exact equilibrium (the verdict says so).
+    let admissible_enclosure = AdmissibleEnclosure::of(&an);
     if let Some((lmi, eq, chart)) = equilibrium_lmi(&controller) {
+        let one = match &admissible_enclosure {
+            Some(e) => {
+                let (c1, c2) = e.outer();
+                AdmissibleBox { c1, c2, ..one }
+            }
+            None => one,
+        };
         let (free_kappa, kappa_one) = (decide(&lmi, &free), decide(&lmi, &one));
+        let witness_admissible = match (&free_kappa, &admissible_enclosure) {
+            (LmiVerdict::Feasible(f), Some(e)) => Some(e.certainly_contains(f.c1, f.c2)),
+            _ => None,
+        };
         let controls = negative_controls(&lmi, &chart, &eq, &one, &free_kappa, &kappa_one);
         let enclosure = format!(
             "{AT_EQUILIBRIUM} (δ = {:.1e}, ‖x̃‖∞ = {:.1e}; widths: A ≤ {:.1e}, Hessians ≤ {:.1e})",
@@ -582,6 +604,9 @@ pub fn thesis_v_near_hover(
             enclosure,
             equilibrium: Some(eq),
             controls: Some(controls),
+            admissible_enclosure,
+            witness_admissible,
+            kappa_one_box: one,
         });
     }
     let (lmi, enclosure) = match rigorous_jacobian(&controller) {
@@ -599,6 +624,9 @@ pub fn thesis_v_near_hover(
         enclosure,
         equilibrium: None,
         controls: None,
+        admissible_enclosure,
+        witness_admissible: None,
+        kappa_one_box: one,
     })
 }
 
@@ -806,6 +834,12 @@ mod tests {
         assert!(c.all_rejected(), "{c:?}");
         assert_eq!(c.witness_at_kappa_one_rejected, Some(true));
         assert_eq!(c.farkas_widened_rejected, Some(true));
+        // The witness is inside (6.8)–(6.10) by interval evaluation, and κ = 1 was refuted on a box
+        // containing the f64 admissible box.
+        assert_eq!(v.witness_admissible, Some(true));
+        let b = v.kappa_one_box;
+        assert!(b.c1.1 >= v.admissible.c1.1 && b.c2.0 <= v.admissible.c2.0);
+        assert!(b.c2.1 >= v.admissible.c2.1);
     }
 
     /// The box enclosures are refused when they do not belong to the LMI's chart: the Jacobian over

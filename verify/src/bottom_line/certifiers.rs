@@ -65,13 +65,18 @@ pub fn v_decreases_answer(ctx: &AuditContext) -> Option<Answer> {
 }
 
 /// How A and V's Hessians were enclosed, in a few words when both are rigorous (the full text, with
-/// the premises and their measured defects, is in the evidence); the whole text when not (it then
-/// says PENDING).
+/// the Krawczyk box or the premises and their measured defects, is in the evidence); the whole text
+/// when not (it then says PENDING).
 fn enclosure_words(v: &ThesisVVerdict) -> String {
     if v.enclosure.contains("PENDING") {
         v.enclosure.clone()
+    } else if let Some(e) = &v.equilibrium {
+        format!(
+            "A and V's Hessians enclosed rigorously over the Krawczyk box (radius {:.1e}) of the exact equilibrium (interval dual numbers and interval Taylor jets over the model's closed loop and its R_d)",
+            e.krawczyk.test.radius
+        )
     } else {
-        "A and V's Hessians enclosed rigorously (interval dual numbers over the model's closed loop and its R_d)".into()
+        "A and V's Hessians enclosed rigorously at the chart point x = 0, which is not the exact equilibrium (no Krawczyk box was found; interval dual numbers over the model's closed loop and its R_d)".into()
     }
 }
 

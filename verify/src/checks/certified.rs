@@ -241,11 +241,22 @@ fn premise(v: &ThesisVVerdict) -> String {
     }
 }
 
+/// Why a feasible κ-free witness is not `verified`.
+fn not_verified_because(v: &ThesisVVerdict) -> String {
+    if v.equilibrium.is_none() {
+        format!("not proof-grade: {FALLBACK_NOT_PROOF_GRADE}")
+    } else {
+        "not verified: the witness is not certainly inside (6.8)–(6.10) by interval evaluation of the intervals' ends".into()
+    }
+}
+
 /// Evidence common to both κ-verdicts.
 fn thesis_v_evidence(v: &ThesisVVerdict) -> Value {
     json!({ "kappa_one": lmi_json(&v.kappa_one), "free_kappa": lmi_json(&v.free_kappa),
         "admissible": v.admissible, "spectral_abscissa": v.spectral_abscissa,
-        "enclosure": v.enclosure, "equilibrium": v.equilibrium, "negative_control": v.controls })
+        "enclosure": v.enclosure, "equilibrium": v.equilibrium, "negative_control": v.controls,
+        "admissible_enclosure": v.admissible_enclosure, "witness_admissible": v.witness_admissible,
+        "kappa_one_box": v.kappa_one_box })
 }
 
 /// Sec 6.5 thesis-V-near-hover: Part 5, κ = 1 (the thesis's V, Prop 6.1): does any admissible (c1, c2)
@@ -268,11 +279,16 @@ pub fn sec_6_5_thesis_v_near_hover(ctx: &AuditContext) -> Outcome {
     match &v.kappa_one {
         LmiVerdict::Infeasible(c) => Outcome::violated(
             format!(
-                "for no (c1, c2) in (6.8)–(6.10) is V̇ < 0 near hover: Farkas certificate with {} directions, certified sup {:.3e} < 0 (best λ-margin {:.3e}), {}; {}",
+                "for no (c1, c2) in (6.8)–(6.10) is V̇ < 0 near hover: Farkas certificate with {} directions, certified sup {:.3e} < 0 (best λ-margin {:.3e}), {}{}; {}",
                 c.directions.len(),
                 c.certified_sup,
                 c.best_margin,
                 premise(&v),
+                if v.equilibrium.is_some() && v.admissible_enclosure.is_some() {
+                    ", on a (c1, c2) box enclosing (6.8)–(6.10) in interval arithmetic"
+                } else {
+                    ""
+                },
                 if v.free_kappa.is_feasible() {
                     "a weight κ on V2 repairs it (Sec 8.2)"
                 } else {
@@ -320,23 +336,26 @@ pub fn sec_8_2_weighted_v_near_hover(ctx: &AuditContext) -> Outcome {
         ));
     }
     match (&v.free_kappa, &v.equilibrium) {
-        (LmiVerdict::Feasible(f), Some(e)) => Outcome::verified(
-            format!(
-                "V = V1 + κV2 decreases near hover at c1 = {:.4}, c2 = {:.4}, κ = {:.3}: P_V ≻ 0 and AᵀP_V + P_V A ≺ 0 by interval Cholesky (pivots ≥ {:.3e}, {:.3e}) {} — Hess V(x*), Df(x*) enclosed over it (widths ≤ {:.1e}, {:.1e}); to second order at x*, V less its rounding-level linear part there (|∇ of V's pieces| ≤ {:.1e} on the box) is a strict local Lyapunov function",
-                f.c1,
-                f.c2,
-                f.kappa,
-                f.p_pivot,
-                f.vdot_pivot,
-                premise(&v),
-                e.h_width,
-                e.a_width,
-                e.piece_gradient_bound
-            ),
-            ev,
-        ),
-        // One witness point at x = 0, which is not the exact equilibrium: not `verified`.
-        (LmiVerdict::Feasible(f), None) => Outcome::holds_on_samples(
+        (LmiVerdict::Feasible(f), Some(e)) if v.witness_admissible == Some(true) => {
+            Outcome::verified(
+                format!(
+                    "V = V1 + κV2 decreases near hover at c1 = {:.4}, c2 = {:.4}, κ = {:.3}: P_V ≻ 0 and AᵀP_V + P_V A ≺ 0 by interval Cholesky (pivots ≥ {:.3e}, {:.3e}) {} — Hess V(x*), Df(x*) enclosed over it (widths ≤ {:.1e}, {:.1e}); witness inside (6.8)–(6.10) by interval evaluation; to second order at x*, V less its rounding-level linear part there (|∇ of V's pieces| ≤ {:.1e} on the box) is a strict local Lyapunov function",
+                    f.c1,
+                    f.c2,
+                    f.kappa,
+                    f.p_pivot,
+                    f.vdot_pivot,
+                    premise(&v),
+                    e.h_width,
+                    e.a_width,
+                    e.piece_gradient_bound
+                ),
+                ev,
+            )
+        }
+        // One witness point at x = 0, which is not the exact equilibrium, or a witness whose
+        // membership in (6.8)–(6.10) is not decided in intervals: not `verified`.
+        (LmiVerdict::Feasible(f), _) => Outcome::holds_on_samples(
             format!(
                 "V = V1 + κV2 decreases near hover at c1 = {:.4}, c2 = {:.4}, κ = {:.3}: P_V ≻ 0 and AᵀP_V + P_V A ≺ 0 by interval Cholesky (pivots ≥ {:.3e}, {:.3e}) at 1 witness point — {}; {}",
                 f.c1,
@@ -345,11 +364,11 @@ pub fn sec_8_2_weighted_v_near_hover(ctx: &AuditContext) -> Outcome {
                 f.p_pivot,
                 f.vdot_pivot,
                 v.enclosure,
-                premise(&v)
+                not_verified_because(&v)
             ),
             {
                 let mut ev = ev;
-                ev["not_verified_because"] = json!(FALLBACK_NOT_PROOF_GRADE);
+                ev["not_verified_because"] = json!(not_verified_because(&v));
                 ev["samples"] = json!(1);
                 ev["sampler"] = json!(
                     "one witness (c1, c2, κ) found by a zooming grid of the admissible box, checked by interval Cholesky"
