@@ -1,0 +1,227 @@
+use super::*;
+
+#[test]
+fn the_rigorous_jacobian_encloses_the_f64_one_in_the_same_chart() {
+    let c = HoverController::thesis();
+    let (lmi, _) = HoverLmi::new(&c);
+    let enc = rigorous_jacobian(&c).expect("interval closed loop at hover");
+    assert!(lmi.with_jacobian_enclosure(enc.clone()).is_some());
+    // Negative control: without the chart similarity the enclosure is refused.
+    let reference = Reference::hover_at(Vector3::zeros());
+    let raw = model::chart::ChartLoop::new(&c, &reference)
+        .jacobian_at_hover()
+        .unwrap();
+    let unmapped = IMat::from_fn(12, |i, j| raw[i][j]);
+    let (lmi, _) = HoverLmi::new(&c);
+    assert!(lmi.with_jacobian_enclosure(unmapped).is_none());
+}
+
+/// The rigorous Hessians are accepted; negative control: the same derivation without the
+/// coupling through R_d (D = [0, 0, I, 0], i.e. G = 0) is refused, as is a k_R off by 1 %.
+#[test]
+fn the_rigorous_hessians_are_accepted_and_a_wrong_derivation_is_refused() {
+    let c = HoverController::thesis();
+    let reference = Reference::hover_at(Vector3::zeros());
+    let r_eq = linearize(&c, &reference).equilibrium_attitude;
+    let enc = rigorous_piece_hessians(&c, &reference, &r_eq).unwrap();
+    let (lmi, _) = HoverLmi::new(&c);
+    assert!(lmi.with_hessian_enclosures(enc.h.clone()).is_some());
+    let mut no_coupling = enc.h.clone();
+    no_coupling[2] = IMat::from_fn(12, |i, j| {
+        let kr = Gains::THESIS.kr;
+        match (i, j) {
+            (6..=8, 6..=8) if i == j => point(kr),
+            (9.., 9..) => {
+                point(0.5)
+                    * (point(c.plant.inertia[(i - 9, j - 9)])
+                        + point(c.plant.inertia[(j - 9, i - 9)]))
+            }
+            _ => point(0.0),
+        }
+    });
+    let (lmi, _) = HoverLmi::new(&c);
+    assert!(lmi.with_hessian_enclosures(no_coupling).is_none());
+    let mut scaled = enc.h.clone();
+    scaled[2] = scaled[2].scale(point(1.01));
+    let (lmi, _) = HoverLmi::new(&c);
+    assert!(lmi.with_hessian_enclosures(scaled).is_none());
+    let v = thesis_v_near_hover(
+        &Platform::thesis_quadrotor(),
+        &Gains::THESIS,
+        &AnalysisParams::thesis_reproduction(),
+    )
+    .unwrap();
+    assert!(!v.enclosure.contains("PENDING"), "{}", v.enclosure);
+}
+
+fn thesis() -> (HoverLmi, AdmissibleBox) {
+    let an = Analysis::new(
+        PlantConstants::from_platform(&Platform::thesis_quadrotor()).unwrap(),
+        Gains::THESIS,
+        AnalysisParams::thesis_reproduction(),
+    );
+    let (lmi, _) = HoverLmi::new(&HoverController::thesis());
+    (lmi, admissible_box(&an, KAPPA_RANGE))
+}
+
+/// The thesis answer: some weight κ works, κ = 1 does not — both certified.
+#[test]
+fn thesis_v_decreases_near_hover_only_with_a_weight() {
+    let v = thesis_v_near_hover(
+        &Platform::thesis_quadrotor(),
+        &Gains::THESIS,
+        &AnalysisParams::thesis_reproduction(),
+    )
+    .unwrap();
+    let LmiVerdict::Feasible(f) = &v.free_kappa else {
+        panic!("{:?}", v.free_kappa)
+    };
+    assert!(f.kappa > 1.0 && f.p_pivot > 0.0 && f.vdot_pivot > 0.0);
+    assert!(f.c1 > v.admissible.c1.0 && f.c1 < v.admissible.c1.1);
+    assert!(f.c2 > v.admissible.c2.0 && f.c2 < v.admissible.c2.1);
+    assert!(v.kappa_one.is_infeasible(), "{:?}", v.kappa_one);
+    assert!(v.spectral_abscissa < 0.0);
+    // Both rest on the enclosures over the Krawczyk box of the exact equilibrium, and every
+    // negative control run on those enclosures was rejected.
+    let eq = v.equilibrium.as_ref().expect("equilibrium box");
+    assert!(eq.krawczyk.test.contained && eq.krawczyk.test.radius < 1e-12);
+    assert!(eq.a_width < 1e-6 && eq.h_width < 1e-6, "{eq:?}");
+    assert!(v.enclosure.starts_with("at the exact equilibrium"));
+    let c = v.controls.expect("controls");
+    assert!(c.all_rejected(), "{c:?}");
+    assert_eq!(c.witness_at_kappa_one_rejected, Some(true));
+    assert_eq!(c.farkas_widened_rejected, Some(true));
+    // The witness is inside (6.8)–(6.10) by interval evaluation, and κ = 1 was refuted on a box
+    // containing the f64 admissible box.
+    assert_eq!(v.witness_admissible, Some(true));
+    let b = v.kappa_one_box;
+    assert!(b.c1.1 >= v.admissible.c1.1 && b.c2.0 <= v.admissible.c2.0);
+    assert!(b.c2.1 >= v.admissible.c2.1);
+}
+
+/// The box enclosures are refused when they do not belong to the LMI's chart: the Jacobian over
+/// the Krawczyk box mapped to the exponential chart (factor 2 on the η rows/columns), and H2
+/// scaled by 1.01.
+#[test]
+fn box_enclosures_in_a_wrong_chart_are_refused() {
+    let c = HoverController::thesis();
+    let (lmi, eq, chart) = equilibrium_lmi(&c).expect("equilibrium LMI");
+    let x = eq.krawczyk.intervals();
+    let (_, a) = chart.jacobian_enclosure(&x).unwrap();
+    let reference = Reference::hover_at(Vector3::zeros());
+    let hb = piece_hessians_over_box(&c, &reference, &chart.r_eq, &x).unwrap();
+    let t = |i: usize| if (6..9).contains(&i) { 2.0 } else { 1.0 };
+    let fresh = || HoverLmi::new(&c).0.in_cayley_chart();
+    let a_enc = IMat::from_fn(12, |i, j| a[i][j]);
+    assert!(
+        fresh()
+            .with_box_enclosures(a_enc.clone(), hb.h.clone())
+            .is_some()
+    );
+    let exp_chart = IMat::from_fn(12, |i, j| a[i][j] * point(t(i) / t(j)));
+    assert!(
+        fresh()
+            .with_box_enclosures(exp_chart, hb.h.clone())
+            .is_none()
+    );
+    let mut scaled = hb.h.clone();
+    scaled[2] = scaled[2].scale(point(1.01));
+    assert!(fresh().with_box_enclosures(a_enc, scaled).is_none());
+    // The LMI built from them certifies the κ-free witness and refutes κ = 1.
+    assert!(lmi.a_enc.at(0, 3).contains(1.0));
+}
+
+/// Negative controls: the κ = 1 certificate is rejected once tampered (a weight made negative,
+/// a direction replaced, the box widened to include the feasible κ); the feasible point does
+/// not certify at κ = 1; an unstable gain set certifies no point.
+#[test]
+fn certificates_reject_tampering_and_wrong_points() {
+    let (lmi, b) = thesis();
+    let one = AdmissibleBox {
+        kappa: (1.0, 1.0),
+        ..b
+    };
+    let LmiVerdict::Infeasible(cert) = decide(&lmi, &one) else {
+        panic!()
+    };
+    assert!(farkas_sup(&lmi, &one, &cert.directions) < 0.0);
+    let mut neg = cert.directions.clone();
+    neg[0].weight = -1.0;
+    assert!(farkas_sup(&lmi, &one, &neg) >= 0.0);
+    let mut swapped = cert.directions.clone();
+    for d in &mut swapped {
+        d.matrix = "P_V";
+    }
+    assert!(farkas_sup(&lmi, &one, &swapped) >= 0.0);
+    let wide = AdmissibleBox {
+        kappa: (1.0, 20.0),
+        ..b
+    };
+    assert!(farkas_sup(&lmi, &wide, &cert.directions) >= 0.0);
+    let LmiVerdict::Feasible(f) = decide(&lmi, &b) else {
+        panic!()
+    };
+    assert!(certify_point(&lmi, f.c1, f.c2, 1.0).is_none());
+    let unstable = HoverController::thesis().with_gains(&Gains {
+        kr: -Gains::THESIS.kr,
+        ..Gains::THESIS
+    });
+    let (bad, _) = HoverLmi::new(&unstable);
+    assert!(certify_point(&bad, f.c1, f.c2, f.kappa).is_none());
+    assert!(!decide(&bad, &b).is_feasible());
+}
+
+/// Independent of the quadratic-form algebra: V̇ = ∇V·f along the model's own closed-loop field
+/// at a small state εu, by a central difference of V along f. At κ = 1 the top eigenvector of
+/// AᵀP + PA gives V̇ > 0; at the certified κ-free point V̇ < 0 along random directions.
+#[test]
+fn vdot_along_the_closed_loop_field_agrees_in_sign() {
+    use super::super::hover_quadratic::v_value;
+    use model::linearization::error_field;
+    let c = HoverController::thesis();
+    let r = Reference::hover_at(Vector3::zeros());
+    let req = linearize(&c, &r).equilibrium_attitude;
+    let (lmi, b) = thesis();
+    let vdot = |x: &SVector<f64, 12>, y: (f64, f64, f64)| {
+        let f = error_field(&c, &r, &req, x);
+        let h = 1e-7;
+        (v_value(&c, &r, &req, &(x + f * h), y) - v_value(&c, &r, &req, &(x - f * h), y))
+            / (2.0 * h)
+    };
+    let (c1, c2) = (0.5 * (b.c1.0 + b.c1.1), 0.5 * (b.c2.0 + b.c2.1));
+    let (_, _, n) = lmi.margin(y_of(c1, c2, 1.0));
+    let e = n.symmetric_eigen();
+    let k = (0..12)
+        .min_by(|&i, &j| e.eigenvalues[i].total_cmp(&e.eigenvalues[j]))
+        .unwrap();
+    assert!(e.eigenvalues[k] < 0.0);
+    let x = e.eigenvectors.column(k).into_owned() * 1e-3;
+    assert!(vdot(&x, (c1, c2, 1.0)) > 0.0);
+    let LmiVerdict::Feasible(f) = decide(&lmi, &b) else {
+        panic!()
+    };
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(5);
+    for _ in 0..50 {
+        let u = SVector::<f64, 12>::from_fn(|_, _| rand::Rng::random::<f64>(&mut rng) - 0.5);
+        let x = u.normalize() * 1e-3;
+        assert!(vdot(&x, (f.c1, f.c2, f.kappa)) < 0.0);
+    }
+}
+
+#[test]
+#[ignore = "prints the thesis numbers (a few seconds)"]
+fn print_thesis_verdict() {
+    let eq = enclose_equilibrium(&model::chart::ChartLoop::new(
+        &HoverController::thesis(),
+        &Reference::hover_at(Vector3::zeros()),
+    ))
+    .unwrap();
+    println!("{:?}", eq.test);
+    let v = thesis_v_near_hover(
+        &Platform::thesis_quadrotor(),
+        &Gains::THESIS,
+        &AnalysisParams::thesis_reproduction(),
+    )
+    .unwrap();
+    println!("{}", serde_json::to_string_pretty(&v).unwrap());
+}
