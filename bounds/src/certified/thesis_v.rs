@@ -579,12 +579,17 @@ pub fn thesis_v_near_hover(
     // ones, else the pending radius — which is not the exact equilibrium (the verdict says so).
     let admissible_enclosure = AdmissibleEnclosure::of(&an);
     if let Some((lmi, eq, chart)) = equilibrium_lmi(&controller) {
-        let one = match &admissible_enclosure {
+        // Both κ-verdicts on the outer box of the enclosed (6.8)–(6.10): a Farkas certificate then
+        // covers the exact admissible set; a witness is then checked to be certainly inside it.
+        let (free, one) = match &admissible_enclosure {
             Some(e) => {
                 let (c1, c2) = e.outer();
-                AdmissibleBox { c1, c2, ..one }
+                (
+                    AdmissibleBox { c1, c2, ..free },
+                    AdmissibleBox { c1, c2, ..one },
+                )
             }
-            None => one,
+            None => (free, one),
         };
         let (free_kappa, kappa_one) = (decide(&lmi, &free), decide(&lmi, &one));
         let witness_admissible = match (&free_kappa, &admissible_enclosure) {

@@ -94,9 +94,12 @@ fn thesis_v_decreases_near_hover_only_with_a_weight() {
     // The witness is inside (6.8)–(6.10) by interval evaluation, and κ = 1 was refuted on a box
     // containing the f64 admissible box.
     assert_eq!(v.witness_admissible, Some(true));
-    let b = v.kappa_one_box;
-    assert!(b.c1.1 >= v.admissible.c1.1 && b.c2.0 <= v.admissible.c2.0);
-    assert!(b.c2.1 >= v.admissible.c2.1);
+    let (_, f64_box) = thesis();
+    for b in [v.kappa_one_box, v.admissible] {
+        assert!(b.c1.0 == 0.0 && b.c1.1 >= f64_box.c1.1);
+        assert!(b.c2.0 <= f64_box.c2.0 && b.c2.1 >= f64_box.c2.1);
+        assert!(b.c2.1 - b.c2.0 < f64_box.c2.1 - f64_box.c2.0 + 1e-12);
+    }
 }
 
 /// The box enclosures are refused when they do not belong to the LMI's chart: the Jacobian over
