@@ -267,10 +267,15 @@ fn thesis_v_evidence(v: &ThesisVVerdict) -> Value {
 /// positive along x* + εu for small ε. Without that box (the fallback) the summary says it is not
 /// proof-grade.
 pub fn sec_6_5_thesis_v_near_hover(ctx: &AuditContext) -> Outcome {
-    let Some(v) = thesis_v_near_hover(&ctx.platform, &ctx.gains, &ctx.params) else {
-        return Outcome::not_checked("the platform is not hoverable or has no γ: no V to test");
-    };
-    let ev = thesis_v_evidence(&v);
+    match thesis_v_near_hover(&ctx.platform, &ctx.gains, &ctx.params) {
+        Some(v) => thesis_v_outcome(&v),
+        None => Outcome::not_checked("the platform is not hoverable or has no γ: no V to test"),
+    }
+}
+
+/// The verdict of [`sec_6_5_thesis_v_near_hover`] for a computed [`ThesisVVerdict`].
+fn thesis_v_outcome(v: &ThesisVVerdict) -> Outcome {
+    let ev = thesis_v_evidence(v);
     if let Some(c) = v.controls.filter(|c| !c.all_rejected()) {
         return Outcome::not_checked(format!(
             "a negative control of the near-hover LMI was not rejected: {c:?}"
@@ -283,7 +288,7 @@ pub fn sec_6_5_thesis_v_near_hover(ctx: &AuditContext) -> Outcome {
                 c.directions.len(),
                 c.certified_sup,
                 c.best_margin,
-                premise(&v),
+                premise(v),
                 if v.equilibrium.is_some() && v.admissible_enclosure.is_some() {
                     ", on a (c1, c2) box enclosing (6.8)–(6.10) in interval arithmetic"
                 } else {
@@ -326,10 +331,15 @@ pub const FALLBACK_NOT_PROOF_GRADE: &str = "no Krawczyk box of the exact equilib
 /// Hess Ṽ̇(x*) = P_V A + AᵀP_V exactly). `holds_on_samples` in the fallback (enclosures at x = 0,
 /// [`FALLBACK_NOT_PROOF_GRADE`]).
 pub fn sec_8_2_weighted_v_near_hover(ctx: &AuditContext) -> Outcome {
-    let Some(v) = thesis_v_near_hover(&ctx.platform, &ctx.gains, &ctx.params) else {
-        return Outcome::not_checked("the platform is not hoverable or has no γ: no V to test");
-    };
-    let ev = thesis_v_evidence(&v);
+    match thesis_v_near_hover(&ctx.platform, &ctx.gains, &ctx.params) {
+        Some(v) => weighted_v_outcome(&v),
+        None => Outcome::not_checked("the platform is not hoverable or has no γ: no V to test"),
+    }
+}
+
+/// The verdict of [`sec_8_2_weighted_v_near_hover`] for a computed [`ThesisVVerdict`].
+fn weighted_v_outcome(v: &ThesisVVerdict) -> Outcome {
+    let ev = thesis_v_evidence(v);
     if let Some(c) = v.controls.filter(|c| !c.all_rejected()) {
         return Outcome::not_checked(format!(
             "a negative control of the near-hover LMI was not rejected: {c:?}"
@@ -345,7 +355,7 @@ pub fn sec_8_2_weighted_v_near_hover(ctx: &AuditContext) -> Outcome {
                     f.kappa,
                     f.p_pivot,
                     f.vdot_pivot,
-                    premise(&v),
+                    premise(v),
                     e.h_width,
                     e.a_width,
                     e.piece_gradient_bound
@@ -364,11 +374,11 @@ pub fn sec_8_2_weighted_v_near_hover(ctx: &AuditContext) -> Outcome {
                 f.p_pivot,
                 f.vdot_pivot,
                 v.enclosure,
-                not_verified_because(&v)
+                not_verified_because(v)
             ),
             {
                 let mut ev = ev;
-                ev["not_verified_because"] = json!(not_verified_because(&v));
+                ev["not_verified_because"] = json!(not_verified_because(v));
                 ev["samples"] = json!(1);
                 ev["sampler"] = json!(
                     "one witness (c1, c2, κ) found by a zooming grid of the admissible box, checked by interval Cholesky"
@@ -380,7 +390,7 @@ pub fn sec_8_2_weighted_v_near_hover(ctx: &AuditContext) -> Outcome {
             format!(
                 "no admissible (c1, c2, κ) makes V decrease near hover: Farkas certificate, sup {:.3e} < 0, {}",
                 c.certified_sup,
-                premise(&v)
+                premise(v)
             ),
             ev,
             json!({ "directions": c.directions, "equilibrium": v.equilibrium }),
@@ -425,6 +435,41 @@ mod tests {
                 assert_eq!(o.evidence["negative_control"][c], true, "{c}");
             }
         }
+    }
+
+    /// The verdict logic's negative controls, on the thesis verdict with one premise removed: without
+    /// the Krawczyk box (the fallback at x = 0) Sec 8.2 is not `verified` and both summaries say
+    /// "not proof-grade"; a witness not certainly inside (6.8)–(6.10) is not `verified`; a negative
+    /// control that was not rejected makes both `not_checked`.
+    #[test]
+    fn the_near_hover_verdicts_need_every_premise() {
+        let ctx = AuditContext::thesis_default();
+        let v = thesis_v_near_hover(&ctx.platform, &ctx.gains, &ctx.params).unwrap();
+        assert_eq!(weighted_v_outcome(&v).verdict, Verdict::Verified);
+        let mut fallback = v.clone();
+        fallback.equilibrium = None;
+        let w = weighted_v_outcome(&fallback);
+        assert_eq!(w.verdict, Verdict::HoldsOnSamples);
+        assert!(w.summary.contains("not proof-grade"), "{}", w.summary);
+        let t = thesis_v_outcome(&fallback);
+        assert!(t.summary.contains("not proof-grade"), "{}", t.summary);
+        let mut outside = v.clone();
+        outside.witness_admissible = Some(false);
+        assert_eq!(
+            weighted_v_outcome(&outside).verdict,
+            Verdict::HoldsOnSamples
+        );
+        outside.witness_admissible = None;
+        assert_eq!(
+            weighted_v_outcome(&outside).verdict,
+            Verdict::HoldsOnSamples
+        );
+        let mut broken = v.clone();
+        if let Some(c) = broken.controls.as_mut() {
+            c.moved_box_rejected = false;
+        }
+        assert_eq!(weighted_v_outcome(&broken).verdict, Verdict::NotChecked);
+        assert_eq!(thesis_v_outcome(&broken).verdict, Verdict::NotChecked);
     }
 
     /// A claim that stays sampled says why; a certified claim's sampled fallback does not.
