@@ -275,3 +275,43 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod platforms {
+    use super::*;
+    use model::{Allocation, Gains, HoverDirection, Platform};
+    use nalgebra::Vector3;
+
+    /// The example platforms (`examples/platforms`) under the thesis gains: every hoverable one has a
+    /// Krawczyk box of radius < 1e-11 on which the chart field is smooth (printed with --nocapture).
+    #[test]
+    fn krawczyk_boxes_of_the_example_platforms() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/platforms");
+        let mut names: Vec<_> = std::fs::read_dir(dir).unwrap().flatten().collect();
+        names.sort_by_key(|e| e.path());
+        for e in names {
+            let p = Platform::from_file(&e.path()).unwrap();
+            let alloc = Allocation::new(&p);
+            let Some(hover) = HoverDirection::default_for(&alloc) else {
+                println!("{:?}: not hoverable", e.file_name());
+                continue;
+            };
+            let c = HoverController::new(&p, &alloc, &hover, &Gains::THESIS);
+            let chart = ChartLoop::new(&c, &Reference::hover_at(Vector3::zeros()));
+            match enclose_equilibrium(&chart) {
+                Some(b) if b.test.radius < 1e-11 && b.smooth => println!(
+                    "{:?}: δ = {:.2e}, ‖x̃‖∞ = {:.2e}, contraction {:.1e}, smooth {}",
+                    e.file_name(),
+                    b.test.radius,
+                    b.centre_offset,
+                    b.test.contraction,
+                    b.smooth
+                ),
+                other => panic!(
+                    "{:?}: no small smooth Krawczyk box: {other:?}",
+                    e.file_name()
+                ),
+            }
+        }
+    }
+}
