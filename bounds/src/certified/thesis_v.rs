@@ -23,7 +23,11 @@ use model::{Allocation, Gains, HoverController, HoverDirection, Platform, Refere
 use nalgebra::{SVector, Vector3};
 use serde::Serialize;
 
-use super::hover_quadratic::{M12, lyapunov_form, p_of, piece_hessians, rigorous_piece_hessians};
+use super::admissible::AdmissibleEnclosure;
+use super::equilibrium::{EquilibriumBox, enclose_equilibrium, krawczyk};
+use super::hover_quadratic::{
+    M12, lyapunov_form, p_of, piece_hessians, piece_hessians_over_box, rigorous_piece_hessians,
+};
 use super::ilinalg::{IMat, prove_pd};
 use super::scalar::{ball, point};
 use crate::params::AnalysisParams;
@@ -115,6 +119,62 @@ pub struct ThesisVVerdict {
     pub spectral_abscissa: f64,
     /// How A and the Hessians were enclosed.
     pub enclosure: String,
+    /// The proved box around the exact equilibrium that A and the Hessians are enclosed over
+    /// (`None`: the Krawczyk test or an evaluation over the box failed, and the enclosures are
+    /// those at the chart point x = 0, which is not the exact equilibrium).
+    pub equilibrium: Option<EquilibriumEvidence>,
+    /// The negative controls, run on the same enclosures (`None` without an equilibrium box).
+    pub controls: Option<NegativeControls>,
+    /// (6.8)–(6.10) enclosed in interval arithmetic (`None`: not decided, e.g. the printed c2
+    /// interval is empty). With an equilibrium box, the κ = 1 Farkas certificate is computed on
+    /// its outer box ([`AdmissibleEnclosure::outer`], which contains the exact admissible set).
+    pub admissible_enclosure: Option<AdmissibleEnclosure>,
+    /// The κ-free witness lies in the open admissible set for every value the enclosures allow
+    /// (`None`: no witness or no enclosure).
+    pub witness_admissible: Option<bool>,
+    /// The box the κ = 1 verdict was decided on.
+    pub kappa_one_box: AdmissibleBox,
+}
+
+/// What the enclosures at the exact equilibrium rest on.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EquilibriumEvidence {
+    /// The Krawczyk box X ∋ x* (unique zero of the chart field in X).
+    pub krawczyk: EquilibriumBox,
+    /// The coordinates of A, the Hessians and the LMI.
+    pub chart: &'static str,
+    /// Largest width of an entry of the enclosure of A = Df over X.
+    pub a_width: f64,
+    /// Largest width of an entry of the four Hessian enclosures over X.
+    pub h_width: f64,
+    /// sup over X of |∂q_k/∂x_i| over the four pieces q_k of V: the size of V's linear part at
+    /// x* (V's minimiser and x* differ by rounding; see [`thesis_v_near_hover`]).
+    pub piece_gradient_bound: f64,
+}
+
+/// Deliberately wrong variants the same tests must reject (computed at run time).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct NegativeControls {
+    /// The Krawczyk test on the same centre with δ/1000 fails.
+    pub small_box_rejected: bool,
+    /// The Krawczyk test on the box of radius δ moved by 3δ (which cannot hold x*) fails.
+    pub moved_box_rejected: bool,
+    /// The κ-free witness (c1, c2) with κ = 1 (outside the feasible set: the κ = 1 slice is
+    /// refuted) fails the interval Cholesky (`None`: no κ-free witness to perturb).
+    pub witness_at_kappa_one_rejected: Option<bool>,
+    /// The κ = 1 Farkas certificate on the box widened to κ ∈ [1, κ_witness] (which holds a
+    /// feasible point) has sup ≥ 0 (`None`: no κ = 1 certificate or no witness).
+    pub farkas_widened_rejected: Option<bool>,
+}
+
+impl NegativeControls {
+    /// Every control that applies was rejected.
+    pub fn all_rejected(&self) -> bool {
+        self.small_box_rejected
+            && self.moved_box_rejected
+            && self.witness_at_kappa_one_rejected != Some(false)
+            && self.farkas_widened_rejected != Some(false)
+    }
 }
 
 /// What the LMI needs: the Hessians of the four pieces of V and A, as f64 and as enclosures.
@@ -158,6 +218,47 @@ impl HoverLmi {
         let contains = (0..12).all(|i| (0..12).all(|j| a_enc.at(i, j).contains(self.a[(i, j)])));
         (a_enc.n == 12 && contains).then(|| {
             self.a_enc = a_enc;
+            self
+        })
+    }
+
+    /// The same f64 matrices in the Cayley chart of `model::chart` (x_η = S x_ξ to first order,
+    /// S = diag(I, I, ½I, I)): A_η = S A_ξ S⁻¹, H_η = S⁻¹ H_ξ S⁻¹ (congruence; exact at a critical
+    /// point, and these f64 matrices only steer the search: the verdicts rest on the enclosures).
+    /// The pending enclosures are rebuilt around the mapped matrices.
+    pub fn in_cayley_chart(self) -> Self {
+        let s = |i: usize| if (6..9).contains(&i) { 0.5 } else { 1.0 };
+        let a = M12::from_fn(|i, j| self.a[(i, j)] * s(i) / s(j));
+        let h = self
+            .h
+            .map(|m| M12::from_fn(|i, j| m[(i, j)] / (s(i) * s(j))));
+        HoverLmi {
+            h_enc: [0, 1, 2, 3].map(|k| enclose_pending(&h[k])),
+            a_enc: enclose_pending(&a),
+            h,
+            a,
+        }
+    }
+
+    /// Swaps in enclosures of A and of the four Hessians over a box (the Krawczyk box of the exact
+    /// equilibrium). Returns `None` unless each agrees with its f64 counterpart at x = 0 (same chart)
+    /// to 1e-9 relative: the box is ≲ 1e-12 wide, so a larger gap is a wrong chart, order or
+    /// derivation, which must not certify.
+    pub fn with_box_enclosures(mut self, a_enc: IMat, h_enc: [IMat; 4]) -> Option<Self> {
+        let near = |e: &IMat, m: &M12| {
+            e.n == 12
+                && (0..12).all(|i| {
+                    (0..12).all(|j| {
+                        let (e, h) = (e.at(i, j), m[(i, j)]);
+                        let tol = 1e-9 * (1.0 + h.abs());
+                        !e.is_empty() && e.inf() - tol <= h && h <= e.sup() + tol
+                    })
+                })
+        };
+        let ok = near(&a_enc, &self.a) && (0..4).all(|k| near(&h_enc[k], &self.h[k]));
+        ok.then(|| {
+            self.a_enc = a_enc;
+            self.h_enc = h_enc;
             self
         })
     }
@@ -466,9 +567,53 @@ pub fn thesis_v_near_hover(
     let plant = PlantConstants::from_platform(platform).ok()?;
     let an = Analysis::new(plant, *gains, *params);
     let (lmi, abscissa) = HoverLmi::new(&controller);
-    // (6.15)–(6.17) near hover: A from the interval-dual closed loop of `model::chart` when it
-    // encloses the f64 Jacobian (same state order and chart), the Hessians from
-    // `rigorous_piece_hessians` when they agree with the hyper-dual ones; else the pending radius.
+    let free = admissible_box(&an, KAPPA_RANGE);
+    let one = AdmissibleBox {
+        kappa: (1.0, 1.0),
+        ..free
+    };
+    // (6.15)–(6.17) at the exact equilibrium: A and the Hessians enclosed over the Krawczyk box of
+    // the zero of the chart field (Cayley chart). Fallback, when that fails: at the chart point
+    // x = 0 — A from the interval-dual closed loop of `model::chart` when it encloses the f64
+    // Jacobian, the Hessians from `rigorous_piece_hessians` when they agree with the hyper-dual
+    // ones, else the pending radius — which is not the exact equilibrium (the verdict says so).
+    let admissible_enclosure = AdmissibleEnclosure::of(&an);
+    if let Some((lmi, eq, chart)) = equilibrium_lmi(&controller) {
+        // Both κ-verdicts on the outer box of the enclosed (6.8)–(6.10): a Farkas certificate then
+        // covers the exact admissible set; a witness is then checked to be certainly inside it.
+        let (free, one) = match &admissible_enclosure {
+            Some(e) => {
+                let (c1, c2) = e.outer();
+                (
+                    AdmissibleBox { c1, c2, ..free },
+                    AdmissibleBox { c1, c2, ..one },
+                )
+            }
+            None => (free, one),
+        };
+        let (free_kappa, kappa_one) = (decide(&lmi, &free), decide(&lmi, &one));
+        let witness_admissible = match (&free_kappa, &admissible_enclosure) {
+            (LmiVerdict::Feasible(f), Some(e)) => Some(e.certainly_contains(f.c1, f.c2)),
+            _ => None,
+        };
+        let controls = negative_controls(&lmi, &chart, &eq, &one, &free_kappa, &kappa_one);
+        let enclosure = format!(
+            "{AT_EQUILIBRIUM} (δ = {:.1e}, ‖x̃‖∞ = {:.1e}; widths: A ≤ {:.1e}, Hessians ≤ {:.1e})",
+            eq.krawczyk.test.radius, eq.krawczyk.centre_offset, eq.a_width, eq.h_width
+        );
+        return Some(ThesisVVerdict {
+            free_kappa,
+            kappa_one,
+            admissible: free,
+            spectral_abscissa: abscissa,
+            enclosure,
+            equilibrium: Some(eq),
+            controls: Some(controls),
+            admissible_enclosure,
+            witness_admissible,
+            kappa_one_box: one,
+        });
+    }
     let (lmi, enclosure) = match rigorous_jacobian(&controller) {
         Some(a_enc) => match lmi.with_jacobian_enclosure(a_enc) {
             Some(l) => with_rigorous_hessians(l, &controller),
@@ -476,18 +621,85 @@ pub fn thesis_v_near_hover(
         },
         None => (lmi, PENDING_ALL.into()),
     };
-    let free = admissible_box(&an, KAPPA_RANGE);
-    let one = AdmissibleBox {
-        kappa: (1.0, 1.0),
-        ..free
-    };
     Some(ThesisVVerdict {
         free_kappa: decide(&lmi, &free),
         kappa_one: decide(&lmi, &one),
         admissible: free,
         spectral_abscissa: abscissa,
         enclosure,
+        equilibrium: None,
+        controls: None,
+        admissible_enclosure,
+        witness_admissible: None,
+        kappa_one_box: one,
     })
+}
+
+const AT_EQUILIBRIUM: &str = "at the exact equilibrium x* (the zero of the chart closed loop on the f64 platform data, proved to exist and be unique in the Krawczyk box X = x̃ + [−δ, δ]¹²): A = Df enclosed over X by interval dual numbers over the model's own closed loop (model::chart, Cayley chart η), the Hessians of V's pieces over X by interval Taylor jets (model::interval::Jet2) over the model's own R_d, Ψ, e_R in the same chart — so they contain Df(x*) and Hess V(x*) with no premise R_d(0) = R_eq";
+
+/// The LMI data enclosed over the Krawczyk box of the exact equilibrium, in the Cayley chart.
+fn equilibrium_lmi(
+    controller: &HoverController<f64>,
+) -> Option<(HoverLmi, EquilibriumEvidence, model::chart::ChartLoop)> {
+    let reference = Reference::hover_at(Vector3::zeros());
+    let chart = model::chart::ChartLoop::new(controller, &reference);
+    let eq = enclose_equilibrium(&chart)?;
+    if !eq.smooth {
+        return None;
+    }
+    let x = eq.intervals();
+    let (_, a) = chart.jacobian_enclosure(&x).ok()?;
+    let a_enc = IMat::from_fn(12, |i, j| a[i][j]);
+    let hb = piece_hessians_over_box(controller, &reference, &chart.r_eq, &x)?;
+    let width = |m: &IMat| m.a.iter().fold(0.0f64, |w, e| w.max(e.wid()));
+    let evidence = EquilibriumEvidence {
+        chart: "Cayley chart of model::chart: x = (e_p, v, η, ω), R = R_eq cay(η)",
+        a_width: width(&a_enc),
+        h_width: hb.h.iter().map(width).fold(0.0, f64::max),
+        piece_gradient_bound: hb.grad.iter().flatten().fold(0.0f64, |g, e| g.max(e.mag())),
+        krawczyk: eq,
+    };
+    let lmi = HoverLmi::new(controller)
+        .0
+        .in_cayley_chart()
+        .with_box_enclosures(a_enc, hb.h)?;
+    Some((lmi, evidence, chart))
+}
+
+/// [`NegativeControls`] on the enclosures and the Krawczyk box the verdicts use.
+fn negative_controls(
+    lmi: &HoverLmi,
+    chart: &model::chart::ChartLoop,
+    eq: &EquilibriumEvidence,
+    one: &AdmissibleBox,
+    free_kappa: &LmiVerdict,
+    kappa_one: &LmiVerdict,
+) -> NegativeControls {
+    let k = &eq.krawczyk;
+    let centre: [f64; 12] = std::array::from_fn(|i| k.test.centre[i]);
+    let r = k.test.radius;
+    let mut moved = centre;
+    moved[0] += 3.0 * r;
+    let witness = match free_kappa {
+        LmiVerdict::Feasible(f) => Some(*f),
+        _ => None,
+    };
+    NegativeControls {
+        small_box_rejected: !krawczyk(chart, &centre, r * 1e-3, &k.preconditioner).contained,
+        moved_box_rejected: !krawczyk(chart, &moved, r, &k.preconditioner).contained,
+        witness_at_kappa_one_rejected: witness
+            .map(|f| certify_point(lmi, f.c1, f.c2, 1.0).is_none()),
+        farkas_widened_rejected: match (kappa_one, witness) {
+            (LmiVerdict::Infeasible(c), Some(f)) => {
+                let wide = AdmissibleBox {
+                    kappa: (1.0, f.kappa),
+                    ..*one
+                };
+                Some(farkas_sup(lmi, &wide, &c.directions) >= 0.0)
+            }
+            _ => None,
+        },
+    }
 }
 
 const RIGOROUS_A: &str = "A: rigorous (interval dual numbers over the model's own closed loop, model::chart, Cayley chart η mapped to ξ = 2η by the exact similarity diag(I, I, 2I, I)); the Hessians of V's pieces: f64 (hyper-dual) with relative radius 1e-9 (PENDING: their interval evaluation was voided or disagreed with the hyper-dual one)";
@@ -533,178 +745,4 @@ fn rigorous_jacobian(controller: &HoverController<f64>) -> Option<IMat> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_rigorous_jacobian_encloses_the_f64_one_in_the_same_chart() {
-        let c = HoverController::thesis();
-        let (lmi, _) = HoverLmi::new(&c);
-        let enc = rigorous_jacobian(&c).expect("interval closed loop at hover");
-        assert!(lmi.with_jacobian_enclosure(enc.clone()).is_some());
-        // Negative control: without the chart similarity the enclosure is refused.
-        let reference = Reference::hover_at(Vector3::zeros());
-        let raw = model::chart::ChartLoop::new(&c, &reference)
-            .jacobian_at_hover()
-            .unwrap();
-        let unmapped = IMat::from_fn(12, |i, j| raw[i][j]);
-        let (lmi, _) = HoverLmi::new(&c);
-        assert!(lmi.with_jacobian_enclosure(unmapped).is_none());
-    }
-
-    /// The rigorous Hessians are accepted; negative control: the same derivation without the
-    /// coupling through R_d (D = [0, 0, I, 0], i.e. G = 0) is refused, as is a k_R off by 1 %.
-    #[test]
-    fn the_rigorous_hessians_are_accepted_and_a_wrong_derivation_is_refused() {
-        let c = HoverController::thesis();
-        let reference = Reference::hover_at(Vector3::zeros());
-        let r_eq = linearize(&c, &reference).equilibrium_attitude;
-        let enc = rigorous_piece_hessians(&c, &reference, &r_eq).unwrap();
-        let (lmi, _) = HoverLmi::new(&c);
-        assert!(lmi.with_hessian_enclosures(enc.h.clone()).is_some());
-        let mut no_coupling = enc.h.clone();
-        no_coupling[2] = IMat::from_fn(12, |i, j| {
-            let kr = Gains::THESIS.kr;
-            match (i, j) {
-                (6..=8, 6..=8) if i == j => point(kr),
-                (9.., 9..) => {
-                    point(0.5)
-                        * (point(c.plant.inertia[(i - 9, j - 9)])
-                            + point(c.plant.inertia[(j - 9, i - 9)]))
-                }
-                _ => point(0.0),
-            }
-        });
-        let (lmi, _) = HoverLmi::new(&c);
-        assert!(lmi.with_hessian_enclosures(no_coupling).is_none());
-        let mut scaled = enc.h.clone();
-        scaled[2] = scaled[2].scale(point(1.01));
-        let (lmi, _) = HoverLmi::new(&c);
-        assert!(lmi.with_hessian_enclosures(scaled).is_none());
-        let v = thesis_v_near_hover(
-            &Platform::thesis_quadrotor(),
-            &Gains::THESIS,
-            &AnalysisParams::thesis_reproduction(),
-        )
-        .unwrap();
-        assert!(!v.enclosure.contains("PENDING"), "{}", v.enclosure);
-    }
-
-    fn thesis() -> (HoverLmi, AdmissibleBox) {
-        let an = Analysis::new(
-            PlantConstants::from_platform(&Platform::thesis_quadrotor()).unwrap(),
-            Gains::THESIS,
-            AnalysisParams::thesis_reproduction(),
-        );
-        let (lmi, _) = HoverLmi::new(&HoverController::thesis());
-        (lmi, admissible_box(&an, KAPPA_RANGE))
-    }
-
-    /// The thesis answer: some weight κ works, κ = 1 does not — both certified.
-    #[test]
-    fn thesis_v_decreases_near_hover_only_with_a_weight() {
-        let v = thesis_v_near_hover(
-            &Platform::thesis_quadrotor(),
-            &Gains::THESIS,
-            &AnalysisParams::thesis_reproduction(),
-        )
-        .unwrap();
-        let LmiVerdict::Feasible(f) = &v.free_kappa else {
-            panic!("{:?}", v.free_kappa)
-        };
-        assert!(f.kappa > 1.0 && f.p_pivot > 0.0 && f.vdot_pivot > 0.0);
-        assert!(f.c1 > v.admissible.c1.0 && f.c1 < v.admissible.c1.1);
-        assert!(f.c2 > v.admissible.c2.0 && f.c2 < v.admissible.c2.1);
-        assert!(v.kappa_one.is_infeasible(), "{:?}", v.kappa_one);
-        assert!(v.spectral_abscissa < 0.0);
-    }
-
-    /// Negative controls: the κ = 1 certificate is rejected once tampered (a weight made negative,
-    /// a direction replaced, the box widened to include the feasible κ); the feasible point does
-    /// not certify at κ = 1; an unstable gain set certifies no point.
-    #[test]
-    fn certificates_reject_tampering_and_wrong_points() {
-        let (lmi, b) = thesis();
-        let one = AdmissibleBox {
-            kappa: (1.0, 1.0),
-            ..b
-        };
-        let LmiVerdict::Infeasible(cert) = decide(&lmi, &one) else {
-            panic!()
-        };
-        assert!(farkas_sup(&lmi, &one, &cert.directions) < 0.0);
-        let mut neg = cert.directions.clone();
-        neg[0].weight = -1.0;
-        assert!(farkas_sup(&lmi, &one, &neg) >= 0.0);
-        let mut swapped = cert.directions.clone();
-        for d in &mut swapped {
-            d.matrix = "P_V";
-        }
-        assert!(farkas_sup(&lmi, &one, &swapped) >= 0.0);
-        let wide = AdmissibleBox {
-            kappa: (1.0, 20.0),
-            ..b
-        };
-        assert!(farkas_sup(&lmi, &wide, &cert.directions) >= 0.0);
-        let LmiVerdict::Feasible(f) = decide(&lmi, &b) else {
-            panic!()
-        };
-        assert!(certify_point(&lmi, f.c1, f.c2, 1.0).is_none());
-        let unstable = HoverController::thesis().with_gains(&Gains {
-            kr: -Gains::THESIS.kr,
-            ..Gains::THESIS
-        });
-        let (bad, _) = HoverLmi::new(&unstable);
-        assert!(certify_point(&bad, f.c1, f.c2, f.kappa).is_none());
-        assert!(!decide(&bad, &b).is_feasible());
-    }
-
-    /// Independent of the quadratic-form algebra: V̇ = ∇V·f along the model's own closed-loop field
-    /// at a small state εu, by a central difference of V along f. At κ = 1 the top eigenvector of
-    /// AᵀP + PA gives V̇ > 0; at the certified κ-free point V̇ < 0 along random directions.
-    #[test]
-    fn vdot_along_the_closed_loop_field_agrees_in_sign() {
-        use super::super::hover_quadratic::v_value;
-        use model::linearization::error_field;
-        let c = HoverController::thesis();
-        let r = Reference::hover_at(Vector3::zeros());
-        let req = linearize(&c, &r).equilibrium_attitude;
-        let (lmi, b) = thesis();
-        let vdot = |x: &SVector<f64, 12>, y: (f64, f64, f64)| {
-            let f = error_field(&c, &r, &req, x);
-            let h = 1e-7;
-            (v_value(&c, &r, &req, &(x + f * h), y) - v_value(&c, &r, &req, &(x - f * h), y))
-                / (2.0 * h)
-        };
-        let (c1, c2) = (0.5 * (b.c1.0 + b.c1.1), 0.5 * (b.c2.0 + b.c2.1));
-        let (_, _, n) = lmi.margin(y_of(c1, c2, 1.0));
-        let e = n.symmetric_eigen();
-        let k = (0..12)
-            .min_by(|&i, &j| e.eigenvalues[i].total_cmp(&e.eigenvalues[j]))
-            .unwrap();
-        assert!(e.eigenvalues[k] < 0.0);
-        let x = e.eigenvectors.column(k).into_owned() * 1e-3;
-        assert!(vdot(&x, (c1, c2, 1.0)) > 0.0);
-        let LmiVerdict::Feasible(f) = decide(&lmi, &b) else {
-            panic!()
-        };
-        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(5);
-        for _ in 0..50 {
-            let u = SVector::<f64, 12>::from_fn(|_, _| rand::Rng::random::<f64>(&mut rng) - 0.5);
-            let x = u.normalize() * 1e-3;
-            assert!(vdot(&x, (f.c1, f.c2, f.kappa)) < 0.0);
-        }
-    }
-
-    #[test]
-    #[ignore = "prints the thesis numbers (a few seconds)"]
-    fn print_thesis_verdict() {
-        let v = thesis_v_near_hover(
-            &Platform::thesis_quadrotor(),
-            &Gains::THESIS,
-            &AnalysisParams::thesis_reproduction(),
-        )
-        .unwrap();
-        println!("{}", serde_json::to_string_pretty(&v).unwrap());
-    }
-}
+mod tests;
