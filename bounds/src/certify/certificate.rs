@@ -9,8 +9,11 @@ use serde::{Deserialize, Serialize};
 
 use super::region::{Leaf, RegionOptions};
 
-/// The certificate format tag.
-pub const FORMAT: &str = "hoverproof-certificate/1";
+/// The certificate format tag. /2 adds the leaf verdict `decreasing_second_order`.
+pub const FORMAT: &str = "hoverproof-certificate/2";
+
+/// Older tags the checker still reads (their files have no second-order leaves).
+pub const FORMATS_READ: &[&str] = &[FORMAT, "hoverproof-certificate/1"];
 
 /// A decimal string of an f64 that parses back to exactly it.
 pub fn exact(x: f64) -> String {

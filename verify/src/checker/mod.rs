@@ -14,7 +14,7 @@ mod steps;
 
 use std::path::Path;
 
-use bounds::certify::certificate::{Certificate, FORMAT};
+use bounds::certify::certificate::{Certificate, FORMAT, FORMATS_READ};
 
 pub use steps::CheckedValues;
 
@@ -60,7 +60,7 @@ pub fn check_file(path: &Path) -> Result<CheckedValues, CheckError> {
 /// Checks a parsed certificate: every step must hold; the content hash last (so that a tampered
 /// file re-sealed with a fresh hash still fails on the mathematics).
 pub fn check(cert: &Certificate) -> Result<CheckedValues, CheckError> {
-    if cert.format != FORMAT {
+    if !FORMATS_READ.contains(&cert.format.as_str()) {
         return Err(fail(
             "format",
             format!("expected {FORMAT}, found {}", cert.format),
