@@ -15,6 +15,11 @@ fn main() {
     let mut o = CertifyOptions::default();
     o.region.max_boxes = max_boxes;
     o.region.second_order = args.get(2).is_some_and(|a| a == "second");
+    if let Ok(q) = std::env::var("Q_BLOCKS") {
+        let b: Vec<f64> = q.split(',').map(|x| x.parse().unwrap()).collect();
+        o.search_q = false;
+        o.q_diagonal = bounds::certify::weights::q_of_blocks([b[0], b[1], b[2], b[3]]);
+    }
     if let Some(t) = args.get(3) {
         let k: usize = t.parse().unwrap();
         o.region.t_splits = (0..=k).map(|i| i as f64 / k as f64).collect();
@@ -34,6 +39,9 @@ fn main() {
         s.position_error_m,
         t.elapsed().as_secs_f64()
     );
+    if std::env::var("DIAGNOSE").is_err() {
+        return;
+    }
     let controller = controller_for(&platform, &Gains::THESIS).unwrap();
     let reference = Reference::hover_at(Vector3::zeros());
     let chart = ChartLoop::new(&controller, &reference);
