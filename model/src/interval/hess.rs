@@ -298,6 +298,7 @@ impl Mul for IvHess {
     type Output = Self;
     /// ∂_j(ab) = a ∂_j b + ∂_j a b, ∂_jk(ab) = a ∂_jk b + ∂_j a ∂_k b + ∂_k a ∂_j b + ∂_jk a b.
     #[inline]
+    #[allow(clippy::suspicious_arithmetic_impl)] // the product rule adds
     fn mul(self, o: Self) -> Self {
         if o.constant {
             return self.scaled(o.v);
