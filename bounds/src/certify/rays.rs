@@ -32,15 +32,13 @@
 //! overlap, so one branch of the code runs along it (see [`model::interval::Jet2`]).
 
 use inari::Interval;
-use model::chart::{IntervalMatrix, chart_field};
-use model::interval::{Events, Jet2, certified, interval, point};
-use model::{HoverController, Reference};
-use nalgebra::{Matrix3, SVector};
+use model::chart::IntervalMatrix;
+use model::interval::{Events, Jet2, interval, point};
+use nalgebra::SVector;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::imat::Mat;
-use super::whitened::{Whitened, x_of_y};
+use super::whitened::{CastLoop, Whitened};
 
 /// The index of the radius s among the split dimensions.
 pub const S_DIM: usize = 12;
@@ -87,37 +85,18 @@ pub fn ray_box(root_s: f64, face: u8, path: &[u8]) -> ([Interval; 12], Interval)
 }
 
 /// The closed loop in the second-order jet scalar, whitened.
-pub struct JetLoop {
-    controller: HoverController<Jet2>,
-    reference: Reference<Jet2>,
-    r_eq: Matrix3<Jet2>,
-    lt: Mat,
-}
+pub struct JetLoop(CastLoop<Jet2>);
 
 impl JetLoop {
     /// The whitened loop `w` in [`Jet2`].
     pub fn new(w: &Whitened<'_>) -> Self {
-        JetLoop {
-            controller: w.chart.controller.cast(),
-            reference: w.chart.reference.cast(),
-            r_eq: w.chart.r_eq.map(model::lift),
-            lt: w.lt,
-        }
+        JetLoop(CastLoop::new(w))
     }
 
     /// Enclosures of h(ξ), Dh(ξ)u and ½D²h(ξ)[u, u] for every ξ ∈ `base`, u ∈ `dir`.
     pub fn jet(&self, base: &[Interval; 12], dir: &[Interval; 12]) -> Result<[Jet2; 12], Events> {
-        let y = SVector::<Jet2, 12>::from_fn(|i, _| Jet2::seed(base[i], dir[i]));
-        let h = certified(|| {
-            let x = x_of_y(&self.lt, &y);
-            let f = chart_field(&self.controller, &self.reference, &self.r_eq, &x);
-            SVector::<Jet2, 12>::from_fn(|i, _| {
-                (i..12).fold(Jet2::from_f64(0.0), |acc, j| {
-                    acc + Jet2::from_f64(self.lt[(i, j)]) * f[j]
-                })
-            })
-        })?;
-        Ok(std::array::from_fn(|i| h[i]))
+        self.0
+            .h(&SVector::from_fn(|i, _| Jet2::seed(base[i], dir[i])))
     }
 }
 

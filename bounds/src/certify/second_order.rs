@@ -12,20 +12,16 @@
 //! A kink of the saturation or an undecided comparison on the hull voids it (then the box is split).
 
 use inari::Interval;
-use model::chart::{IntervalMatrix, chart_field};
-use model::interval::{Events, IvHess, certified, interval, point};
-use model::{HoverController, Reference};
-use nalgebra::{Matrix3, SVector};
+use model::chart::IntervalMatrix;
+use model::interval::{Events, IvHess, interval, point};
+use nalgebra::SVector;
 
-use super::imat::{Mat, negative_definite_margin};
-use super::whitened::{Whitened, x_of_y};
+use super::imat::negative_definite_margin;
+use super::whitened::{CastLoop, Whitened};
 
-/// The whitened closed loop in the interval hyper-dual scalar.
+/// The whitened closed loop in the interval hyper-dual scalar, with its Jacobian at 0.
 pub struct HessLoop {
-    controller: HoverController<IvHess>,
-    reference: Reference<IvHess>,
-    r_eq: Matrix3<IvHess>,
-    lt: Mat,
+    cast: CastLoop<IvHess>,
     /// A = Dh(0), enclosed (thin: rounding only).
     pub a: IntervalMatrix,
 }
@@ -34,27 +30,15 @@ impl HessLoop {
     /// The whitened loop `w` in [`IvHess`], with its Jacobian at 0; `None` if that evaluation fails.
     pub fn new(w: &Whitened<'_>) -> Option<Self> {
         Some(HessLoop {
-            controller: w.chart.controller.cast(),
-            reference: w.chart.reference.cast(),
-            r_eq: w.chart.r_eq.map(model::lift),
-            lt: w.lt,
+            cast: CastLoop::new(w),
             a: w.dh_enclosure(&[point(0.0); 12]).ok()?,
         })
     }
 
     /// Enclosures of h, Dh and D²h over the box `y` (whitened coordinates).
     pub fn hessians(&self, y: &[Interval; 12]) -> Result<[IvHess; 12], Events> {
-        let yv = SVector::<IvHess, 12>::from_fn(|i, _| IvHess::variable(y[i], i));
-        let h = certified(|| {
-            let x = x_of_y(&self.lt, &yv);
-            let f = chart_field(&self.controller, &self.reference, &self.r_eq, &x);
-            SVector::<IvHess, 12>::from_fn(|i, _| {
-                (i..12).fold(IvHess::from_f64(0.0), |acc, j| {
-                    acc + IvHess::from_f64(self.lt[(i, j)]) * f[j]
-                })
-            })
-        })?;
-        Ok(std::array::from_fn(|i| h[i]))
+        self.cast
+            .h(&SVector::from_fn(|i, _| IvHess::variable(y[i], i)))
     }
 }
 
@@ -136,6 +120,7 @@ pub fn cube(a: f64) -> [Interval; 12] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::certify::imat::Mat;
     use crate::certify::test_support::thesis_setup;
     use rand::{Rng, SeedableRng};
 

@@ -6,9 +6,10 @@
 
 use inari::Interval;
 use model::Real;
-use model::chart::{ChartLoop, IntervalMatrix};
+use model::chart::{ChartLoop, IntervalMatrix, chart_field};
 use model::interval::{Events, Iv, IvDual, certified};
-use nalgebra::SVector;
+use model::{HoverController, Reference};
+use nalgebra::{Matrix3, SVector};
 
 use super::imat::Mat;
 
@@ -68,5 +69,36 @@ impl Whitened<'_> {
     pub fn h(&self, y: &SVector<f64, 12>) -> SVector<f64, 12> {
         let x = x_of_y(&self.lt, y);
         lt_times(&self.lt, &self.chart.field(&x))
+    }
+}
+
+/// The whitened closed loop cast once to a scalar T (the second-order scalars `Jet2`, `IvHess`, whose
+/// constants are worth casting once rather than per evaluation).
+pub struct CastLoop<T: Real> {
+    controller: HoverController<T>,
+    reference: Reference<T>,
+    r_eq: Matrix3<T>,
+    lt: Mat,
+}
+
+impl<T: Real> CastLoop<T> {
+    /// The whitened loop `w` in T.
+    pub fn new(w: &Whitened<'_>) -> Self {
+        CastLoop {
+            controller: w.chart.controller.cast(),
+            reference: w.chart.reference.cast(),
+            r_eq: w.chart.r_eq.map(model::lift),
+            lt: w.lt,
+        }
+    }
+
+    /// h(y) = Lᵀ f(L⁻ᵀ y) in T, as a certified evaluation (the events that void it, if any).
+    pub fn h(&self, y: &SVector<T, 12>) -> Result<[T; 12], Events> {
+        let h = certified(|| {
+            let x = x_of_y(&self.lt, y);
+            let f = chart_field(&self.controller, &self.reference, &self.r_eq, &x);
+            lt_times(&self.lt, &f)
+        })?;
+        Ok(std::array::from_fn(|i| h[i]))
     }
 }
