@@ -441,4 +441,43 @@ mod tests {
             epsilon = 1e-12
         );
     }
+
+    /// Every m × n matrix has min(m, n) singular values, also where the SVD is refused (a non-finite
+    /// entry: the fallback reads it as 0 and takes the eigenvalues of the smaller Gram matrix).
+    #[test]
+    fn singular_values_are_min_m_n_even_on_the_fallback_path() {
+        let m = DMatrix::from_row_slice(2, 3, &[3.0, 0.0, f64::NAN, 0.0, 2.0, 0.0]);
+        assert!(try_singular_values(&m).is_none());
+        for a in [m.clone(), m.transpose()] {
+            let s = singular_values(&a);
+            assert_eq!(s.len(), 2, "{s:?}");
+            assert_relative_eq!(s[0], 3.0, epsilon = 1e-12);
+            assert_relative_eq!(s[1], 2.0, epsilon = 1e-12);
+        }
+    }
+
+    /// The pseudo-inverse of nothing (an empty or non-finite matrix) is the zero matrix of the
+    /// transposed shape, as documented.
+    #[test]
+    fn pseudo_inverse_of_an_empty_or_non_finite_matrix_is_zero() {
+        let empty = DMatrix::<f64>::zeros(0, 3);
+        assert_eq!(pseudo_inverse(&empty).shape(), (3, 0));
+        let nan = DMatrix::from_row_slice(2, 2, &[1.0, f64::NAN, 0.0, 1.0]);
+        assert_eq!(pseudo_inverse(&nan), DMatrix::zeros(2, 2));
+    }
+
+    /// Im(cM) = Im(M) for c ≠ 0: the basis is the same at c = 10^±200, where M Mᵀ itself would
+    /// overflow or underflow without the entry scaling.
+    #[test]
+    fn range_basis_does_not_depend_on_the_scale() {
+        let a = DVector::from_vec(vec![0.3, -0.2, 0.9]);
+        let m = &a * a.transpose();
+        let unit = a.normalize();
+        for c in [1e-200, 1.0, 1e200] {
+            let q = range_basis(&(&m * c), 1);
+            assert_eq!(q.shape(), (3, 1), "c = {c:e}");
+            let v = q.column(0).into_owned();
+            assert!(v.dot(&unit).abs() > 1.0 - 1e-12, "c = {c:e}: {v}");
+        }
+    }
 }

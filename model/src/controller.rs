@@ -686,3 +686,36 @@ pub mod as_printed {
         Matrix3::from_columns(&[c2.cross(&w3), c2, w3])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::so3::exp_so3;
+
+    /// (5.11)–(5.17): u_r = F2† τ_r + b̂ c realises τ_r (F2 b̂ = 0) and gives the thrust of f_r along
+    /// R d*: ⟨R F1 u_r, R d*⟩ = ⟨f_r, R d*⟩, because F1 b̂ = ‖F1 b̂‖ d*. On the symmetric thesis
+    /// platform F1ᵀ d* ∝ 𝟙 ∈ ker F2, so F1 F2† τ_r ⊥ d* and the term F1 F2† τ_r of c vanishes; one
+    /// rotor with a 20 % larger c_f breaks the symmetry and makes that term count.
+    #[test]
+    fn wrench_mapper_realises_the_moment_and_the_thrust_along_r_d_star() {
+        let thesis = Platform::thesis_quadrotor();
+        let mut rotors = thesis.rotors.clone();
+        rotors[0].thrust_coefficient *= 1.2;
+        let p = Platform::new("asymmetric", 3.0, thesis.inertia, thesis.gravity, rotors).unwrap();
+        let alloc = Allocation::new(&p);
+        let hover = HoverDirection::default_for(&alloc).unwrap();
+        let c = HoverController::new(&p, &alloc, &hover, &Gains::THESIS);
+        let r = exp_so3(&Vector3::new(0.3, -0.2, 0.5));
+        let f_r = Vector3::new(1.0, -2.0, 30.0);
+        let tau_r = Vector3::new(0.2, -0.1, 0.05);
+        assert!((c.f1_f2_pinv * tau_r).dot(&c.d_star).abs() > 1e-6);
+        let (u, _) = c.wrench_mapper(&r, &f_r, &tau_r);
+        let u = DVector::from_iterator(4, u.iter().take(4).copied());
+        let moment = &alloc.f2 * &u;
+        let force = &alloc.f1 * &u;
+        let force = r * Vector3::new(force[0], force[1], force[2]);
+        assert!((moment - DVector::from_column_slice(tau_r.as_slice())).norm() < 1e-12);
+        let axis = r * c.d_star;
+        assert!((force.dot(&axis) - f_r.dot(&axis)).abs() < 1e-10 * f_r.norm());
+    }
+}

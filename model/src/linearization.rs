@@ -144,4 +144,30 @@ mod tests {
         c.gains.kw = -0.7;
         assert!(!linearize(&c, &Reference::hover_at(Vector3::zeros())).is_hurwitz());
     }
+
+    /// The attitude rows of the error field are ξ̇ = dexp⁻¹_ξ(ω) to first order in ξ: they agree with
+    /// the central difference of ξ(t) = log(exp(ξ) exp(tω)) up to the O(‖ξ‖²‖ω‖) term the field drops.
+    #[test]
+    fn attitude_rows_are_the_inverse_exponential_differential() {
+        use crate::so3::{exp_so3, log_so3};
+        let c = HoverController::thesis();
+        let r = Reference::hover_at(Vector3::zeros());
+        let l = linearize(&c, &r);
+        let xi = Vector3::new(0.02, -0.04, 0.01);
+        let omega = Vector3::new(0.5, 0.3, -0.8);
+        let mut x = SVector::<f64, 12>::zeros();
+        x.fixed_rows_mut::<3>(6).copy_from(&xi);
+        x.fixed_rows_mut::<3>(9).copy_from(&omega);
+        let field = error_field(&c, &r, &l.equilibrium_attitude, &x);
+        let xi_dot = Vector3::new(field[6], field[7], field[8]);
+        let h = 1e-6;
+        let at = |t: f64| log_so3(&(exp_so3(&xi) * exp_so3(&(omega * t))));
+        let exact = (at(h) - at(-h)) / (2.0 * h);
+        // ‖ξ‖² ‖ω‖ / 12 ≈ 2e-4 here; the first-order term ½ ξ × ω is ≈ 2e-2.
+        assert!((xi_dot - exact).norm() < 1e-3, "{xi_dot} vs {exact}");
+        assert!(
+            (omega - exact).norm() > 1e-2,
+            "the first-order term is visible"
+        );
+    }
 }

@@ -883,4 +883,55 @@ thrust_max = 15.0
         l.phi_deg = 0.0;
         assert!((l.theta(2) - std::f64::consts::PI / 3.0).abs() < 1e-15);
     }
+
+    /// J is accepted across the supported scale [1e-12, 1e9] kg m² of its eigenvalues, at both ends.
+    #[test]
+    fn inertia_is_accepted_at_both_ends_of_the_supported_scale() {
+        for c in [1e-11, 1.0, 1e8] {
+            let j = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0)) * c;
+            assert!(
+                validate_inertia(&j).is_ok(),
+                "{c:e}: {:?}",
+                validate_inertia(&j)
+            );
+        }
+        // Negative controls: just outside each end.
+        for c in [1e-13, 1e9] {
+            let j = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0)) * c;
+            assert_eq!(validate_inertia(&j).unwrap_err().field(), "inertia");
+        }
+    }
+
+    /// (2.3): explicit directions k_i are given to the rotors in order.
+    #[test]
+    fn layout_directions_go_to_the_rotors_in_order() {
+        let layout = Layout {
+            n: 4,
+            arm_length: 0.5,
+            phi_deg: 0.0,
+            alpha_deg: 0.0,
+            beta_deg: 0.0,
+            thrust_coefficient: 0.01,
+            drag_coefficient: 0.002,
+            directions: Some(vec![1, 1, -1, -1]),
+            thrust_min: 0.0,
+            thrust_max: f64::INFINITY,
+        };
+        let k: Vec<i8> = layout
+            .rotors()
+            .unwrap()
+            .iter()
+            .map(|r| r.direction)
+            .collect();
+        assert_eq!(k, vec![1, 1, -1, -1]);
+    }
+
+    /// The reduced platform says which rotors failed (reports show this name).
+    #[test]
+    fn without_rotors_names_the_failed_rotors() {
+        let p = Platform::thesis_quadrotor().without_rotors(&[2]).unwrap();
+        assert_eq!(p.n(), 3);
+        assert!(p.name.contains("[2] failed"), "{}", p.name);
+        assert!(p.name.starts_with(&Platform::thesis_quadrotor().name));
+    }
 }

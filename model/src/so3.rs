@@ -214,4 +214,27 @@ mod tests {
             "before {before:e}, after {after:e}"
         );
     }
+
+    /// At the half turn θ = π, sin θ = 0 and vee(R) carries nothing: log must still return π × the axis.
+    #[test]
+    fn log_of_a_half_turn_is_pi_about_its_axis() {
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        for axis in [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::z(),
+            Vector3::new(s, s, 0.0),
+        ] {
+            let l = log_so3(&exp_so3(&(axis * std::f64::consts::PI)));
+            assert!((l.norm() - std::f64::consts::PI).abs() < 1e-9, "{l}");
+            assert!(l.normalize().cross(&axis).norm() < 1e-7, "{l}");
+        }
+    }
+
+    /// log inverts exp to relative accuracy at tiny angles (θ < 1e-12: θ/sin θ = 1 + θ²/6 + …).
+    #[test]
+    fn log_inverts_exp_to_relative_accuracy_at_tiny_angles() {
+        let xi = Vector3::new(3e-14, -4e-14, 1.2e-13);
+        assert_relative_eq!(log_so3(&exp_so3(&xi)), xi, max_relative = 1e-9);
+    }
 }
