@@ -275,4 +275,56 @@ mod tests {
             assert!(q.n() >= MIN_ARBITRARY_ROTORS && q.n() == p.n() - 1);
         }
     }
+
+    /// A size for shrinking: ‖p‖ + ‖v‖ + ‖ω‖ + the rotation angle.
+    fn size(s: &State<f64>) -> f64 {
+        s.p.norm() + s.v.norm() + s.omega.norm() + log_so3(&s.r).norm()
+    }
+
+    /// Every shrink of a State is strictly smaller and moves one component towards rest at the
+    /// origin with R = I; a component already at rest gives no candidate.
+    #[test]
+    fn state_shrinks_are_strictly_smaller_one_component_at_a_time() {
+        let mut g = Gen::from_size_and_seed(100, 7);
+        for k in 0..20 {
+            let mut s = State::<f64>::arbitrary(&mut g);
+            if k % 2 == 1 {
+                s.omega = Vector3::zeros();
+            }
+            let shrunk: Vec<State<f64>> = s.shrink().collect();
+            // p, v, (ω if nonzero), and the two rotation candidates.
+            assert_eq!(shrunk.len(), if k % 2 == 1 { 4 } else { 5 }, "{s:?}");
+            for t in &shrunk {
+                assert!(size(t) < size(&s), "{t:?} is not smaller than {s:?}");
+                let changed = [t.p != s.p, t.v != s.v, t.omega != s.omega, t.r != s.r];
+                assert_eq!(changed.iter().filter(|&&c| c).count(), 1);
+            }
+        }
+    }
+
+    /// As documented: spin axes within 60° of body z, and rotor i at an azimuth inside its sector
+    /// [2π i/n, 2π (i + 1)/n).
+    #[test]
+    fn arbitrary_rotors_are_tilted_at_most_60_degrees_and_spread_in_azimuth() {
+        let mut g = Gen::from_size_and_seed(100, 5);
+        for _ in 0..50 {
+            let p = Platform::arbitrary(&mut g);
+            let sector = std::f64::consts::TAU / p.n() as f64;
+            for (i, r) in p.rotors.iter().enumerate() {
+                let tilt = r.axis().normalize().z.acos();
+                assert!(
+                    tilt <= 60f64.to_radians() + 1e-12,
+                    "tilt {}°",
+                    tilt.to_degrees()
+                );
+                let q = r.position();
+                let azimuth = q.y.atan2(q.x).rem_euclid(std::f64::consts::TAU);
+                assert!(
+                    azimuth >= sector * i as f64 && azimuth < sector * (i + 1) as f64,
+                    "rotor {i} of {}: azimuth {azimuth}",
+                    p.n()
+                );
+            }
+        }
+    }
 }

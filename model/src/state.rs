@@ -96,3 +96,25 @@ macro_rules! by_rotor_count {
     };
 }
 pub(crate) use by_rotor_count;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Finite means every component: one NaN or ∞ anywhere makes the state non-finite.
+    #[test]
+    fn one_non_finite_component_makes_the_state_non_finite() {
+        let rest = State::at_rest(Vector3::zeros(), Matrix3::identity());
+        assert!(rest.is_finite());
+        for k in 0..4 {
+            let mut s = rest;
+            match k {
+                0 => s.p.x = f64::NAN,
+                1 => s.v.y = f64::INFINITY,
+                2 => s.r[(2, 1)] = f64::NAN,
+                _ => s.omega.z = f64::NEG_INFINITY,
+            }
+            assert!(!s.is_finite(), "{k}");
+        }
+    }
+}

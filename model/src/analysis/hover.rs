@@ -698,3 +698,24 @@ fn tangent_basis(s: &DVector<f64>) -> Vec<DVector<f64>> {
         .map(|c| c.into_owned())
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Fibonacci lattice: unit vectors whose heights z_i = 1 − (2i + 1)/N are evenly spaced in
+    /// (−1, 1), centred (the mean point is near the origin).
+    #[test]
+    fn fibonacci_points_are_unit_vectors_at_evenly_spaced_heights() {
+        let count = 48;
+        let points = fibonacci_sphere(count);
+        assert_eq!(points.len(), count);
+        for (i, s) in points.iter().enumerate() {
+            assert!((s.norm() - 1.0).abs() < 1e-12, "{i}: ‖s‖ = {}", s.norm());
+            let z = 1.0 - (2 * i + 1) as f64 / count as f64;
+            assert!((s[2] - z).abs() < 1e-12, "{i}");
+        }
+        let mean = points.iter().fold(DVector::zeros(3), |a, s| a + s) / count as f64;
+        assert!(mean.norm() < 0.05, "{mean}");
+    }
+}

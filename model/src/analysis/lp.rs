@@ -174,4 +174,16 @@ mod tests {
         lp.at_least(vec![1.0], 0.0);
         assert_eq!(lp.maximise(), LpOutcome::Unbounded);
     }
+
+    /// The value is the optimum of an LP with a known one (max x s.t. x ≤ 3 → 3), and none without.
+    #[test]
+    fn the_value_is_the_optimum_and_only_then() {
+        let mut lp = LinearProgram::new(1);
+        lp.objective = vec![1.0];
+        lp.at_least(vec![1.0], 0.0).at_least(vec![-1.0], -3.0);
+        let v = lp.maximise().value().unwrap();
+        assert!((v - 3.0).abs() < 1e-7, "{v}");
+        assert_eq!(LpOutcome::Infeasible.value(), None);
+        assert_eq!(LpOutcome::Unbounded.value(), None);
+    }
 }

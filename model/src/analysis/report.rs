@@ -441,4 +441,75 @@ mod tests {
         assert_eq!(clean(f64::INFINITY), None);
         assert_eq!(clean(-1_500.000_000_000_2), Some(-1500.0));
     }
+
+    use crate::analysis::{Analysis, InputLimits};
+    use crate::platform::Platform;
+
+    /// `round_only` rounds to the 10 significant digits of `clean` but never flushes to 0.
+    #[test]
+    fn round_only_rounds_without_flushing() {
+        assert_eq!(round_only(1.234_567_890_123), 1.234_567_89);
+        assert_eq!(round_only(-1_500.000_000_000_2), -1500.0);
+        assert!((round_only(3e-17) / 3e-17 - 1.0).abs() < 1e-12);
+        assert_eq!(clean(3e-17), Some(0.0));
+    }
+
+    /// The thesis quadrotor's report: F row by row as printed in (7.3) (its first moment column
+    /// (−0.0008, −0.0029, −0.0042)), the force-space basis as unit columns of ℝ³, and the relative
+    /// rank evidence of F rounded, not replaced.
+    #[test]
+    fn thesis_report_keeps_the_matrices_and_the_rank_evidence() {
+        let a = Analysis::of(&Platform::thesis_quadrotor());
+        let r = AnalysisReport::new(&a);
+        assert_eq!((r.f.len(), r.f[0].len()), (6, 4));
+        let column: Vec<f64> = (3..6).map(|i| (r.f[i][0] * 1e4).round() / 1e4).collect();
+        assert_eq!(column, vec![-0.0008, -0.0029, -0.0042]);
+        assert_eq!(r.force_space.basis.len(), r.force_space.dim);
+        for c in &r.force_space.basis {
+            assert_eq!(c.len(), 3);
+            let norm = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!((norm - 1.0).abs() < 1e-8, "{c:?}");
+        }
+        let exact = a.structure.f.smallest_kept.unwrap();
+        let reported = r.rank_f.smallest_kept_relative.unwrap();
+        assert!(
+            exact < 0.9 && (reported - exact).abs() <= 1e-9 * exact,
+            "{reported} vs {exact}"
+        );
+    }
+
+    /// (4.3) holds on the thesis quadrotor (b̂ = ½𝟙 > 0): the report gives its positive LP value; and
+    /// the limiting rotor is the lowest-numbered one whose hover input attains the margin.
+    #[test]
+    fn thesis_report_gives_the_lp_value_and_the_limiting_rotor() {
+        for failed in [vec![], vec![2]] {
+            let p = if failed.is_empty() {
+                Platform::thesis_quadrotor()
+            } else {
+                let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                    .join("../examples/platforms/y_hexarotor.toml");
+                Platform::from_file(&path).unwrap()
+            };
+            let a = Analysis::with_failures(&p, &failed, &Default::default()).unwrap();
+            let r = AnalysisReport::new(&a);
+            let c = r.conditions.iter().find(|c| c.label == "(4.3)").unwrap();
+            assert!(c.met && c.value.unwrap() > 0.0, "{c:?}");
+            let s = a.hover.solution.as_ref().unwrap();
+            let h = r.hover.as_ref().unwrap();
+            let limits = InputLimits::of(&a.platform);
+            let distance = |i: usize| {
+                (s.hover_input[i] - limits.lower[i]).min(limits.upper[i] - s.hover_input[i])
+                    / limits.scale[i]
+            };
+            // The reported rotor, in the original numbering, is controllable rotor j.
+            let j = a
+                .controllable
+                .iter()
+                .position(|&k| k == h.limiting_rotor)
+                .unwrap();
+            let tie = 1e-9 * s.margin.abs().max(1.0);
+            assert!((distance(j) - s.margin).abs() <= tie, "{failed:?}");
+            assert!((0..j).all(|i| distance(i) > s.margin + tie), "{failed:?}");
+        }
+    }
 }

@@ -451,3 +451,107 @@ fn single_failures_star_versus_y_hexarotor() {
     let rows = failure_table(&example("y_hexarotor"), 1, &opts).unwrap();
     assert!(rows.iter().all(|r| r.analysis.hover.statically_hoverable));
 }
+
+/// D1–D3 (Sec. 3.2): dim 𝔉_B ≥ 1, ≥ 2 and = 3.
+#[test]
+fn decoupling_levels_are_the_dimension_thresholds() {
+    use Decoupling::*;
+    for (d, dim) in [
+        (NoDecoupledDirection, 0),
+        (SingleDirection, 1),
+        (SinglePlane, 2),
+        (FullyActuated, 3),
+    ] {
+        assert_eq!(
+            (d.d1(), d.d2(), d.d3()),
+            (dim >= 1, dim >= 2, dim == 3),
+            "{d:?}"
+        );
+    }
+}
+
+/// A rotor stuck at u* ≠ 0: the full input (u* in its place, the hover input elsewhere) balances the
+/// moment and gives mg along d*, recomputed from the full platform's F1, F2.
+#[test]
+fn a_stuck_rotor_hover_balances_the_full_wrench() {
+    let p = example("y_hexarotor");
+    let alloc = Allocation::new(&p);
+    let full = hover_direction(&p, &alloc).unwrap();
+    let u_star = 0.8 * full.hover_input[0];
+    let s = hover_with_stuck_rotors(&p, &alloc, &[(1, u_star)], &HoverOptions::default()).unwrap();
+    let mut u = DVector::zeros(6);
+    u[0] = u_star;
+    for i in 0..5 {
+        u[i + 1] = s.hover_input[i];
+    }
+    let mg = p.mass * p.gravity;
+    let f = &alloc.f1 * &u;
+    let f = Vector3::new(f[0], f[1], f[2]);
+    let m = &alloc.f2 * &u;
+    assert!(m.norm() < 1e-9 * mg, "moment {m}");
+    assert!(
+        (f.norm() - mg).abs() < 1e-9 * mg,
+        "‖F1 u‖ = {} ≠ mg = {mg}",
+        f.norm()
+    );
+    assert!(
+        (f / mg - s.d_star).norm() < 1e-9,
+        "{f} vs d* = {}",
+        s.d_star
+    );
+}
+
+/// With thrust_max low enough that the upper limits bind (about 4.4 N of hover thrust per rotor
+/// against 5.5 N), the margin search still beats every sampled zero-moment hover input (4.8).
+#[test]
+fn margin_search_beats_sampled_inputs_when_the_upper_limits_bind() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/platforms/y_hexarotor.toml");
+    let text = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("thrust_max = 12.0", "thrust_max = 5.5");
+    let p = Platform::from_toml(&text).unwrap();
+    let alloc = Allocation::new(&p);
+    let best = hover_direction(&p, &alloc).unwrap();
+    assert!(best.kernel_dim >= 2 && best.margin > 0.0, "{best:?}");
+    let limits = InputLimits::of(&p);
+    // The binding limit is the upper one: the limiting rotor is nearer thrust_max than 0.
+    let i = best.limiting_rotor - 1;
+    assert!(limits.upper[i] - best.hover_input[i] < best.hover_input[i] - limits.lower[i]);
+    let b2 = crate::allocation::kernel_basis(&alloc.f2);
+    let mg = p.mass * p.gravity;
+    let mut rng = Rng(11);
+    for _ in 0..2000 {
+        let c = DVector::from_iterator(b2.ncols(), (0..b2.ncols()).map(|_| rng.range(-1.0, 1.0)));
+        let u = &b2 * c;
+        let u = &u * (mg / (&alloc.f1 * &u).norm());
+        for u in [u.clone(), -u] {
+            assert!(
+                limits.margin(&u).0 <= best.margin + 1e-6,
+                "a sample beats the search"
+            );
+        }
+    }
+}
+
+/// The hover residual is relative (moment / (σ_max(F2) ‖u‖), force / mg): at round-off also for a
+/// 100-tonne version of the thesis platform, whose moments are of order 10⁷ N m.
+#[test]
+fn the_hover_residual_is_relative_at_any_scale() {
+    let layout = Layout {
+        n: 4,
+        arm_length: 5.25,
+        phi_deg: 0.0,
+        alpha_deg: 35.0,
+        beta_deg: 25.0,
+        thrust_coefficient: 0.01,
+        drag_coefficient: 0.002,
+        directions: None,
+        thrust_min: 0.0,
+        thrust_max: f64::INFINITY,
+    };
+    let j = Matrix3::from_diagonal(&Vector3::new(5e3, 5.2e3, 8e3));
+    let p = Platform::from_layout("heavy", 1e5, j, 9.81, &layout).unwrap();
+    let s = hover_direction(&p, &Allocation::new(&p)).unwrap();
+    assert!(s.residual < 1e-12, "{}", s.residual);
+}

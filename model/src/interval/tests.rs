@@ -118,3 +118,118 @@ fn the_thesis_controller_runs_on_intervals_and_contains_the_f64_input() {
         assert!(ui[i].re.contains(u[i]), "{i}");
     }
 }
+
+/// Touching endpoints the other way: [2, 3] ≤ [0, 2] holds only at 2 = 2, so it is undecided (a
+/// decision either way would be unsound).
+#[test]
+fn le_with_touching_endpoints_is_undecided_both_ways() {
+    let a = Iv::constant(interval(0.0, 2.0).unwrap());
+    let d = Iv::constant(interval(2.0, 3.0).unwrap());
+    assert!(certified(|| d <= a).is_err());
+    assert!(!certified(|| Iv::from_f64(3.5) <= d).unwrap());
+}
+
+/// 1/x and x⁻² enclose their f64 values and derivatives (−1/x², −2/x³) on [2, 4].
+#[test]
+fn reciprocal_and_negative_powers_enclose_value_and_derivative() {
+    let b = interval(2.0, 4.0).unwrap();
+    let x = IvDual::<1>::variable(b, 0);
+    let (r, p) = certified(|| (x.irecip(), x.ipowi(-2))).unwrap();
+    for k in 0..=20 {
+        let t = 2.0 + 2.0 * k as f64 / 20.0;
+        assert!(
+            r.re.contains(1.0 / t) && r.d[0].contains(-1.0 / (t * t)),
+            "{t}"
+        );
+        assert!(
+            p.re.contains(1.0 / (t * t)) && p.d[0].contains(-2.0 / (t * t * t)),
+            "{t}"
+        );
+    }
+}
+
+/// x ≥ 0 is decided true on [1, 2], false on [−2, −1], and undecided on [−1, 1].
+#[test]
+fn decided_nonnegative_decides_only_what_the_enclosure_decides() {
+    let iv = |a: f64, b: f64| Iv::constant(interval(a, b).unwrap());
+    assert!(certified(|| iv(1.0, 2.0).decided_nonnegative()).unwrap());
+    assert!(!certified(|| iv(-2.0, -1.0).decided_nonnegative()).unwrap());
+    assert!(certified(|| iv(-1.0, 1.0).decided_nonnegative()).is_err());
+}
+
+/// Bounded means a non-empty, finite value enclosure and finite derivative enclosures.
+#[test]
+fn is_bounded_needs_every_enclosure_finite() {
+    let b = interval(1.0, 2.0).unwrap();
+    assert!(IvDual::<1>::variable(b, 0).is_bounded());
+    for (re, d) in [
+        (interval(f64::NEG_INFINITY, 1.0).unwrap(), b),
+        (interval(1.0, f64::INFINITY).unwrap(), b),
+        (Interval::EMPTY, b),
+        (b, Interval::ENTIRE),
+    ] {
+        assert!(!IvDual::<1> { re, d: [d] }.is_bounded(), "{re:?}, {d:?}");
+    }
+}
+
+/// The num-traits and nalgebra glue decides signs only where the enclosure does, and its
+/// arithmetic (scale, mul_add, copysign) encloses the f64 result.
+#[test]
+fn sign_and_glue_methods_follow_the_enclosure() {
+    use num_traits::Signed;
+    let iv = |a: f64, b: f64| Iv::constant(interval(a, b).unwrap());
+    let (pos, neg, mixed) = (iv(1.0, 2.0), iv(-2.0, -1.0), iv(-1.0, 1.0));
+    let (s_pos, s_neg) = certified(|| (Signed::signum(&pos), Signed::signum(&neg))).unwrap();
+    assert!(s_pos.re.contains(1.0) && !s_pos.re.contains(0.0));
+    assert!(s_neg.re.contains(-1.0) && !s_neg.re.contains(0.0));
+    assert!(certified(|| Signed::signum(&mixed)).is_err());
+    assert_eq!(
+        certified(|| (
+            pos.is_positive(),
+            neg.is_positive(),
+            neg.is_negative(),
+            pos.is_negative()
+        ))
+        .unwrap(),
+        (true, false, true, false)
+    );
+    assert_eq!(
+        certified(|| (neg.is_sign_negative(), pos.is_sign_negative())).unwrap(),
+        (true, false)
+    );
+    assert!(certified(|| mixed.is_sign_negative()).is_err());
+    let (x, y, z) = (1.5, -0.75, 0.3);
+    let (a, b, c) = (Iv::from_f64(x), Iv::from_f64(y), Iv::from_f64(z));
+    let (sc, ma, cs) = certified(|| {
+        (
+            ComplexField::scale(a, b),
+            ComplexField::mul_add(a, b, c),
+            RealField::copysign(a, neg),
+        )
+    })
+    .unwrap();
+    assert!(sc.re.contains(x * y) && ma.re.contains(x * y + z) && cs.re.contains(-x));
+    let min = <Iv as RealField>::min_value().expect("bounded below");
+    assert!(min.re.contains(f64::MIN));
+    // f32 ⊂ Ival: a singleton with an f32-representable value only.
+    use simba::scalar::SubsetOf;
+    assert!(<f32 as SubsetOf<Iv>>::is_in_subset(&Iv::from_f64(0.5)));
+    assert!(!<f32 as SubsetOf<Iv>>::is_in_subset(&Iv::from_f64(0.1)));
+    assert!(!<f32 as SubsetOf<Iv>>::is_in_subset(&pos));
+}
+
+/// |a − b| ≤ ε and the relative test decide closeness both ways.
+#[test]
+fn abs_diff_and_relative_eq_decide_closeness_both_ways() {
+    use approx::{AbsDiffEq, RelativeEq};
+    let (a, b, far) = (
+        Iv::from_f64(1.0),
+        Iv::from_f64(1.0 + 1e-12),
+        Iv::from_f64(2.0),
+    );
+    let eps = Iv::from_f64(1e-9);
+    assert!(certified(|| a.abs_diff_eq(&b, eps)).unwrap());
+    assert!(!certified(|| a.abs_diff_eq(&far, eps)).unwrap());
+    assert!(certified(|| a.relative_eq(&b, eps, eps)).unwrap());
+    assert!(!certified(|| a.relative_eq(&far, eps, eps)).unwrap());
+}

@@ -610,4 +610,123 @@ mod tests {
         assert!(!plan.reduced.statically_hoverable);
         assert!(plan.reconfiguration.reason.is_some());
     }
+
+    /// Rotor 3 of the Y hexarotor fails at T = 2 s (control period 2 ms, 10 s).
+    fn rotor_3_at_2_s() -> FailurePlan {
+        let spec = FailureSpec {
+            rotor: 3,
+            time: 2.0,
+            reconfigure_delay: Some(0.05),
+        };
+        FailurePlan::new(
+            &y_hexarotor(),
+            &Gains::THESIS,
+            AttitudeLaw::Thesis,
+            spec,
+            0.002,
+            5000,
+            10.0,
+        )
+        .unwrap()
+    }
+
+    /// The reduced platform's b̂ and hover input δ b̂ are given in the original numbering (a 0 for the
+    /// failed rotor), and δ b̂ hovers the full platform: F2 u = 0, ‖F1 u‖ = mg along d*.
+    #[test]
+    fn the_reduced_hover_is_reported_in_the_original_numbering() {
+        let p = y_hexarotor();
+        let plan = rotor_3_at_2_s();
+        let b = plan.reduced.b_hat.as_ref().unwrap();
+        assert_eq!((b.len(), b[2]), (6, 0.0));
+        let u = nalgebra::DVector::from_vec(plan.reduced.hover_input.clone().unwrap());
+        assert_eq!((u.len(), u[2]), (6, 0.0));
+        let alloc = Allocation::new(&p);
+        let mg = p.mass * p.gravity;
+        let f = &alloc.f1 * &u;
+        let d = plan.reduced.d_star.unwrap();
+        assert!((&alloc.f2 * &u).norm() < 1e-9 * mg);
+        for k in 0..3 {
+            assert!((f[k] - mg * d[k]).abs() < 1e-9 * mg, "{f} vs mg {d:?}");
+        }
+    }
+
+    /// From the failure step on, the failed rotor's input is 0 and its saturation bits are cleared
+    /// (a stopped rotor is failed, not saturated); before, nothing changes.
+    #[test]
+    fn the_failed_rotor_is_stopped_from_the_failure_step_on() {
+        let plan = rotor_3_at_2_s();
+        let all = 0b11_1111u16;
+        let (mut u, mut low, mut high) = (RotorVector::from_element(5.0), all, all);
+        plan.apply(plan.fail_step - 1, &mut u, &mut low, &mut high);
+        assert_eq!((u, low, high), (RotorVector::from_element(5.0), all, all));
+        plan.apply(plan.fail_step, &mut u, &mut low, &mut high);
+        let mut expected = RotorVector::from_element(5.0);
+        expected[2] = 0.0;
+        assert_eq!((u, low, high), (expected, 0b11_1011, 0b11_1011));
+    }
+
+    fn row(t: f64, ep: f64, low: u16, high: u16) -> super::super::LogRow {
+        super::super::LogRow {
+            t,
+            p: [0.0; 3],
+            v: [0.0; 3],
+            rotation_vector: [0.0; 3],
+            omega: [0.0; 3],
+            e_p: [ep, 0.0, 0.0],
+            e_r: [0.0; 3],
+            psi: 0.0,
+            u_commanded: [0.0; MAX_ROTORS],
+            u: [0.0; MAX_ROTORS],
+            thrust: [0.0; MAX_ROTORS],
+            saturated_low: low,
+            saturated_high: high,
+            f_r: [0.0; 3],
+            spurious_force: [0.0; 3],
+            misalignment: [0.0; 3],
+            omega_d: [0.0; 3],
+            heading_projection: 0.0,
+            v1: 0.0,
+            v2: 0.0,
+            lyapunov: 0.0,
+            degenerate: false,
+        }
+    }
+
+    /// The tracker counts the control instants from the failure instant on (the row at T itself
+    /// included), gives each rotor's time at a limit as a fraction of them (only rotors that were at a
+    /// limit are listed), and times the recovery from the last instant outside the tolerances.
+    #[test]
+    fn the_tracker_counts_from_the_failure_instant_and_reports_limit_fractions() {
+        let plan = rotor_3_at_2_s();
+        let mut tracker = FailureTracker::new(&plan, 6, 5000);
+        for k in 0..=5000 {
+            let low = if k % 4 == 0 { 1 << 2 } else { 0 };
+            let high = if k % 2 == 0 { 1 } else { 0 };
+            let ep = if k == 1500 { 1.0 } else { 0.0 };
+            tracker.push(&row(k as f64 * 0.002, ep, low, high));
+        }
+        // k = 1000..=5000: 4001 instants; rotor 1 at its upper limit on the even ones (2001), rotor 3
+        // at its lower limit on the multiples of 4 (1001).
+        assert_eq!(tracker.samples, 4001);
+        let s = tracker.finish(false);
+        let saturated: Vec<(usize, f64, f64)> = s
+            .rotors_saturated
+            .iter()
+            .map(|r| {
+                (
+                    r.rotor,
+                    r.at_lower_limit_fraction,
+                    r.at_upper_limit_fraction,
+                )
+            })
+            .collect();
+        assert_eq!(
+            saturated,
+            vec![(1, 0.0, 2001.0 / 4001.0), (3, 1001.0 / 4001.0, 0.0)]
+        );
+        assert!(s.recovery.recovered);
+        let recovery = s.recovery.recovery_time.unwrap();
+        assert!((recovery - (3.0 + 0.002 - 2.0)).abs() < 1e-9, "{recovery}");
+        assert!(!tracker.finish(true).recovery.recovered);
+    }
 }

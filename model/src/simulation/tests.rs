@@ -146,3 +146,55 @@ fn the_same_seed_gives_the_same_noise_and_another_seed_does_not() {
     }
     assert!(differs);
 }
+
+/// A run that starts beyond the divergence radius (10⁶ m) stops after its first period as diverged.
+#[test]
+fn a_run_beyond_the_divergence_radius_stops_at_once() {
+    let mut sc = Scenario::builtin("7.3.1").unwrap();
+    sc.duration = 1.0;
+    let sim = Simulator::new(&sc).unwrap();
+    let start = crate::State::at_rest(
+        nalgebra::Vector3::new(2e6, 0.0, 0.0),
+        nalgebra::Matrix3::identity(),
+    );
+    let summary = sim.run_from(&start, |_| {});
+    let t = summary.diverged_at.expect("diverged");
+    assert!((t - sc.control_period).abs() < 1e-12, "{t}");
+}
+
+/// Ψ(0) = 1 − cos 40° ≈ 0.23 for a 40° roll: above a region bound ψ = 0.1 the run leaves 𝒟 (6.12)
+/// at t = 0 by "psi"; with ψ = 0.9 it does not leave by Ψ.
+#[test]
+fn the_region_exit_names_psi_when_psi_exceeds_its_bound() {
+    for (bound, out) in [(0.1, true), (0.9, false)] {
+        let mut sc = Scenario::builtin("7.3.1").unwrap();
+        sc.duration = 0.1;
+        sc.initial.attitude_deg = Some([40.0, 0.0, 0.0]);
+        sc.initial.attitude_matrix = None;
+        sc.region.psi = bound;
+        let sim = Simulator::new(&sc).unwrap().run();
+        let psi_exit = sim
+            .summary
+            .region
+            .first_exit
+            .as_ref()
+            .is_some_and(|e| e.violated.contains(&"psi"));
+        assert_eq!(
+            psi_exit, out,
+            "ψ = {bound}: {:?}",
+            sim.summary.region.first_exit
+        );
+    }
+}
+
+/// A repeated extreme keeps the first instant it occurred, for the maximum and the minimum alike.
+#[test]
+fn peaks_keep_the_first_instant_of_a_repeated_extreme() {
+    let (mut high, mut low) = (Peak::max(), Peak::min());
+    for (t, v) in [(0.0, 1.0), (0.5, 2.0), (1.0, 2.0), (1.5, 0.5), (2.0, 0.5)] {
+        high.raise(v, t);
+        low.lower(v, t);
+    }
+    assert_eq!((high.value, high.t), (2.0, 0.5));
+    assert_eq!((low.value, low.t), (0.5, 1.5));
+}
