@@ -555,3 +555,46 @@ fn the_hover_residual_is_relative_at_any_scale() {
     let s = hover_direction(&p, &Allocation::new(&p)).unwrap();
     assert!(s.residual < 1e-12, "{}", s.residual);
 }
+
+/// (4.8) with one rotor's thrust_max (4.0 N) below its share of the hover thrust (≈ 4.4 N): dim ker F2
+/// = 3 leaves room to redistribute, so the margin LP must keep rotor 1 under its own upper limit
+/// while the others take up the rest; the search still beats every sampled zero-moment input.
+#[test]
+fn the_margin_search_respects_one_binding_upper_limit() {
+    let y = example("y_hexarotor");
+    let mut rotors = y.rotors.clone();
+    rotors[0].thrust_max = 4.0;
+    let p = Platform::new(
+        "Y hexarotor, rotor 1 limited",
+        y.mass,
+        y.inertia,
+        y.gravity,
+        rotors,
+    )
+    .unwrap();
+    let alloc = Allocation::new(&p);
+    let full = hover_direction(&y, &Allocation::new(&y)).unwrap();
+    assert!(full.hover_input[0] * y.rotors[0].thrust_coefficient > 4.0);
+    let best = hover_direction(&p, &alloc).unwrap();
+    let thrust_1 = best.hover_input[0] * p.rotors[0].thrust_coefficient;
+    assert!(
+        best.within_limits && thrust_1 < 4.0,
+        "{thrust_1} N, margin {}",
+        best.margin
+    );
+    let limits = InputLimits::of(&p);
+    let b2 = crate::allocation::kernel_basis(&alloc.f2);
+    let mg = p.mass * p.gravity;
+    let mut rng = Rng(13);
+    for _ in 0..2000 {
+        let c = DVector::from_iterator(b2.ncols(), (0..b2.ncols()).map(|_| rng.range(-1.0, 1.0)));
+        let u = &b2 * c;
+        let u = &u * (mg / (&alloc.f1 * &u).norm());
+        for u in [u.clone(), -u] {
+            assert!(
+                limits.margin(&u).0 <= best.margin + 1e-6,
+                "a sample beats the search"
+            );
+        }
+    }
+}

@@ -10,7 +10,7 @@ use crate::controller::AttitudeLaw;
 use crate::platform::MAX_ROTORS;
 use crate::state::RotorVector;
 
-/// A value and the time it occurred.
+/// A value and the time it occurred (the first such time, if the extreme repeats).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Peak {
     pub value: f64,
