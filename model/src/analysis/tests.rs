@@ -598,3 +598,56 @@ fn the_margin_search_respects_one_binding_upper_limit() {
         }
     }
 }
+
+/// (4.8) with unequal thrust_max (5–7 N against ≈ 4.4 N of hover thrust each): every rotor is nearer its
+/// upper limit than 0, so the margin is set by the upper limits, and no point of a dense grid of
+/// zero-moment hover inputs (u = B2 c scaled to ‖F1 u‖ = mg, c on a 20,000-point sphere) beats the search.
+#[test]
+fn the_margin_search_beats_a_dense_grid_when_unequal_upper_limits_bind() {
+    let y = example("y_hexarotor");
+    let mut rotors = y.rotors.clone();
+    for (r, t) in rotors.iter_mut().zip([5.0, 6.0, 6.5, 5.5, 7.0, 6.0]) {
+        r.thrust_max = t;
+    }
+    let p = Platform::new(
+        "Y hexarotor, unequal limits",
+        y.mass,
+        y.inertia,
+        y.gravity,
+        rotors,
+    )
+    .unwrap();
+    let alloc = Allocation::new(&p);
+    let best = hover_direction(&p, &alloc).unwrap();
+    let limits = InputLimits::of(&p);
+    for i in 0..6 {
+        let u = best.hover_input[i];
+        assert!(limits.upper[i] - u < u - limits.lower[i], "rotor {}", i + 1);
+    }
+    let b2 = crate::allocation::kernel_basis(&alloc.f2);
+    assert_eq!(b2.ncols(), 3);
+    let mg = p.mass * p.gravity;
+    let count = 20_000;
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let mut grid_best = f64::NEG_INFINITY;
+    for k in 0..count {
+        let z = 1.0 - 2.0 * (k as f64 + 0.5) / count as f64;
+        let r = (1.0 - z * z).sqrt();
+        let a = golden * k as f64;
+        let u = &b2 * DVector::from_vec(vec![r * a.cos(), r * a.sin(), z]);
+        let u = &u * (mg / (&alloc.f1 * &u).norm());
+        for u in [u.clone(), -u] {
+            grid_best = grid_best.max(limits.margin(&u).0);
+        }
+    }
+    assert!(
+        grid_best <= best.margin + 1e-6,
+        "grid {grid_best} > search {}",
+        best.margin
+    );
+    assert!(
+        grid_best > best.margin - 0.01,
+        "the grid is dense: {grid_best} vs {}",
+        best.margin
+    );
+}
