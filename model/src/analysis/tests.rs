@@ -599,12 +599,14 @@ fn the_margin_search_respects_one_binding_upper_limit() {
     }
 }
 
-/// (4.8) with unequal thrust_max (5–7 N against ≈ 4.4 N of hover thrust each): every rotor is nearer its
-/// upper limit than 0, so the margin is set by the upper limits, and no point of a dense grid of
+/// (4.8) on the flat standard hexarotor with unequal thrust_max (5–7 N against ≈ 4.1 N of hover thrust
+/// each): every rotor is nearer its upper limit than 0, so the margin is set by the upper limits. rank F
+/// = 4 < 6 leaves the margin LP two free directions at the hover force (on a tilted hexarotor u would be
+/// fixed by the force and the LP's limit rows would not matter), and no point of a dense grid of
 /// zero-moment hover inputs (u = B2 c scaled to ‖F1 u‖ = mg, c on a 20,000-point sphere) beats the search.
 #[test]
 fn the_margin_search_beats_a_dense_grid_when_unequal_upper_limits_bind() {
-    let y = example("y_hexarotor");
+    let y = example("standard_hexarotor");
     let mut rotors = y.rotors.clone();
     for (r, t) in rotors.iter_mut().zip([5.0, 6.0, 6.5, 5.5, 7.0, 6.0]) {
         r.thrust_max = t;
