@@ -225,6 +225,11 @@ impl Platform {
         for r in &mut p.rotors {
             let a = Vector3::from(r.axis).normalize();
             r.axis = a.into();
+            // `to_toml` writes "unlimited" as f64::MAX: read back, it is unlimited again (a finite
+            // f64::MAX / c_f would otherwise become the input range that scales the hover margin).
+            if r.thrust_max == f64::MAX {
+                r.thrust_max = f64::INFINITY;
+            }
         }
         Ok(p)
     }

@@ -653,3 +653,29 @@ fn the_margin_search_beats_a_dense_grid_when_unequal_upper_limits_bind() {
         best.margin
     );
 }
+
+/// An unlimited rotor (thrust_max absent) survives `to_toml` → `from_toml` as unlimited, and so does the
+/// hover analysis: with c_f = 1, f64::MAX / c_f read back as a finite input range used to make the
+/// platform not hoverable.
+#[test]
+fn an_unlimited_platform_round_trips_through_toml_with_its_hover() {
+    let layout = Layout {
+        n: 4,
+        arm_length: 0.4,
+        phi_deg: 0.0,
+        alpha_deg: 10.0,
+        beta_deg: 0.0,
+        thrust_coefficient: 1.0,
+        drag_coefficient: 0.2,
+        directions: None,
+        thrust_min: 0.0,
+        thrust_max: f64::INFINITY,
+    };
+    let j = Matrix3::from_diagonal(&Vector3::new(0.03, 0.03, 0.05));
+    let p = Platform::from_layout("c_f = 1", 2.5, j, 9.81, &layout).unwrap();
+    let back = Platform::from_toml(&p.to_toml()).unwrap();
+    assert_eq!(back.rotors, p.rotors);
+    let (a, b) = (Analysis::of(&p), Analysis::of(&back));
+    assert!(a.hover.statically_hoverable);
+    assert_eq!(a.hover, b.hover);
+}
