@@ -718,4 +718,49 @@ mod tests {
         let axis = r * c.d_star;
         assert!((force.dot(&axis) - f_r.dot(&axis)).abs() < 1e-10 * f_r.norm());
     }
+
+    /// The default b̂ when the projection of 𝟙 onto ker F2 vanishes: six rotors on a hexagon, all
+    /// spinning the same way and tilted 20° out and in by turns (a radial tilt adds no lever-arm yaw),
+    /// so every rotor has the same yaw moment c⁺_τ cos 20° and 𝟙 ∈ Im F2ᵀ. (With one tilt for all, the
+    /// hexagon's symmetry would leave no kernel vector with F1 b ≠ 0.) As documented, b̂ is then the kernel basis vector with the largest
+    /// ‖F1 b‖: in ker F2, F1 b̂ ≠ 0, and no basis column gives more force.
+    #[test]
+    fn the_default_direction_falls_back_to_the_strongest_kernel_column() {
+        use crate::platform::Rotor;
+        use crate::so3::{rot_y, rot_z};
+        let rotors: Vec<Rotor> = (0..6)
+            .map(|i| {
+                let theta = i as f64 * std::f64::consts::TAU / 6.0;
+                let beta = if i % 2 == 0 { 20f64 } else { -20.0 }.to_radians();
+                let axis = rot_z(theta) * rot_y(beta) * Vector3::z();
+                let position = rot_z(theta) * Vector3::x() * 0.4;
+                Rotor {
+                    position: position.into(),
+                    axis: axis.into(),
+                    thrust_coefficient: 0.01,
+                    drag_coefficient: 0.002,
+                    direction: 1,
+                    thrust_min: 0.0,
+                    thrust_max: f64::INFINITY,
+                }
+            })
+            .collect();
+        let j = Matrix3::from_diagonal(&Vector3::new(0.03, 0.03, 0.055));
+        let p = Platform::new("same-spin tilted hexarotor", 2.5, j, 9.81, rotors).unwrap();
+        let alloc = Allocation::new(&p);
+        let kernel = crate::allocation::kernel_basis(&alloc.f2);
+        let ones = DVector::from_element(6, 1.0);
+        assert!(kernel.ncols() >= 2 && (kernel.transpose() * &ones).norm() < 1e-9);
+        let h = HoverDirection::default_for(&alloc).unwrap();
+        assert!((&alloc.f2 * &h.b_hat).norm() < 1e-12 && h.f1_b_norm > 0.0);
+        let strongest = kernel
+            .column_iter()
+            .map(|c| (&alloc.f1 * c).norm())
+            .fold(0.0, f64::max);
+        assert!(
+            h.f1_b_norm >= strongest - 1e-12,
+            "{} < {strongest}",
+            h.f1_b_norm
+        );
+    }
 }
