@@ -451,3 +451,231 @@ fn single_failures_star_versus_y_hexarotor() {
     let rows = failure_table(&example("y_hexarotor"), 1, &opts).unwrap();
     assert!(rows.iter().all(|r| r.analysis.hover.statically_hoverable));
 }
+
+/// D1–D3 (Sec. 3.2): dim 𝔉_B ≥ 1, ≥ 2 and = 3.
+#[test]
+fn decoupling_levels_are_the_dimension_thresholds() {
+    use Decoupling::*;
+    for (d, dim) in [
+        (NoDecoupledDirection, 0),
+        (SingleDirection, 1),
+        (SinglePlane, 2),
+        (FullyActuated, 3),
+    ] {
+        assert_eq!(
+            (d.d1(), d.d2(), d.d3()),
+            (dim >= 1, dim >= 2, dim == 3),
+            "{d:?}"
+        );
+    }
+}
+
+/// A rotor stuck at u* ≠ 0: the full input (u* in its place, the hover input elsewhere) balances the
+/// moment and gives mg along d*, recomputed from the full platform's F1, F2.
+#[test]
+fn a_stuck_rotor_hover_balances_the_full_wrench() {
+    let p = example("y_hexarotor");
+    let alloc = Allocation::new(&p);
+    let full = hover_direction(&p, &alloc).unwrap();
+    let u_star = 0.8 * full.hover_input[0];
+    let s = hover_with_stuck_rotors(&p, &alloc, &[(1, u_star)], &HoverOptions::default()).unwrap();
+    let mut u = DVector::zeros(6);
+    u[0] = u_star;
+    for i in 0..5 {
+        u[i + 1] = s.hover_input[i];
+    }
+    let mg = p.mass * p.gravity;
+    let f = &alloc.f1 * &u;
+    let f = Vector3::new(f[0], f[1], f[2]);
+    let m = &alloc.f2 * &u;
+    assert!(m.norm() < 1e-9 * mg, "moment {m}");
+    assert!(
+        (f.norm() - mg).abs() < 1e-9 * mg,
+        "‖F1 u‖ = {} ≠ mg = {mg}",
+        f.norm()
+    );
+    assert!(
+        (f / mg - s.d_star).norm() < 1e-9,
+        "{f} vs d* = {}",
+        s.d_star
+    );
+}
+
+/// With thrust_max low enough that the upper limits bind (about 4.4 N of hover thrust per rotor
+/// against 5.5 N), the margin search still beats every sampled zero-moment hover input (4.8).
+#[test]
+fn margin_search_beats_sampled_inputs_when_the_upper_limits_bind() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/platforms/y_hexarotor.toml");
+    let text = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("thrust_max = 12.0", "thrust_max = 5.5");
+    let p = Platform::from_toml(&text).unwrap();
+    let alloc = Allocation::new(&p);
+    let best = hover_direction(&p, &alloc).unwrap();
+    assert!(best.kernel_dim >= 2 && best.margin > 0.0, "{best:?}");
+    let limits = InputLimits::of(&p);
+    // The binding limit is the upper one: the limiting rotor is nearer thrust_max than 0.
+    let i = best.limiting_rotor - 1;
+    assert!(limits.upper[i] - best.hover_input[i] < best.hover_input[i] - limits.lower[i]);
+    let b2 = crate::allocation::kernel_basis(&alloc.f2);
+    let mg = p.mass * p.gravity;
+    let mut rng = Rng(11);
+    for _ in 0..2000 {
+        let c = DVector::from_iterator(b2.ncols(), (0..b2.ncols()).map(|_| rng.range(-1.0, 1.0)));
+        let u = &b2 * c;
+        let u = &u * (mg / (&alloc.f1 * &u).norm());
+        for u in [u.clone(), -u] {
+            assert!(
+                limits.margin(&u).0 <= best.margin + 1e-6,
+                "a sample beats the search"
+            );
+        }
+    }
+}
+
+/// The hover residual is relative (moment / (σ_max(F2) ‖u‖), force / mg): at round-off also for a
+/// 100-tonne version of the thesis platform, whose moments are of order 10⁷ N m.
+#[test]
+fn the_hover_residual_is_relative_at_any_scale() {
+    let layout = Layout {
+        n: 4,
+        arm_length: 5.25,
+        phi_deg: 0.0,
+        alpha_deg: 35.0,
+        beta_deg: 25.0,
+        thrust_coefficient: 0.01,
+        drag_coefficient: 0.002,
+        directions: None,
+        thrust_min: 0.0,
+        thrust_max: f64::INFINITY,
+    };
+    let j = Matrix3::from_diagonal(&Vector3::new(5e3, 5.2e3, 8e3));
+    let p = Platform::from_layout("heavy", 1e5, j, 9.81, &layout).unwrap();
+    let s = hover_direction(&p, &Allocation::new(&p)).unwrap();
+    assert!(s.residual < 1e-12, "{}", s.residual);
+}
+
+/// (4.8) with one rotor's thrust_max (4.0 N) below its share of the hover thrust (≈ 4.4 N): dim ker F2
+/// = 3 leaves room to redistribute, so the margin LP must keep rotor 1 under its own upper limit
+/// while the others take up the rest; the search still beats every sampled zero-moment input.
+#[test]
+fn the_margin_search_respects_one_binding_upper_limit() {
+    let y = example("y_hexarotor");
+    let mut rotors = y.rotors.clone();
+    rotors[0].thrust_max = 4.0;
+    let p = Platform::new(
+        "Y hexarotor, rotor 1 limited",
+        y.mass,
+        y.inertia,
+        y.gravity,
+        rotors,
+    )
+    .unwrap();
+    let alloc = Allocation::new(&p);
+    let full = hover_direction(&y, &Allocation::new(&y)).unwrap();
+    assert!(full.hover_input[0] * y.rotors[0].thrust_coefficient > 4.0);
+    let best = hover_direction(&p, &alloc).unwrap();
+    let thrust_1 = best.hover_input[0] * p.rotors[0].thrust_coefficient;
+    assert!(
+        best.within_limits && thrust_1 < 4.0,
+        "{thrust_1} N, margin {}",
+        best.margin
+    );
+    let limits = InputLimits::of(&p);
+    let b2 = crate::allocation::kernel_basis(&alloc.f2);
+    let mg = p.mass * p.gravity;
+    let mut rng = Rng(13);
+    for _ in 0..2000 {
+        let c = DVector::from_iterator(b2.ncols(), (0..b2.ncols()).map(|_| rng.range(-1.0, 1.0)));
+        let u = &b2 * c;
+        let u = &u * (mg / (&alloc.f1 * &u).norm());
+        for u in [u.clone(), -u] {
+            assert!(
+                limits.margin(&u).0 <= best.margin + 1e-6,
+                "a sample beats the search"
+            );
+        }
+    }
+}
+
+/// (4.8) on the flat standard hexarotor with unequal thrust_max (5–7 N against ≈ 4.1 N of hover thrust
+/// each): every rotor is nearer its upper limit than 0, so the margin is set by the upper limits. rank F
+/// = 4 < 6 leaves the margin LP two free directions at the hover force (on a tilted hexarotor u would be
+/// fixed by the force and the LP's limit rows would not matter), and no point of a dense grid of
+/// zero-moment hover inputs (u = B2 c scaled to ‖F1 u‖ = mg, c on a 20,000-point sphere) beats the search.
+#[test]
+fn the_margin_search_beats_a_dense_grid_when_unequal_upper_limits_bind() {
+    let y = example("standard_hexarotor");
+    let mut rotors = y.rotors.clone();
+    for (r, t) in rotors.iter_mut().zip([5.0, 6.0, 6.5, 5.5, 7.0, 6.0]) {
+        r.thrust_max = t;
+    }
+    let p = Platform::new(
+        "Y hexarotor, unequal limits",
+        y.mass,
+        y.inertia,
+        y.gravity,
+        rotors,
+    )
+    .unwrap();
+    let alloc = Allocation::new(&p);
+    let best = hover_direction(&p, &alloc).unwrap();
+    let limits = InputLimits::of(&p);
+    for i in 0..6 {
+        let u = best.hover_input[i];
+        assert!(limits.upper[i] - u < u - limits.lower[i], "rotor {}", i + 1);
+    }
+    let b2 = crate::allocation::kernel_basis(&alloc.f2);
+    assert_eq!(b2.ncols(), 3);
+    let mg = p.mass * p.gravity;
+    let count = 20_000;
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let mut grid_best = f64::NEG_INFINITY;
+    for k in 0..count {
+        let z = 1.0 - 2.0 * (k as f64 + 0.5) / count as f64;
+        let r = (1.0 - z * z).sqrt();
+        let a = golden * k as f64;
+        let u = &b2 * DVector::from_vec(vec![r * a.cos(), r * a.sin(), z]);
+        let u = &u * (mg / (&alloc.f1 * &u).norm());
+        for u in [u.clone(), -u] {
+            grid_best = grid_best.max(limits.margin(&u).0);
+        }
+    }
+    assert!(
+        grid_best <= best.margin + 1e-6,
+        "grid {grid_best} > search {}",
+        best.margin
+    );
+    assert!(
+        grid_best > best.margin - 0.01,
+        "the grid is dense: {grid_best} vs {}",
+        best.margin
+    );
+}
+
+/// An unlimited rotor (thrust_max absent) survives `to_toml` → `from_toml` as unlimited, and so does the
+/// hover analysis: with c_f = 1, f64::MAX / c_f read back as a finite input range used to make the
+/// platform not hoverable.
+#[test]
+fn an_unlimited_platform_round_trips_through_toml_with_its_hover() {
+    let layout = Layout {
+        n: 4,
+        arm_length: 0.4,
+        phi_deg: 0.0,
+        alpha_deg: 10.0,
+        beta_deg: 0.0,
+        thrust_coefficient: 1.0,
+        drag_coefficient: 0.2,
+        directions: None,
+        thrust_min: 0.0,
+        thrust_max: f64::INFINITY,
+    };
+    let j = Matrix3::from_diagonal(&Vector3::new(0.03, 0.03, 0.05));
+    let p = Platform::from_layout("c_f = 1", 2.5, j, 9.81, &layout).unwrap();
+    let back = Platform::from_toml(&p.to_toml()).unwrap();
+    assert_eq!(back.rotors, p.rotors);
+    let (a, b) = (Analysis::of(&p), Analysis::of(&back));
+    assert!(a.hover.statically_hoverable);
+    assert_eq!(a.hover, b.hover);
+}
