@@ -1,11 +1,12 @@
 //! Issue 14: one interval closed-loop evaluation (and one interval-dual Jacobian enclosure) against the
-//! f64 evaluation, in the Cayley chart; one box test of the region's branch-and-bound.
+//! f64 evaluation, in the Cayley chart, and one interval hyper-dual Hessian enclosure (the
+//! second-order boxes of the region).
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use model::chart::ChartLoop;
-use model::interval::interval;
+use model::interval::{IvHess, interval};
 use model::{HoverController, Reference};
 use nalgebra::{SVector, Vector3};
 
@@ -24,6 +25,15 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("interval_dual12_jacobian", |bn| {
         bn.iter(|| l.jacobian_enclosure(black_box(&b)))
+    });
+    let (hc, hr, hq): (HoverController<IvHess>, Reference<IvHess>, _) = (
+        l.controller.cast(),
+        l.reference.cast(),
+        l.r_eq.map(model::lift::<IvHess>),
+    );
+    let xh = SVector::<IvHess, 12>::from_fn(|i, _| IvHess::variable(b[i], i));
+    g.bench_function("interval_hess12_hessian", |bn| {
+        bn.iter(|| model::chart::chart_field(&hc, &hr, &hq, black_box(&xh)))
     });
     g.finish();
 }
