@@ -432,13 +432,7 @@ impl Platform {
     fn validate(&self) -> Result<(), ModelError> {
         check_range("mass", self.mass, scales::MASS, "kg")?;
         check_range("gravity", self.gravity, scales::GRAVITY, "m/s²")?;
-        if !(self.mass * self.gravity).is_finite() {
-            return Err(ModelError::invalid(
-                "gravity",
-                format!("m g must be finite (mass = {})", self.mass),
-                self.gravity,
-            ));
-        }
+        // m g is then ≤ 1e9: finite, so no check of its own (one that could not fail was removed).
         validate_inertia(&self.inertia)?;
         if self.rotors.is_empty() {
             return Err(ModelError::invalid(
