@@ -12,8 +12,32 @@ fn holds(id: &str, weakened: bool, x: &fuzz::ErrorState, setup: &Setup) -> bool 
     !claim(id).unwrap().evaluate(setup, &p, weakened).violated()
 }
 
+/// The steps of a claim's proof chain at x that fail, by name.
+fn failing_steps(id: &str, x: &fuzz::ErrorState, setup: &Setup, only_eq: bool) -> Vec<&'static str> {
+    let p = Point::new(setup, x);
+    let v = claim(id).unwrap().evaluate(setup, &p, false);
+    v.steps
+        .iter()
+        .filter(|s| !only_eq || s.relation == fuzz::Relation::Eq)
+        .filter(|s| s.violated())
+        .map(|s| s.name)
+        .collect()
+}
+
 proptest! {
     #![proptest_config(Config { cases: 200, failure_persistence: None, ..Config::default() })]
+
+    /// (6.21), (6.22): the expansions of V̇1 and V̇2 from the vectors equal the exact rates (identities),
+    /// and every step of the (6.28) chain — (6.23)–(6.26), the spurious and X terms, the display before
+    /// (6.28) — holds on 𝒟.
+    #[test]
+    fn the_rate_chains_hold_on_d(x in region_states(&Setup::thesis().unwrap())) {
+        let setup = Setup::thesis().unwrap();
+        let f = failing_steps("(6.28)", &x, &setup, false);
+        prop_assert!(f.is_empty(), "(6.28) chain at {x:?}: {f:?}");
+        let f = failing_steps("(6.37)", &x, &setup, true);
+        prop_assert!(f.is_empty(), "(6.37) identities at {x:?}: {f:?}");
+    }
 
     #[test]
     fn attitude_and_norm_bounds_hold_on_d(x in region_states(&Setup::thesis().unwrap())) {
