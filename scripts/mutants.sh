@@ -77,6 +77,8 @@ run() {
   "${mutants[@]}" -p "$crate" "${excludes[@]}" --baseline=skip --timeout 300 --build-timeout 900 \
       --output "$dir" $files "${targets[@]}" "${res[@]}" \
       -E 'delete field' -- "$@" > "$dir/log.txt" 2>&1 || true
+  # (-E 'delete field' was meant to drop unlisted delete-field mutants that -F pulls in; it does not:
+  # they are still run — seen 2026-12-16 night. Harmless: the tally counts what ran.)
 }
 
 for file in $(cut -f1 "$out/sample.tsv" | sort -u); do
@@ -95,7 +97,9 @@ for file in $(cut -f1 "$out/sample.tsv" | sort -u); do
   echo "$(date -u +%T) $file: $(cat "$dir"/mutants.out/{caught,missed,timeout,unviable}.txt 2>/dev/null | wc -l) done"
 done
 
-# Pass 2: the missed, with the whole suite.
+# Pass 2: the missed, with the whole suite — only for verify: for model, bounds and fuzz pass 1 already
+# ran the crate's whole suite, so pass 2 would repeat it.
+[ "$crate" = verify ] || { python3 "$root/scripts/mutants_tally.py" "$out"; exit 0; }
 dir=$out/pass2; mkdir -p "$dir"
 cat "$out"/pass1/*/mutants.out/missed.txt 2>/dev/null | sed 's/^\(.*\)$/\1/' > "$dir/names.txt" || true
 if [ -s "$dir/names.txt" ] && [ ! -f "$dir/mutants.out/outcomes.json" ]; then
