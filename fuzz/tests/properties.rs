@@ -13,7 +13,12 @@ fn holds(id: &str, weakened: bool, x: &fuzz::ErrorState, setup: &Setup) -> bool 
 }
 
 /// The steps of a claim's proof chain at x that fail, by name.
-fn failing_steps(id: &str, x: &fuzz::ErrorState, setup: &Setup, only_eq: bool) -> Vec<&'static str> {
+fn failing_steps(
+    id: &str,
+    x: &fuzz::ErrorState,
+    setup: &Setup,
+    only_eq: bool,
+) -> Vec<&'static str> {
     let p = Point::new(setup, x);
     let v = claim(id).unwrap().evaluate(setup, &p, false);
     v.steps
