@@ -518,20 +518,7 @@ fn margin_search_beats_sampled_inputs_when_the_upper_limits_bind() {
     // The binding limit is the upper one: the limiting rotor is nearer thrust_max than 0.
     let i = best.limiting_rotor - 1;
     assert!(limits.upper[i] - best.hover_input[i] < best.hover_input[i] - limits.lower[i]);
-    let b2 = crate::allocation::kernel_basis(&alloc.f2);
-    let mg = p.mass * p.gravity;
-    let mut rng = Rng(11);
-    for _ in 0..2000 {
-        let c = DVector::from_iterator(b2.ncols(), (0..b2.ncols()).map(|_| rng.range(-1.0, 1.0)));
-        let u = &b2 * c;
-        let u = &u * (mg / (&alloc.f1 * &u).norm());
-        for u in [u.clone(), -u] {
-            assert!(
-                limits.margin(&u).0 <= best.margin + 1e-6,
-                "a sample beats the search"
-            );
-        }
-    }
+    no_sampled_hover_input_beats(&p, &alloc, &limits, best.margin, 11);
 }
 
 /// The hover residual is relative (moment / (σ_max(F2) ‖u‖), force / mg): at round-off also for a
@@ -583,20 +570,7 @@ fn the_margin_search_respects_one_binding_upper_limit() {
         best.margin
     );
     let limits = InputLimits::of(&p);
-    let b2 = crate::allocation::kernel_basis(&alloc.f2);
-    let mg = p.mass * p.gravity;
-    let mut rng = Rng(13);
-    for _ in 0..2000 {
-        let c = DVector::from_iterator(b2.ncols(), (0..b2.ncols()).map(|_| rng.range(-1.0, 1.0)));
-        let u = &b2 * c;
-        let u = &u * (mg / (&alloc.f1 * &u).norm());
-        for u in [u.clone(), -u] {
-            assert!(
-                limits.margin(&u).0 <= best.margin + 1e-6,
-                "a sample beats the search"
-            );
-        }
-    }
+    no_sampled_hover_input_beats(&p, &alloc, &limits, best.margin, 13);
 }
 
 /// (4.8) on the flat standard hexarotor with unequal thrust_max (5–7 N against ≈ 4.1 N of hover thrust
@@ -678,4 +652,29 @@ fn an_unlimited_platform_round_trips_through_toml_with_its_hover() {
     let (a, b) = (Analysis::of(&p), Analysis::of(&back));
     assert!(a.hover.statically_hoverable);
     assert_eq!(a.hover, b.hover);
+}
+
+/// (4.8): 2,000 random zero-moment hover inputs u = B2 c (scaled to ‖F1 u‖ = mg, both signs) have no
+/// larger margin than the search's `margin`.
+fn no_sampled_hover_input_beats(
+    p: &Platform,
+    alloc: &Allocation,
+    limits: &InputLimits,
+    margin: f64,
+    seed: u64,
+) {
+    let b2 = crate::allocation::kernel_basis(&alloc.f2);
+    let mg = p.mass * p.gravity;
+    let mut rng = Rng(seed);
+    for _ in 0..2000 {
+        let c = DVector::from_iterator(b2.ncols(), (0..b2.ncols()).map(|_| rng.range(-1.0, 1.0)));
+        let u = &b2 * c;
+        let u = &u * (mg / (&alloc.f1 * &u).norm());
+        for u in [u.clone(), -u] {
+            assert!(
+                limits.margin(&u).0 <= margin + 1e-6,
+                "a sample beats the search"
+            );
+        }
+    }
 }
