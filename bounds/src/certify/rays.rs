@@ -328,40 +328,9 @@ pub fn largest_ray_level(
     ray: &RayOptions,
     progress: &dyn Fn(usize),
 ) -> Option<RayRegion> {
-    let run = |c: f64| certify_rays(rs, c, opts, ray, progress);
-    let mut best: Option<RayRegion> = None;
-    let mut c = c0;
-    let mut fail: Option<f64> = None;
-    for _ in 0..60 {
-        match run(c) {
-            Some(r) => {
-                best = Some(r);
-                c *= 4.0;
-            }
-            None => {
-                fail = Some(c);
-                if best.is_some() {
-                    break;
-                }
-                c /= 4.0;
-            }
-        }
-        if best.is_some() && fail.is_some() {
-            break;
-        }
-    }
-    let (mut lo, mut hi) = (best.as_ref()?.c, fail?);
-    for _ in 0..opts.bisection_steps {
-        let mid = (lo * hi).sqrt();
-        match run(mid) {
-            Some(r) => {
-                lo = mid;
-                best = Some(r);
-            }
-            None => hi = mid,
-        }
-    }
-    best
+    super::region::largest_closing_level(c0, opts.bisection_steps, |c| {
+        certify_rays(rs, c, opts, ray, progress)
+    })
 }
 
 #[cfg(test)]

@@ -302,14 +302,26 @@ pub fn largest_level(
     opts: &RegionOptions,
     progress: &dyn Fn(usize),
 ) -> Option<Region> {
-    let mut best: Option<Region> = None;
+    largest_closing_level(c0, opts.bisection_steps, |c| {
+        certify_level(w, c, opts, progress)
+    })
+}
+
+/// The largest level at which `run` closes: bracketing ×4 from `c0` (up while it closes, down while it
+/// does not), then `bisection_steps` bisections on log c; the result of the largest level that closed.
+/// Shared by the box search and the experimental ray search ([`super::rays`]).
+pub fn largest_closing_level<R>(
+    c0: f64,
+    bisection_steps: usize,
+    mut run: impl FnMut(f64) -> Option<R>,
+) -> Option<R> {
+    let mut best: Option<(f64, R)> = None;
     let mut c = c0;
     let mut fail: Option<f64> = None;
-    // Bracket: grow from c0 while it closes, shrink while it does not.
     for _ in 0..60 {
-        match certify_level(w, c, opts, progress) {
+        match run(c) {
             Some(r) => {
-                best = Some(r);
+                best = Some((c, r));
                 c *= 4.0;
             }
             None => {
@@ -324,16 +336,16 @@ pub fn largest_level(
             break;
         }
     }
-    let (mut lo, mut hi) = (best.as_ref()?.c, fail?);
-    for _ in 0..opts.bisection_steps {
+    let (mut lo, mut hi) = (best.as_ref()?.0, fail?);
+    for _ in 0..bisection_steps {
         let mid = (lo * hi).sqrt();
-        match certify_level(w, mid, opts, progress) {
+        match run(mid) {
             Some(r) => {
                 lo = mid;
-                best = Some(r);
+                best = Some((mid, r));
             }
             None => hi = mid,
         }
     }
-    best
+    best.map(|(_, r)| r)
 }
