@@ -28,6 +28,7 @@ use num_traits::{FromPrimitive, Num, One, Signed, Zero};
 use simba::scalar::{ComplexField, Field, RealField, SubsetOf};
 use simba::simd::{PrimitiveSimdValue, SimdValue};
 
+use super::jet::second_order_kinks;
 use super::ops::{decide, decided_cmp, enclosure_order, zero_interval};
 use super::traits::{enclosure_real_field, from_integer, interval_or_entire, unsupported};
 use super::{point, record_domain, record_undecided, record_unsupported};
@@ -207,58 +208,14 @@ impl IvHess {
         self.compose(r, f1, f2)
     }
 
-    /// |x| where the sign is decided on the box; an undecided event otherwise (a kink).
-    pub fn iabs(self) -> Self {
-        if self.v.inf() > 0.0 || (self.v.inf() >= 0.0 && self.is_exact_zero()) {
-            self
-        } else if self.v.sup() < 0.0 {
-            -self
-        } else {
-            record_undecided();
-            Self::value_only(self.v.abs())
-        }
-    }
-
     /// Value and every derivative are the singleton {0}.
     fn is_exact_zero(&self) -> bool {
         let z = |i: &Interval| i.is_singleton() && i.inf() == 0.0;
         z(&self.v) && self.g.iter().all(z) && self.h.iter().all(z)
     }
-
-    /// max(a, b) where one operand is decided strictly larger on the box; an undecided event otherwise.
-    pub fn imax(self, o: Self) -> Self {
-        if self.v.inf() > o.v.sup() {
-            self
-        } else if o.v.inf() > self.v.sup() {
-            o
-        } else {
-            record_undecided();
-            Self::value_only(self.v.max(o.v))
-        }
-    }
-
-    /// min(a, b), as [`IvHess::imax`].
-    pub fn imin(self, o: Self) -> Self {
-        -((-self).imax(-o))
-    }
-
-    /// √ only where the value enclosure is > 0 (an undecided event when it straddles 0).
-    fn try_isqrt(self) -> Option<Self> {
-        if self.v.inf() > 0.0 {
-            Some(self.isqrt())
-        } else {
-            if self.v.sup() >= 0.0 {
-                record_undecided();
-            }
-            None
-        }
-    }
-
-    /// copysign with an undecided sign: the hull of ±|x|, derivatives unknown.
-    fn sign_undecided(a: Self) -> Self {
-        Self::value_only(a.v.convex_hull(-a.v))
-    }
 }
+
+second_order_kinks!(IvHess);
 
 impl Add for IvHess {
     type Output = Self;

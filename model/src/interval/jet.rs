@@ -26,6 +26,63 @@ use inari::Interval;
 use super::ops::{decide, decided_cmp, enclosure_order};
 use super::{point, record_domain, record_undecided, record_unsupported};
 
+/// The operations whose second-order form exists only away from a kink, written once for the
+/// second-order scalars `$t` ([`Jet2`], [`super::IvHess`]): abs, max, min decided on the whole box (an
+/// *undecided* event and unknown derivatives otherwise), √ only of an enclosure > 0, copysign with an
+/// undecided sign. `$t` has a value field `v` and the methods `value_only`, `is_exact_zero`, `isqrt`.
+macro_rules! second_order_kinks {
+    ($t:ty) => {
+        impl $t {
+            /// |x| where the sign is decided on the box; an undecided event otherwise (a kink).
+            pub fn iabs(self) -> Self {
+                if self.v.inf() > 0.0 || (self.v.inf() >= 0.0 && self.is_exact_zero()) {
+                    self
+                } else if self.v.sup() < 0.0 {
+                    -self
+                } else {
+                    record_undecided();
+                    <$t>::value_only(self.v.abs())
+                }
+            }
+
+            /// max(a, b) where one operand is decided strictly larger on the box; an undecided event otherwise.
+            pub fn imax(self, o: Self) -> Self {
+                if self.v.inf() > o.v.sup() {
+                    self
+                } else if o.v.inf() > self.v.sup() {
+                    o
+                } else {
+                    record_undecided();
+                    <$t>::value_only(self.v.max(o.v))
+                }
+            }
+
+            /// min(a, b), as `imax`.
+            pub fn imin(self, o: Self) -> Self {
+                -((-self).imax(-o))
+            }
+
+            /// √ only where the value enclosure is > 0 (an undecided event when it straddles 0).
+            pub(super) fn try_isqrt(self) -> Option<Self> {
+                if self.v.inf() > 0.0 {
+                    Some(self.isqrt())
+                } else {
+                    if self.v.sup() >= 0.0 {
+                        record_undecided();
+                    }
+                    None
+                }
+            }
+
+            /// copysign with an undecided sign: the hull of ±|x|, derivatives unknown.
+            pub(super) fn sign_undecided(a: Self) -> Self {
+                <$t>::value_only(a.v.convex_hull(-a.v))
+            }
+        }
+    };
+}
+pub(super) use second_order_kinks;
+
 /// Enclosures of g, Dg·u and ½D²g[u, u] over a box of base points and directions.
 #[derive(Clone, Copy, Debug)]
 pub struct Jet2 {
@@ -130,49 +187,17 @@ impl Jet2 {
         Jet2::from_f64(1.0) / self
     }
 
-    /// |x| where the sign is decided on the box; an undecided event otherwise (a kink).
-    pub fn iabs(self) -> Self {
-        if self.v.inf() > 0.0 || (self.v.inf() >= 0.0 && self.is_zero_jet()) {
-            self
-        } else if self.v.sup() < 0.0 {
-            -self
-        } else {
-            record_undecided();
-            Jet2 {
-                v: self.v.abs(),
-                d1: Interval::ENTIRE,
-                d2: Interval::ENTIRE,
-            }
+    /// The value kept, both derivatives unknown (a kink inside the box).
+    fn value_only(v: Interval) -> Self {
+        Jet2 {
+            v,
+            d1: Interval::ENTIRE,
+            d2: Interval::ENTIRE,
         }
-    }
-
-    fn is_zero_jet(&self) -> bool {
-        [self.v, self.d1, self.d2]
-            .iter()
-            .all(|i| i.is_singleton() && i.inf() == 0.0)
-    }
-
-    /// max(a, b) where one operand is decided strictly larger on the box; an undecided event otherwise.
-    pub fn imax(self, o: Self) -> Self {
-        if self.v.inf() > o.v.sup() {
-            self
-        } else if o.v.inf() > self.v.sup() {
-            o
-        } else {
-            record_undecided();
-            Jet2 {
-                v: self.v.max(o.v),
-                d1: Interval::ENTIRE,
-                d2: Interval::ENTIRE,
-            }
-        }
-    }
-
-    /// min(a, b), as [`Jet2::imax`].
-    pub fn imin(self, o: Self) -> Self {
-        -((-self).imax(-o))
     }
 }
+
+second_order_kinks!(Jet2);
 
 impl Add for Jet2 {
     type Output = Self;

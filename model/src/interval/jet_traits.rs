@@ -1,6 +1,6 @@
 //! The trait glue that makes [`Jet2`] a `nalgebra::RealField` (hence a [`crate::Real`]): the one
-//! glue of `traits` ([`super::traits::enclosure_real_field`]), and the three operations in which a
-//! second-order jet differs from an interval dual number.
+//! glue of `traits` ([`super::traits::enclosure_real_field`]) and `is_exact_zero`; the operations in which a
+//! second-order jet differs from an interval dual number are `super::jet::second_order_kinks`.
 //!
 //! Everything algebraic (+ − × ÷, sqrt, abs, min, max, clamp, powi, hypot, mul_add) is enclosed
 //! soundly; every transcendental or rounding function is *unsupported* (an event, the entire line).
@@ -23,31 +23,9 @@ enclosure_real_field!([] Jet2);
 
 impl Jet2 {
     /// Value and both derivatives are the singleton {0}.
-    fn is_exact_zero(&self) -> bool {
+    pub(super) fn is_exact_zero(&self) -> bool {
         [self.v, self.d1, self.d2]
             .iter()
             .all(|i| i.is_singleton() && i.inf() == 0.0)
-    }
-
-    /// √ only where the value enclosure is > 0: the second-order form needs √ differentiable on the
-    /// whole box, so an enclosure reaching 0 gives `None` (and an undecided event when it straddles).
-    fn try_isqrt(self) -> Option<Self> {
-        if self.v.inf() > 0.0 {
-            Some(self.isqrt())
-        } else {
-            if self.v.sup() >= 0.0 {
-                record_undecided();
-            }
-            None
-        }
-    }
-
-    /// copysign with an undecided sign: the hull of ±|x|, derivatives unknown.
-    fn sign_undecided(a: Self) -> Self {
-        Jet2 {
-            v: a.v.convex_hull(-a.v),
-            d1: Interval::ENTIRE,
-            d2: Interval::ENTIRE,
-        }
     }
 }
