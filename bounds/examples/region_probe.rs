@@ -49,7 +49,9 @@ fn main() {
         chart: &chart,
         lt: cert.les.l.transpose(),
     };
-    let lam = s.lambda;
+    // PROBE_LAMBDA overrides λ of the point-wise tests (0: the sampled level's criterion V̇ < 0).
+    let lam = std::env::var("PROBE_LAMBDA").map_or(s.lambda, |v| v.parse().unwrap());
+    let rays: usize = std::env::var("RAYS").map_or(40, |v| v.parse().unwrap());
     // Point-wise tests along random rays: r_mat = largest r where the exact mean-value matrix
     // M(ru) + M(ru)ᵀ + λI ≺ 0 (the matrix test with infinitely small boxes), r_quad = largest r where
     // V̇ + λV < 0 (what a direction-aware test could reach).
@@ -71,7 +73,7 @@ fn main() {
     let rc = s.c.sqrt();
     let mut worst_mat = f64::INFINITY;
     let mut worst_quad = f64::INFINITY;
-    for ray in 0..40 {
+    for ray in 0..rays {
         let u = SVector::<f64, 12>::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
         let (mut r_mat, mut r_quad) = (0.0, 0.0);
         let (mut mat_ok, mut quad_ok) = (true, true);
@@ -110,7 +112,7 @@ fn main() {
         }
     }
     println!(
-        "over 40 rays: worst matrix r {:.3e} (c {:.3e}), worst quadratic r {:.3e} (c {:.3e})",
+        "over {rays} rays (λ {lam:.3e}): worst matrix r {:.3e} (c {:.3e}), worst quadratic r {:.3e} (c {:.3e})",
         worst_mat,
         worst_mat * worst_mat,
         worst_quad,

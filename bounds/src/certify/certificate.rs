@@ -9,11 +9,13 @@ use serde::{Deserialize, Serialize};
 
 use super::region::{Leaf, RegionOptions};
 
-/// The certificate format tag. /2 adds the leaf verdict `decreasing_second_order`.
-pub const FORMAT: &str = "hoverproof-certificate/2";
+/// The certificate format tag. /2 added the leaf verdict `decreasing_second_order`; /3 adds
+/// `equilibrium_box` (the LES claim is at the exact equilibrium in it, not at the f64 point x = 0).
+pub const FORMAT: &str = "hoverproof-certificate/3";
 
-/// Older tags the checker still reads (their files have no second-order leaves).
-pub const FORMATS_READ: &[&str] = &[FORMAT, "hoverproof-certificate/1"];
+/// The tags the checker reads. /1 and /2 are not among them: their LES claim was proved at the f64
+/// point x = 0, which is an equilibrium only up to rounding (re-certify to get a /3 file).
+pub const FORMATS_READ: &[&str] = &[FORMAT];
 
 /// A decimal string of an f64 that parses back to exactly it.
 pub fn exact(x: f64) -> String {
@@ -41,6 +43,9 @@ pub struct Certificate {
     pub reference_heading: [String; 3],
     /// R_eq = R_d at rest (row-major), the chart's base point.
     pub equilibrium_attitude: [[String; 3]; 3],
+    /// X* (chart coordinates, inf and sup per coordinate): the box in which the exact equilibrium x*
+    /// of the closed loop exists and is unique (Krawczyk: K(X*) ⊂ int X*); the LES claim is over X*.
+    pub equilibrium_box: EquilibriumBoxFile,
     /// L, lower triangular with positive diagonal (row-major); V(x) = xᵀ L Lᵀ x = ‖Lᵀx‖².
     pub lyapunov_factor: Vec<Vec<String>>,
     /// P = L Lᵀ rounded to f64 (information only: the certified matrix is L Lᵀ exactly).
@@ -68,6 +73,15 @@ pub struct Certificate {
     pub search: RegionOptions,
     /// FNV-1a 64 of the canonical JSON with this field empty, hex.
     pub content_hash: String,
+}
+
+/// The box X* = [lower, upper] (12 decimal strings each).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EquilibriumBoxFile {
+    /// inf of each coordinate.
+    pub lower: Vec<String>,
+    /// sup of each coordinate.
+    pub upper: Vec<String>,
 }
 
 /// FNV-1a, 64 bit.

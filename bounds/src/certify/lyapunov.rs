@@ -6,18 +6,27 @@
 //! exactly). AᵀP_V + P_V A ≺ 0 for every A in the enclosure is, by the congruence with L⁻¹, the same as
 //! N + Nᵀ ≺ 0 for the whitened Jacobian N = Lᵀ A L⁻ᵀ = Dh(0), which is proved with a margin by
 //! [`negative_definite_margin`].
+//!
+//! *At which point.* On the f64 data x = 0 is an equilibrium only up to rounding; the exact zero x* of
+//! the chart field is enclosed first (Krawczyk, [`crate::certified::equilibrium`]: it exists and is
+//! unique in a box X* of half-width ≈ 1e-13), and the Jacobian is enclosed over all of X*, so the proof
+//! holds at x* itself: "LES at hover" is a statement about the exact equilibrium.
 
+use inari::Interval;
 use model::chart::{ChartLoop, IntervalMatrix};
 use model::interval::point;
 use nalgebra::{DMatrix, DVector};
 
 use super::imat::{Mat, negative_definite_margin};
 use super::whitened::Whitened;
+use crate::certified::equilibrium::{EquilibriumBox, enclose_equilibrium};
 
 /// The outcome of the LES step.
 #[derive(Clone, Debug)]
 pub struct LocalStability {
-    /// The enclosure of the Jacobian at hover (chart coordinates).
+    /// The proved enclosure X* of the exact equilibrium x* (Krawczyk).
+    pub equilibrium: EquilibriumBox,
+    /// The enclosure of the Jacobian over X* (chart coordinates): it holds the Jacobian at x*.
     pub jacobian: IntervalMatrix,
     /// Q of the Lyapunov equation.
     pub q: Mat,
@@ -25,7 +34,7 @@ pub struct LocalStability {
     pub alpha: f64,
     /// The Cholesky factor L (lower triangular) of the Lyapunov solution; P_V = L Lᵀ.
     pub l: Mat,
-    /// A proven μ > 0 with N + Nᵀ ≼ −μ I on the enclosure of the whitened Jacobian N at hover.
+    /// A proven μ > 0 with N + Nᵀ ≼ −μ I on the enclosure of the whitened Jacobian N over X*.
     pub margin: f64,
 }
 
@@ -41,6 +50,8 @@ impl LocalStability {
 pub enum LesFailure {
     /// The interval evaluation at hover recorded an event.
     Evaluation(String),
+    /// No Krawczyk box proves an exact equilibrium near x = 0.
+    NoEquilibrium,
     /// The Lyapunov equation has no finite solution for the midpoint Jacobian.
     NoSolution,
     /// The Lyapunov solution is not positive definite (the Jacobian is not Hurwitz).
@@ -53,6 +64,10 @@ impl std::fmt::Display for LesFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             LesFailure::Evaluation(e) => write!(f, "the interval evaluation at hover failed: {e}"),
+            LesFailure::NoEquilibrium => write!(
+                f,
+                "no Krawczyk box proves an exact equilibrium of the closed loop near hover"
+            ),
             LesFailure::NoSolution => write!(f, "AᵀP + PA = −Q has no finite solution"),
             LesFailure::NotPositive => {
                 write!(
@@ -103,8 +118,10 @@ pub fn slowest_rate(a: &Mat) -> f64 {
 /// ≼ −2α I − L⁻¹QL⁻ᵀ in every direction (a uniform decay margin, which is what the region step
 /// spends on the nonlinearity). α = 0 is the plain Lyapunov equation.
 pub fn certify_les(chart: &ChartLoop, q: &Mat, alpha: f64) -> Result<LocalStability, LesFailure> {
-    let jacobian = chart
-        .jacobian_at_hover()
+    let equilibrium = enclose_equilibrium(chart).ok_or(LesFailure::NoEquilibrium)?;
+    let x_star = equilibrium.intervals();
+    let (_, jacobian) = chart
+        .jacobian_enclosure(&x_star)
         .map_err(|e| LesFailure::Evaluation(e.to_string()))?;
     let a = ChartLoop::midpoint(&jacobian);
     let p = solve_lyapunov(&(a + Mat::identity() * alpha), q).ok_or(LesFailure::NoSolution)?;
@@ -115,12 +132,17 @@ pub fn certify_les(chart: &ChartLoop, q: &Mat, alpha: f64) -> Result<LocalStabil
         chart,
         lt: l.transpose(),
     };
+    // Y* = Lᵀ X* (interval hull): x_of_y maps it onto a box that contains X*.
+    let y_star: [Interval; 12] = std::array::from_fn(|i| {
+        (i..12).fold(point(0.0), |acc, j| acc + point(w.lt[(i, j)]) * x_star[j])
+    });
     let n = w
-        .dh_enclosure(&[point(0.0); 12])
+        .dh_enclosure(&y_star)
         .map_err(|e| LesFailure::Evaluation(e.to_string()))?;
     let s: IntervalMatrix = std::array::from_fn(|i| std::array::from_fn(|j| n[i][j] + n[j][i]));
     let margin = negative_definite_margin(&s).ok_or(LesFailure::NotDecreasing)?;
     Ok(LocalStability {
+        equilibrium,
         jacobian,
         q: *q,
         alpha,

@@ -24,7 +24,7 @@ use model::{Allocation, Gains, HoverController, HoverDirection, Platform, Refere
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use serde::Serialize;
 
-use certificate::{Certificate, FORMAT, exact};
+use certificate::{Certificate, EquilibriumBoxFile, FORMAT, exact};
 use imat::Mat;
 use lyapunov::{LesFailure, LocalStability, certify_les};
 use region::{Region, RegionOptions, largest_level};
@@ -132,6 +132,10 @@ pub struct RegionSummary {
     pub inner_radius: f64,
     /// μ_LES.
     pub les_margin: f64,
+    /// δ: the exact equilibrium lies in x̃ + [−δ, δ]¹² (Krawczyk), ‖x̃‖∞ = `equilibrium_offset`.
+    pub equilibrium_radius: f64,
+    /// ‖x̃‖∞: the distance of the Krawczyk box's centre from the chart origin.
+    pub equilibrium_offset: f64,
     /// How P was chosen (Q of the Lyapunov equation), in words.
     pub p_choice: String,
     /// The sampled level ([`sampling`]) with the same P and closed loop, if computed.
@@ -241,6 +245,8 @@ pub fn certify(
         boxes_examined: region.boxes_examined,
         inner_radius: region.inner_radius,
         les_margin: les.margin,
+        equilibrium_radius: les.equilibrium.test.radius,
+        equilibrium_offset: les.equilibrium.centre_offset,
         p_choice,
         sampled: None,
         ratio: None,
@@ -296,13 +302,18 @@ fn build_certificate(
         claim: "V(x) = |L^T x|^2 satisfies dV/dt <= -lambda V for the closed loop (2.22) under (5.4)-(5.17) \
             with rotor saturation (continuous time) on { inner_radius^2 <= V <= c }; hence { V <= c } is \
             forward invariant and V decays at least like exp(-lambda t) until V <= inner_radius^2; \
-            the Jacobian at hover satisfies A^T P + P A < 0 with P = L L^T (LES)"
+            the exact equilibrium x* of the closed loop exists and is unique in equilibrium_box, and the \
+            Jacobian A at every point of that box satisfies A^T P + P A < 0 with P = L L^T (LES of x*)"
             .into(),
         platform_toml: platform.to_toml(),
         gains: [exact(gains.kp), exact(gains.kv), exact(gains.kr), exact(gains.kw)],
         reference_position: strings3(&chart.reference.position),
         reference_heading: strings3(&chart.reference.heading),
         equilibrium_attitude: std::array::from_fn(|i| std::array::from_fn(|j| exact(chart.r_eq[(i, j)]))),
+        equilibrium_box: EquilibriumBoxFile {
+            lower: les.equilibrium.lower.iter().map(|x| exact(*x)).collect(),
+            upper: les.equilibrium.upper.iter().map(|x| exact(*x)).collect(),
+        },
         lyapunov_factor: mat(&les.l),
         p_rounded: mat(&les.p()),
         q_diagonal: les.q.diagonal().iter().map(|x| exact(*x)).collect(),

@@ -6,6 +6,21 @@ fn thesis_les_is_certified() {
     let chart = ChartLoop::new(&c, &Reference::hover_at(Vector3::zeros()));
     let les = certify_les(&chart, &Mat::identity(), 0.0).expect("LES certificate");
     assert!(les.margin > 0.0);
+    // The Jacobian is enclosed over the Krawczyk box X* of the exact equilibrium: it holds the
+    // Jacobian at the box's centre, and X* is tiny, so the enclosure is thin (rounding and δ only).
+    assert!(les.equilibrium.test.contained && les.equilibrium.test.radius < 1e-11);
+    let centre: [inari::Interval; 12] =
+        std::array::from_fn(|i| model::interval::point(les.equilibrium.test.centre[i]));
+    let (_, at_centre) = chart.jacobian_enclosure(&centre).unwrap();
+    let mut width = 0.0f64;
+    for i in 0..12 {
+        for j in 0..12 {
+            assert!(at_centre[i][j].subset(les.jacobian[i][j]), "({i}, {j})");
+            width = width.max(les.jacobian[i][j].wid());
+        }
+    }
+    eprintln!("largest entry width of the Jacobian over X*: {width:.2e}");
+    assert!(width < 1e-6, "{width}");
 }
 
 #[test]

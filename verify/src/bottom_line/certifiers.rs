@@ -15,8 +15,15 @@ pub fn region_of_attraction(ctx: &AuditContext) -> Option<CertifiedLine> {
         Ok(c) => {
             let s = &c.summary;
             format!(
-                "LES at hover: certified (P ≻ 0, AᵀP + PA ≺ 0 for every A in a rigorous interval enclosure, margin {:.3}); certified region of attraction {{ρ² ≤ V ≤ c}}, c = {:.3e}: at rest an attitude error up to {:.4}° or a position error up to {:.3e} m returns to hover, V decaying at rate ≥ {:.3} 1/s ({} boxes; small audit budget — `hoverproof certify` for the full run, `hoverproof check` to re-verify)",
-                s.les_margin, s.c, s.attitude_error_deg, s.position_error_m, s.lambda, s.boxes
+                "LES at hover: certified (the exact equilibrium exists and is unique in a box of half-width {:.1e} — Krawczyk; P ≻ 0 and AᵀP + PA ≺ 0 for every A in a rigorous interval enclosure of the Jacobian over that box, margin {:.3}); certified region of attraction {{ρ² ≤ V ≤ c}}, c = {:.3e}: at rest an attitude error up to {:.4}° or a position error up to {:.3e} m decays, V at rate ≥ {:.3} 1/s, until V ≤ ρ² = {:.1e} ({} boxes; small audit budget — `hoverproof certify` for the full run, `hoverproof check` to re-verify)",
+                s.equilibrium_radius,
+                s.les_margin,
+                s.c,
+                s.attitude_error_deg,
+                s.position_error_m,
+                s.lambda,
+                s.inner_radius * s.inner_radius,
+                s.boxes
             )
         }
         Err(e) => format!("no certificate of LES at hover: {e}"),

@@ -1,7 +1,8 @@
 //! The independent checker of certificate files (issue 14): re-verifies a certificate from the file
 //! alone, by a route that shares with the certifier only the model's closed loop itself.
 //!
-//! Differences from `bounds::certify` on purpose: the LES step is checked in chart coordinates on
+//! Differences from `bounds::certify` on purpose: the exact equilibrium's box is re-proved by this
+//! module's own Krawczyk test (its own centre and preconditioner); the LES step is checked in chart coordinates on
 //! AᵀP + PA with P = L Lᵀ enclosed entrywise (the certifier works on the whitened Jacobian); every
 //! definiteness test is on the midpoint minus a rigorous diagonal (Collatz–Wielandt) radius from this
 //! module's own entrywise radius, proved by a floating-point Cholesky factor and a rigorous residual
@@ -52,20 +53,37 @@ pub(crate) fn fail(step: &'static str, detail: impl Into<String>) -> CheckError 
 pub fn check_file(path: &Path) -> Result<CheckedValues, CheckError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CheckError::Unreadable(format!("{}: {e}", path.display())))?;
+    // The format tag first: an older file lacks fields of this one, and "missing field" would hide why.
+    let tag = serde_json::from_str::<serde_json::Value>(&text)
+        .ok()
+        .and_then(|v| v.get("format").and_then(|f| f.as_str()).map(str::to_owned));
+    if let Some(tag) = tag {
+        check_format(&tag)?;
+    }
     let cert: Certificate = serde_json::from_str(&text)
         .map_err(|e| CheckError::Unreadable(format!("{}: {e}", path.display())))?;
     check(&cert)
 }
 
+fn check_format(tag: &str) -> Result<(), CheckError> {
+    if FORMATS_READ.contains(&tag) {
+        return Ok(());
+    }
+    let why = if tag.starts_with("hoverproof-certificate/") {
+        " (an older format: its LES step was proved at the f64 point x = 0, not at the exact equilibrium; re-certify)"
+    } else {
+        ""
+    };
+    Err(fail(
+        "format",
+        format!("expected {FORMAT}, found {tag}{why}"),
+    ))
+}
+
 /// Checks a parsed certificate: every step must hold; the content hash last (so that a tampered
 /// file re-sealed with a fresh hash still fails on the mathematics).
 pub fn check(cert: &Certificate) -> Result<CheckedValues, CheckError> {
-    if !FORMATS_READ.contains(&cert.format.as_str()) {
-        return Err(fail(
-            "format",
-            format!("expected {FORMAT}, found {}", cert.format),
-        ));
-    }
+    check_format(&cert.format)?;
     let values = steps::run(cert)?;
     let h = cert.compute_hash();
     if h != cert.content_hash {

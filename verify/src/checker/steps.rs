@@ -220,6 +220,8 @@ fn cast_loop<T: Real>(chart: &ChartLoop) -> ClosedLoopIn<T> {
 
 struct Ctx {
     chart: ChartLoop,
+    /// X*: the file's box of the exact equilibrium.
+    x_star: [Interval; 12],
     l: Mat,
     c: f64,
     lambda: f64,
@@ -287,6 +289,7 @@ fn setup(cert: &Certificate) -> Result<Ctx, CheckError> {
             )?;
         }
     }
+    let x_star = equilibrium_box(cert)?;
     let t: Vec<f64> = cert
         .t_splits
         .iter()
@@ -294,6 +297,7 @@ fn setup(cert: &Certificate) -> Result<Ctx, CheckError> {
         .collect::<Result<_, _>>()?;
     Ok(Ctx {
         chart,
+        x_star,
         l,
         c: num("level", "c", &cert.c)?,
         lambda: num("decay rate", "lambda", &cert.lambda)?,
@@ -324,12 +328,76 @@ fn step_positive(ctx: &Ctx) -> Result<(), CheckError> {
     Ok(())
 }
 
-/// AᵀP + PA ≺ 0 for every A in the enclosure of the Jacobian at hover, P = L Lᵀ enclosed entrywise.
-fn step_les(ctx: &Ctx) -> Result<(), CheckError> {
-    let a = ctx
+/// X* as intervals: 12 finite [inf, sup] pairs with inf ≤ sup.
+fn equilibrium_box(cert: &Certificate) -> Result<[Interval; 12], CheckError> {
+    let b = &cert.equilibrium_box;
+    if b.lower.len() != 12 || b.upper.len() != 12 {
+        return Err(fail("equilibrium box", "need 12 lower and 12 upper ends"));
+    }
+    let mut x = [point(0.0); 12];
+    for i in 0..12 {
+        let lo = num("equilibrium box", "equilibrium_box.lower", &b.lower[i])?;
+        let hi = num("equilibrium box", "equilibrium_box.upper", &b.upper[i])?;
+        x[i] = interval(lo, hi).ok_or_else(|| {
+            fail(
+                "equilibrium box",
+                format!("coordinate {i}: lower {lo} > upper {hi}"),
+            )
+        })?;
+    }
+    Ok(x)
+}
+
+/// The exact equilibrium exists (and is unique) in X*: the Krawczyk operator
+/// K(X) = x̃ − Y f(x̃) + (I − Y [Df(X)])(X − x̃) lies in the interior of X (x̃ the midpoint of X, Y the f64
+/// inverse of the midpoint of [Df(X)] — any Y is valid, this one is the checker's own choice; f and Df
+/// enclosed by the model's closed loop in intervals and interval duals). Returns [Df(X)].
+fn step_equilibrium(ctx: &Ctx) -> Result<IntervalMatrix, CheckError> {
+    let x = &ctx.x_star;
+    let at: [Interval; 12] = std::array::from_fn(|i| point(x[i].mid()));
+    let fx = ctx
         .chart
-        .jacobian_at_hover()
-        .map_err(|e| fail("LES", e.to_string()))?;
+        .field_enclosure(&at)
+        .map_err(|e| fail("equilibrium box", format!("{e:?}")))?;
+    let (_, j) = ctx
+        .chart
+        .jacobian_enclosure(x)
+        .map_err(|e| fail("equilibrium box", format!("{e:?}")))?;
+    let y = ChartLoop::midpoint(&j).try_inverse().ok_or_else(|| {
+        fail(
+            "equilibrium box",
+            "the Jacobian over X* is singular at its midpoint",
+        )
+    })?;
+    for i in 0..12 {
+        let mut k = at[i];
+        for m in 0..12 {
+            k -= point(y[(i, m)]) * fx[m];
+        }
+        for l in 0..12 {
+            let ydf = (0..12).fold(point(0.0), |acc, m| acc + point(y[(i, m)]) * j[m][l]);
+            let c = point(if i == l { 1.0 } else { 0.0 }) - ydf;
+            k += c * (x[l] - at[l]);
+        }
+        if !(k.inf() > x[i].inf() && k.sup() < x[i].sup()) {
+            return Err(fail(
+                "equilibrium box",
+                format!(
+                    "coordinate {i}: K(X) = [{:e}, {:e}] is not inside X = [{:e}, {:e}] (no proved equilibrium)",
+                    k.inf(),
+                    k.sup(),
+                    x[i].inf(),
+                    x[i].sup()
+                ),
+            ));
+        }
+    }
+    Ok(j)
+}
+
+/// AᵀP + PA ≺ 0 for every A in the enclosure `a` of the Jacobian over X* (so at the exact
+/// equilibrium), P = L Lᵀ enclosed entrywise.
+fn step_les(ctx: &Ctx, a: &IntervalMatrix) -> Result<(), CheckError> {
     let p: IntervalMatrix = std::array::from_fn(|i| {
         std::array::from_fn(|j| {
             (0..12).fold(point(0.0), |acc, k| {
@@ -344,7 +412,7 @@ fn step_les(ctx: &Ctx) -> Result<(), CheckError> {
     } else {
         Err(fail(
             "LES",
-            "AᵀP + PA ≺ 0 does not hold on the enclosure of the Jacobian at hover",
+            "AᵀP + PA ≺ 0 does not hold on the enclosure of the Jacobian over the equilibrium box",
         ))
     }
 }
@@ -577,7 +645,8 @@ pub fn run(cert: &Certificate) -> Result<CheckedValues, CheckError> {
         return Err(fail("decay rate", "λ must be > 0"));
     }
     step_positive(&ctx)?;
-    step_les(&ctx)?;
+    let a = step_equilibrium(&ctx)?;
+    step_les(&ctx, &a)?;
     step_coverage(&ctx, cert)?;
     if !(ctx.rho > 0.0) || ctx.rho * ctx.rho >= ctx.c {
         return Err(fail("inner radius", "need 0 < ρ² < c"));

@@ -142,7 +142,14 @@ fn a_changed_gain_or_platform_is_rejected() {
     c.platform_toml = c.platform_toml.replacen("mass = ", "mass = 1", 1);
     let s = step_of(check(&c.seal()));
     assert!(
-        ["platform", "equilibrium", "LES", "decreasing boxes"].contains(&s),
+        [
+            "platform",
+            "equilibrium",
+            "equilibrium box",
+            "LES",
+            "decreasing boxes"
+        ]
+        .contains(&s),
         "{s}"
     );
     let mut c = cert();
@@ -162,4 +169,52 @@ fn an_unreadable_file_is_not_a_failed_certificate() {
     ));
     std::fs::write(&p, cert().to_json()).unwrap();
     assert!(check_file(&p).is_ok());
+}
+
+/// The equilibrium box must be re-proved by the checker's own Krawczyk test: moved off the zero by
+/// three of its widths, collapsed to the f64 point x = 0 (which is an equilibrium only up to
+/// rounding), or turned inside out, it is rejected at that step.
+#[test]
+fn a_moved_or_collapsed_equilibrium_box_is_rejected() {
+    let parse = |s: &str| s.parse::<f64>().unwrap();
+    let mut moved = cert();
+    for i in 0..12 {
+        let (lo, hi) = (
+            parse(&moved.equilibrium_box.lower[i]),
+            parse(&moved.equilibrium_box.upper[i]),
+        );
+        let shift = 3.0 * (hi - lo);
+        moved.equilibrium_box.lower[i] = format!("{:?}", lo + shift);
+        moved.equilibrium_box.upper[i] = format!("{:?}", hi + shift);
+    }
+    assert_eq!(step_of(check(&moved.seal())), "equilibrium box");
+    let mut point = cert();
+    point.equilibrium_box.lower = vec!["0.0".into(); 12];
+    point.equilibrium_box.upper = vec!["0.0".into(); 12];
+    assert_eq!(step_of(check(&point.seal())), "equilibrium box");
+    let mut inverted = cert();
+    std::mem::swap(
+        &mut inverted.equilibrium_box.lower,
+        &mut inverted.equilibrium_box.upper,
+    );
+    assert_eq!(step_of(check(&inverted.seal())), "equilibrium box");
+}
+
+/// A file of an older format is refused at the format step, with the reason, before its fields are
+/// parsed.
+#[test]
+fn an_older_format_is_refused_with_the_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("old.json");
+    let mut v: serde_json::Value = serde_json::from_str(&cert().to_json()).unwrap();
+    v["format"] = "hoverproof-certificate/2".into();
+    v.as_object_mut().unwrap().remove("equilibrium_box");
+    std::fs::write(&p, v.to_string()).unwrap();
+    match check_file(&p) {
+        Err(CheckError::Failed { step, detail }) => {
+            assert_eq!(step, "format");
+            assert!(detail.contains("older format"), "{detail}");
+        }
+        other => panic!("{other:?}"),
+    }
 }

@@ -152,8 +152,8 @@ pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
         Ok(c) => {
             let s = &c.summary;
             println!(
-                "certified: local exponential stability of hover (AᵀP + PA ≺ 0 proved on the interval Jacobian, margin {:.3e})",
-                s.les_margin
+                "certified: local exponential stability of hover — the exact equilibrium exists and is unique in a box of half-width {:.1e} at {:.1e} from x = 0 (Krawczyk), and AᵀP + PA ≺ 0 is proved on the interval Jacobian over that box (margin {:.3e})",
+                s.equilibrium_radius, s.equilibrium_offset, s.les_margin
             );
             println!(
                 "certified region of attraction {{V ≤ c}}, V = xᵀPx, c = {:.6e}, in which V̇ ≤ −λV with λ = {:.4e} /s (states decay at least like e^(−{:.4e} t)) down to V = {:.1e}",

@@ -27,7 +27,7 @@ pub fn run(args: &CheckArgs) -> Result<(), CliError> {
     match result {
         Ok(v) => {
             println!(
-                "certificate holds: c = {:e}, λ = {:e}, {} boxes ({} decreasing, {} outside), LES proved",
+                "certificate holds: c = {:e}, λ = {:e}, {} boxes ({} decreasing, {} outside), the exact equilibrium re-proved in its box (Krawczyk), LES proved over it",
                 v.c,
                 v.lambda,
                 v.boxes,
