@@ -70,24 +70,29 @@ fn misuse_exits_2_naming_the_argument() {
 }
 
 /// The certificates the test suite produces: `CertifyOptions::small()` (the bounds tests, the
-/// checker's tamper tests and the audit's bottom line) and the CLI's `--max-boxes 4` of this file.
+/// checker's tamper tests), `CertifyOptions::audit()` (the audit's bottom line) and the CLI's
+/// `--max-boxes 4` of this file.
 fn certificates_of_the_tests() -> Vec<(&'static str, bounds::certify::certificate::Certificate)> {
     use bounds::certify::{CertifyOptions, certify};
     let mut tiny = CertifyOptions::default();
     tiny.region.max_boxes = 4;
-    [("small", CertifyOptions::small()), ("--max-boxes 4", tiny)]
-        .into_iter()
-        .map(|(name, o)| {
-            let c = certify(
-                &model::Platform::thesis_quadrotor(),
-                &model::Gains::THESIS,
-                &o,
-                &|_| {},
-            )
-            .expect("certified");
-            (name, c.certificate)
-        })
-        .collect()
+    [
+        ("small", CertifyOptions::small()),
+        ("audit", CertifyOptions::audit()),
+        ("--max-boxes 4", tiny),
+    ]
+    .into_iter()
+    .map(|(name, o)| {
+        let c = certify(
+            &model::Platform::thesis_quadrotor(),
+            &model::Gains::THESIS,
+            &o,
+            &|_| {},
+        )
+        .expect("certified");
+        (name, c.certificate)
+    })
+    .collect()
 }
 
 fn simulator(

@@ -82,6 +82,15 @@ impl CertifyOptions {
         o.sampling = None;
         o
     }
+
+    /// The audit's budget: [`CertifyOptions::small`] with Q searched ([`weights::search_q`]), which
+    /// is what makes a small partition close a useful level (thesis platform: c ≈ 0.1 against 1.4e-4
+    /// with Q = I); about a second in release.
+    pub fn audit() -> Self {
+        let mut o = CertifyOptions::small();
+        o.search_q = true;
+        o
+    }
 }
 
 /// Why there is no certificate.
@@ -329,18 +338,6 @@ fn build_certificate(
         content_hash: String::new(),
     }
     .seal()
-}
-
-/// (audit) A short computed summary of the certificate for the thesis platform and gains (7.6) with
-/// the small budget: runs in seconds in release.
-pub fn summary_for_audit() -> Result<RegionSummary, CertifyFailure> {
-    certify(
-        &Platform::thesis_quadrotor(),
-        &Gains::THESIS,
-        &CertifyOptions::small(),
-        &|_| {},
-    )
-    .map(|c| c.summary)
 }
 
 #[cfg(test)]

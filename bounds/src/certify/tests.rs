@@ -39,6 +39,22 @@ fn an_unstable_gain_set_gets_no_les_certificate() {
     assert!(matches!(r, Err(CertifyFailure::Les(_))), "{r:?}");
 }
 
+/// The audit's budget (Q searched) closes a far larger level than the small one (Q = I) — the reason
+/// the audit uses it.
+#[test]
+fn the_audit_budget_certifies_a_larger_region_than_q_identity() {
+    let t = std::time::Instant::now();
+    let run = |o: &CertifyOptions| {
+        certify(&Platform::thesis_quadrotor(), &Gains::THESIS, o, &|_| {})
+            .expect("a certified region")
+            .summary
+    };
+    let audit = run(&CertifyOptions::audit());
+    let small = run(&CertifyOptions::small());
+    eprintln!("audit {:?}\nsmall {:?}\nin {:?}", audit, small, t.elapsed());
+    assert!(audit.c > 10.0 * small.c, "{} vs {}", audit.c, small.c);
+}
+
 #[test]
 fn small_budget_certifies_a_region_for_the_thesis() {
     // Also the audit summary path.

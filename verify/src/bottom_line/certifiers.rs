@@ -11,7 +11,7 @@ use crate::registry::AuditContext;
 /// LES at hover and a certified region of attraction (interval branch-and-bound over the model's own
 /// closed loop, small budget: the full run is `hoverproof certify`).
 pub fn region_of_attraction(ctx: &AuditContext) -> Option<CertifiedLine> {
-    let statement = match certify(&ctx.platform, &ctx.gains, &CertifyOptions::small(), &|_| {}) {
+    let statement = match certify(&ctx.platform, &ctx.gains, &CertifyOptions::audit(), &|_| {}) {
         Ok(c) => {
             let s = &c.summary;
             format!(
@@ -30,7 +30,7 @@ pub fn region_of_attraction(ctx: &AuditContext) -> Option<CertifiedLine> {
     };
     Some(CertifiedLine {
         statement,
-        certificate: json!({ "kind": "region_of_attraction", "budget": "CertifyOptions::small()",
+        certificate: json!({ "kind": "region_of_attraction", "budget": "CertifyOptions::audit()",
             "recheck": "hoverproof certify --json CERT && hoverproof check CERT" }),
     })
 }
