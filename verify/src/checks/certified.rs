@@ -105,13 +105,22 @@ fn evidence(cert: &ClaimCertificate) -> Value {
     })
 }
 
-/// Runs the certified prover on `label`; `control_must_prove` says whether the control is a
-/// corrected form (must prove) or a weakened one (must be refuted). `fallback` is the sampled
-/// check used when the prover is inconclusive or its control misbehaves.
+/// What a claim's negative control must do for the prover to be trusted on the claim.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Control {
+    /// A weakened (false) form: the prover must refute it.
+    MustRefute,
+    /// A corrected form (true with room to spare): the prover must prove it.
+    MustProve,
+}
+
+/// Runs the certified prover on `label`; `control` says whether the control is a corrected form
+/// (must prove) or a weakened one (must be refuted). `fallback` is the sampled check used when the
+/// prover is inconclusive or its control misbehaves.
 fn certified(
     ctx: &AuditContext,
     label: &str,
-    control_must_prove: bool,
+    control: Control,
     fallback: fn(&AuditContext) -> Outcome,
 ) -> Outcome {
     let an = match audited_analysis(ctx) {
@@ -122,10 +131,9 @@ fn certified(
         return fallback(ctx);
     };
     let cert = certify(&claim, &an, Budget::default());
-    let control_ok = if control_must_prove {
-        cert.control.proved()
-    } else {
-        cert.control.refuted()
+    let control_ok = match control {
+        Control::MustProve => cert.control.proved(),
+        Control::MustRefute => cert.control.refuted(),
     };
     if !control_ok {
         return fallback(ctx).annotate(&format!(
@@ -169,7 +177,7 @@ fn certified(
 macro_rules! certified_checks {
     ($($(#[$doc:meta])* $name:ident => $label:literal, $fallback:path;)*) => {
         $( $(#[$doc])* pub fn $name(ctx: &AuditContext) -> Outcome {
-            certified(ctx, $label, false, $fallback)
+            certified(ctx, $label, Control::MustRefute, $fallback)
         } )*
     };
 }
@@ -202,14 +210,19 @@ pub fn sec_6_5_v_upper_bound(ctx: &AuditContext) -> Outcome {
     certified(
         ctx,
         "Sec 6.5 v-upper-bound",
-        false,
+        Control::MustRefute,
         crate::checks::proof_chain::v_upper_bound,
     )
 }
 
 /// Sec 6.5 v-lower-bound: λ_min(M11)‖z1‖² + λ_min(M21)‖z2‖² ≤ V, certified (the control is the bound with 0.1 in front, which must prove).
 pub fn sec_6_5_v_lower_bound(ctx: &AuditContext) -> Outcome {
-    certified(ctx, "Sec 6.5 v-lower-bound", true, la::v_lower_bound)
+    certified(
+        ctx,
+        "Sec 6.5 v-lower-bound",
+        Control::MustProve,
+        la::v_lower_bound,
+    )
 }
 
 /// Sec 6.5 vdot-bound: V̇ ≤ −λ_min(W1)‖z1‖² + ‖W̃‖‖z1‖‖z2‖ − λ_min(W2)‖z2‖² at the audited W1, W̃, W2
@@ -217,12 +230,22 @@ pub fn sec_6_5_v_lower_bound(ctx: &AuditContext) -> Outcome {
 /// `sec_6_5_vdot_bound` is taken by the sampled check in `lyapunov_algebra` (general random
 /// matrices); wiring it means renaming that one to a fallback and this one to the label's name.
 pub fn vdot_bound_certified(ctx: &AuditContext) -> Outcome {
-    certified(ctx, "Sec 6.5 vdot-bound", false, la::sec_6_5_vdot_bound)
+    certified(
+        ctx,
+        "Sec 6.5 vdot-bound",
+        Control::MustRefute,
+        la::sec_6_5_vdot_bound,
+    )
 }
 
 /// App E sqrt-comparison: sqrt(λ_min(J)k_R) < sqrt(λ_max(J)k_R·2/(2 − ψ)) at the audited J and ψ, every k_R > 0, certified.
 pub fn app_e_sqrt_comparison(ctx: &AuditContext) -> Outcome {
-    certified(ctx, "App E sqrt-comparison", false, pc::sqrt_comparison)
+    certified(
+        ctx,
+        "App E sqrt-comparison",
+        Control::MustRefute,
+        pc::sqrt_comparison,
+    )
 }
 
 fn lmi_json(v: &LmiVerdict) -> Value {

@@ -317,8 +317,27 @@ fn peak(run: &Run, w: Watched) -> (f64, f64) {
     }
 }
 
-/// Whether `x0` lies in 𝒟 (6.12) (`in_da` adds (6.14)'s ‖e_R(0)‖ < e_R^max, i.e. Ψ(0) < ψ).
-fn in_region(setup: &Setup, x0: &ErrorState, in_da: bool) -> bool {
+/// How a premise's bound is stated: `< bound` (a violation is reaching it) or `≤ bound`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum BoundKind {
+    /// The premise says `< bound`.
+    Strict,
+    /// The premise says `≤ bound`.
+    Inclusive,
+}
+
+/// The region the initial conditions of a premise are drawn from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum InitialRegion {
+    /// 𝒟 (6.12).
+    D,
+    /// 𝒟 with (6.14)'s ‖e_R(0)‖ < e_R^max (i.e. Ψ(0) < ψ): 𝒟_a.
+    Da,
+}
+
+/// Whether `x0` lies in 𝒟 (6.12), or in 𝒟_a (6.14) too.
+fn in_region(setup: &Setup, x0: &ErrorState, region: InitialRegion) -> bool {
+    let in_da = region == InitialRegion::Da;
     let p = setup.analysis.params;
     let n = |a: &[f64; 3]| Vector3::from(*a).norm();
     let psi = 1.0 - x0.angle().cos();
@@ -329,7 +348,7 @@ fn in_region(setup: &Setup, x0: &ErrorState, in_da: bool) -> bool {
 }
 
 /// A premise along solutions: simulate each initial condition, and report whether the watched
-/// quantity stays within `bound` (strict for `strict`). A premise that fails along a solution from
+/// quantity stays within `bound` (strict or not by `kind`). A premise that fails along a solution from
 /// inside the stated region is `violated` (it is assumed, not implied); otherwise `holds_on_samples`
 /// on the simulated solutions.
 #[expect(
@@ -342,20 +361,26 @@ fn premise_along_solutions(
     label: &str,
     watched: Watched,
     bound: f64,
-    strict: bool,
-    in_da: bool,
+    kind: BoundKind,
+    region: InitialRegion,
     trials: Vec<(&'static str, ErrorState, f64, f64)>,
 ) -> Outcome {
     let mut done: Vec<Trial> = Vec::new();
     for (name, x0, h, t_end) in trials {
-        if !in_region(setup, &x0, in_da) {
+        if !in_region(setup, &x0, region) {
             continue;
         }
         let run = simulate(setup, &x0.to_state(setup), h, t_end);
         done.push(Trial { name, x0, run });
     }
-    let exceeds = |v: f64| if strict { v >= bound } else { v > bound };
-    let region = if in_da { "D_a (6.14)" } else { "D (6.12)" };
+    let exceeds = |v: f64| match kind {
+        BoundKind::Strict => v >= bound,
+        BoundKind::Inclusive => v > bound,
+    };
+    let region = match region {
+        InitialRegion::Da => "D_a (6.14)",
+        InitialRegion::D => "D (6.12)",
+    };
     let evidence = json!({
         "premise": label, "bound": bound, "region_of_initial_conditions": region,
         "trajectories": done.iter().map(|t| json!({ "name": t.name, "initial_error_state": t.x0, "initial_state": state_json(&t.x0.to_state(setup)), "run": t.run.json() })).collect::<Vec<_>>(),
@@ -418,8 +443,8 @@ pub fn eq_6_7_with(ctx: &AuditContext, bound: f64) -> Outcome {
         "(6.7) Psi(R(t), R_d(t)) < 1 for all t >= 0",
         Watched::Psi,
         bound,
-        true,
-        false,
+        BoundKind::Strict,
+        InitialRegion::D,
         trials,
     )
 }
@@ -455,8 +480,8 @@ pub fn eq_6_50_with(ctx: &AuditContext, bound: f64) -> Outcome {
         "(6.50) Psi(R(t), R_d(t)) <= psi for all t >= 0",
         Watched::Psi,
         bound,
-        false,
-        true,
+        BoundKind::Inclusive,
+        InitialRegion::Da,
         trials,
     )
 }
@@ -485,8 +510,8 @@ pub fn sec_6_3_1_omega_max_premise_with(ctx: &AuditContext, bound: f64) -> Outco
         "|w(t)| <= w_max for all t >= 0",
         Watched::Omega,
         bound,
-        false,
-        true,
+        BoundKind::Inclusive,
+        InitialRegion::Da,
         trials,
     )
 }
@@ -515,8 +540,8 @@ pub fn sec_6_3_1_ep_max_premise_with(ctx: &AuditContext, bound: f64) -> Outcome 
         "|e_p(t)| <= e_p^max for all t >= 0",
         Watched::PositionError,
         bound,
-        false,
-        true,
+        BoundKind::Inclusive,
+        InitialRegion::Da,
         trials,
     )
 }
@@ -765,7 +790,7 @@ pub fn eq_6_14(ctx: &AuditContext) -> Outcome {
             Mode::Boundary
         };
         let x = sample(&setup, Domain::Region, mode, &mut rng);
-        if !in_region(&setup, &x, true) {
+        if !in_region(&setup, &x, InitialRegion::Da) {
             continue;
         }
         let run = simulate(&setup, &x.to_state(&setup), 5e-3, t_end);
