@@ -421,6 +421,30 @@ mod tests {
     }
 
     #[test]
+    fn certificate_is_pd_requires_every_matrix_and_the_final_margin() {
+        // At the middle of the (6.8) and (6.9)–(6.10) intervals of the thesis analysis, M11, M21,
+        // W1 and W2 are PD (checked exactly here), and (6.11) fails there (margin ≤ 0, as
+        // everywhere known): the Final certificate must be rejected on the margin alone.
+        let an = crate::test_support::thesis_analysis();
+        let v = W2Variant::Printed;
+        let c1 = 0.5 * an.c1_interval().expect("c1 interval").upper;
+        let i2 = an.c2_interval(v).expect("c2 interval");
+        let c2 = 0.5 * (i2.lower + i2.upper);
+        let m = Multipliers {
+            c1,
+            c2,
+            kappa: 1.0,
+            score: 0.0,
+        };
+        for mat in [an.m11(c1), an.m21(c2), an.w1(c1), an.w2(c2, v)] {
+            assert!(is_pd_exact(to_q(&mat)), "{mat}");
+        }
+        let fc = an.final_condition_weighted(c1, c2, v, 1.0);
+        assert!(fc.margin <= 0.0, "{fc:?}");
+        assert!(!certificate_is_pd(&an, &m, v, Criterion::Final));
+    }
+
+    #[test]
     fn equivalences_were_exercised_on_both_sides() {
         for c in check_appendix_e(150, 11) {
             assert!(

@@ -125,4 +125,51 @@ mod tests {
         let sing = IMat::from_fn(2, |_, _| ball(1.0, 1e-15));
         assert!(!prove_pd(&sing).proved);
     }
+
+    /// A dense SPD matrix of size n with λ_min = `lam`: Qᵀ diag(lam, 1, 2, …) Q for a fixed
+    /// rotation-like Q (Householder reflection of a dense vector), so every pivot is coupled.
+    fn dense_spd(n: usize, lam: f64) -> nalgebra::DMatrix<f64> {
+        let v = nalgebra::DVector::from_fn(n, |i, _| 1.0 + 0.37 * i as f64);
+        let h = nalgebra::DMatrix::identity(n, n) - &v * v.transpose() * (2.0 / v.norm_squared());
+        let d = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+            if i != j {
+                0.0
+            } else if i == 0 {
+                lam
+            } else {
+                i as f64 + 0.5
+            }
+        });
+        &h * d * &h
+    }
+
+    #[test]
+    fn prove_pd_decides_the_sign_of_lambda_min_close_to_the_boundary_at_every_size() {
+        // Sizes 1..=6 (the 2 × 2 and 4 × 4 blocks of the thesis and the 6 × 6 ones): a PD matrix
+        // with λ_min = 1e-6 is proved, its shift by −2e-6 (λ_min = −1e-6) is not, and the certified
+        // smallest pivot is a lower bound of the exact LDLᵀ pivots that is tight to round-off.
+        for n in 1..=6 {
+            for (lam, pd) in [(1e-6, true), (-1e-6, false)] {
+                let a = dense_spd(n, lam);
+                let m = IMat::from_fn(n, |i, j| point(a[(i, j)]));
+                let proof = prove_pd(&m);
+                assert_eq!(proof.proved, pd, "n = {n}, λ_min = {lam}: {proof:?}");
+                assert_eq!(proof.failed_at.is_none(), pd, "n = {n}: {proof:?}");
+                if pd {
+                    // Exact pivots d_j = det A[..=j] / det A[..j] in f64 (well conditioned here
+                    // except the one carrying λ_min).
+                    let chol = a.clone().cholesky().expect("PD");
+                    let min_pivot = (0..n)
+                        .map(|j| chol.l_dirty()[(j, j)].powi(2))
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(
+                        proof.min_pivot_lower <= min_pivot * (1.0 + 1e-6)
+                            && proof.min_pivot_lower >= min_pivot * (1.0 - 1e-6),
+                        "n = {n}: certified {} vs exact {min_pivot}",
+                        proof.min_pivot_lower
+                    );
+                }
+            }
+        }
+    }
 }

@@ -285,3 +285,78 @@ fn run(form: &ScalarForm, c: &Consts, region: &[Vec<(f64, f64)>], budget: Budget
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn consts() -> Consts {
+        Consts::from_analysis(&crate::test_support::thesis_analysis())
+    }
+
+    fn form(
+        strict: bool,
+        region: fn(&Consts) -> Boxes,
+        sides_f64: fn(&Consts, &[f64]) -> (f64, f64),
+        sides_iv: fn(&Consts, &[Interval]) -> (Interval, Interval),
+    ) -> ScalarForm {
+        ScalarForm {
+            label: "test",
+            statement: "test",
+            names: &["x", "y"],
+            strict,
+            affine: &[],
+            realize: None,
+            region,
+            sides_f64,
+            sides_iv,
+        }
+    }
+
+    const SMALL: Budget = Budget {
+        max_boxes: 2_000,
+        max_depth: 12,
+    };
+
+    #[test]
+    fn a_refutation_is_a_point_where_the_slack_is_certainly_negative() {
+        // 0 < x − x is false everywhere, but at every point the slack is exactly 0: no point has
+        // slack certainly < 0, so the claim is not refuted (and, being false, not proved).
+        let eq = form(
+            true,
+            |_| vec![vec![(0.0, 1.0)]],
+            |_, x| (0.0, x[0] - x[0]),
+            |_, x| (point(0.0), x[0] - x[0]),
+        );
+        let out = prove(&eq, &consts(), SMALL).outcome;
+        assert!(matches!(out, ProofOutcome::Inconclusive { .. }), "{out:?}");
+        // Negative control: 0 < x − x − 1 is refuted, with a certified negative slack.
+        let neg = form(
+            true,
+            |_| vec![vec![(0.0, 1.0)]],
+            |_, x| (0.0, x[0] - x[0] - 1.0),
+            |_, x| (point(0.0), x[0] - x[0] - point(1.0)),
+        );
+        match prove(&neg, &consts(), SMALL).outcome {
+            ProofOutcome::Refuted { slack_upper, .. } => assert!(slack_upper < 0.0),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn boxes_are_split_along_the_variable_widest_relative_to_the_region() {
+        // x − x ≤ 2.5e-4 on x ∈ [0, 1e-3], y ∈ [0, 1]: the enclosure [−w_x, w_x] decides once
+        // w_x ≤ 2.5e-4, two splits of x. Splitting by relative width alternates x and y and
+        // proves it in a few dozen boxes; splitting by absolute width would split only y.
+        let thin = form(
+            false,
+            |_| vec![vec![(0.0, 1e-3), (0.0, 1.0)]],
+            |_, x| (x[0] - x[0], 2.5e-4),
+            |_, x| (x[0] - x[0], point(2.5e-4)),
+        );
+        match prove(&thin, &consts(), SMALL).outcome {
+            ProofOutcome::Proved { boxes, .. } => assert!(boxes <= 64, "{boxes} boxes"),
+            other => panic!("{other:?}"),
+        }
+    }
+}

@@ -349,3 +349,61 @@ pub fn largest_closing_level<R>(
     }
     best.map(|(_, r)| r)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn min_norm_sq_is_the_exact_minimum_of_the_norm_over_a_box_and_a_lower_bound() {
+        // Coordinates that straddle 0 contribute 0; one that does not contributes the square of
+        // its end nearest 0. So the minimum of ‖y‖² over the box is Σ dist(0, Y_i)², attained.
+        let ends: [(f64, f64); 12] = [
+            (1.0, 2.0),
+            (-3.0, -2.0),
+            (-1.0, 1.0),
+            (0.0, 0.5),
+            (-0.25, 0.0),
+            (0.5, 0.5),
+            (-4.0, 3.0),
+            (1e-3, 1.0),
+            (-2.0, -1e-3),
+            (0.1, 0.2),
+            (-0.7, 0.2),
+            (3.0, 3.5),
+        ];
+        let y: [Interval; 12] = std::array::from_fn(|i| interval(ends[i].0, ends[i].1).unwrap());
+        let nearest = |(lo, hi): (f64, f64)| {
+            if lo > 0.0 {
+                lo
+            } else if hi < 0.0 {
+                hi
+            } else {
+                0.0
+            }
+        };
+        let exact: f64 = ends.iter().map(|&e| nearest(e).powi(2)).sum();
+        let bound = min_norm_sq(&y);
+        assert!(bound <= exact, "not a lower bound: {bound} > {exact}");
+        assert!(bound >= exact * (1.0 - 1e-14), "loose: {bound} < {exact}");
+        // It bounds ‖y‖² at points of the box (corners and the nearest point).
+        for corner in 0u32..64 {
+            let p: f64 = (0..12)
+                .map(|i| {
+                    if corner >> (i % 6) & 1 == 0 {
+                        ends[i].0
+                    } else {
+                        ends[i].1
+                    }
+                })
+                .map(|x| x * x)
+                .sum();
+            assert!(bound <= p, "corner {corner}: {bound} > {p}");
+        }
+        // Negative control: a box around 0 has minimum 0; a box shifted off 0 does not.
+        let around: [Interval; 12] = std::array::from_fn(|_| interval(-1.0, 1.0).unwrap());
+        assert_eq!(min_norm_sq(&around), 0.0);
+        let off: [Interval; 12] = std::array::from_fn(|_| interval(2.0, 3.0).unwrap());
+        assert!((min_norm_sq(&off) - 48.0).abs() <= 1e-12);
+    }
+}
