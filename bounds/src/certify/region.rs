@@ -406,4 +406,23 @@ mod tests {
         let off: [Interval; 12] = std::array::from_fn(|_| interval(2.0, 3.0).unwrap());
         assert!((min_norm_sq(&off) - 48.0).abs() <= 1e-12);
     }
+
+    #[test]
+    fn split_side_maximises_width_times_weight() {
+        // Side 0 is twice as wide as side 5, but side 5's weight is four times larger.
+        let mut y = [interval(0.0, 0.25).unwrap(); 12];
+        y[0] = interval(0.0, 1.0).unwrap();
+        y[5] = interval(0.0, 0.5).unwrap();
+        let mut weights = [1.0; 12];
+        assert_eq!(
+            split_side(&y, &weights),
+            0,
+            "equal weights: the widest side"
+        );
+        weights[5] = 4.0;
+        assert_eq!(split_side(&y, &weights), 5, "0.5 × 4 > 1 × 1");
+        weights[0] = 0.5;
+        weights[5] = 0.9;
+        assert_eq!(split_side(&y, &weights), 0, "1 × 0.5 > 0.5 × 0.9");
+    }
 }

@@ -115,3 +115,22 @@ pub fn sampled_level(w: &Whitened<'_>, c0: f64, opts: &SamplingOptions) -> Sampl
         seed: opts.seed,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_chunks_hold_exactly_the_requested_samples_in_the_unit_ball() {
+        for n in [1, CHUNK, 2 * CHUNK + 17] {
+            let total: usize = (0..n.div_ceil(CHUNK))
+                .map(|k| {
+                    chunk_points(5, k, n)
+                        .inspect(|u| assert!(u.norm() <= 1.0 + 1e-12))
+                        .count()
+                })
+                .sum();
+            assert_eq!(total, n);
+        }
+    }
+}

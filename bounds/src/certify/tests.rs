@@ -37,6 +37,66 @@ fn small_budget_certifies_a_region_for_the_thesis() {
     .expect("a certified region");
     eprintln!("{:?} in {:?}", r.summary, t.elapsed());
     assert!(r.summary.c > 0.0 && r.summary.attitude_error_deg > 0.0);
+    // The leaves tile the root cube: every point of it lies in exactly one leaf box (a wrong child
+    // path would leave holes or overlaps — a region that proves nothing about the holes).
+    let root = r.region.root_half_width;
+    let boxes: Vec<_> = r
+        .region
+        .leaves
+        .iter()
+        .map(|l| region::box_of(root, &l.path))
+        .collect();
+    assert!(boxes.len() > 1, "the search split at least once");
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(7);
+    for _ in 0..2000 {
+        let y: [f64; 12] = std::array::from_fn(|_| rand::Rng::random_range(&mut rng, -root..root));
+        let inside = boxes
+            .iter()
+            .filter(|b| (0..12).all(|i| b[i].inf() <= y[i] && y[i] < b[i].sup()))
+            .count();
+        assert_eq!(inside, 1, "{y:?} lies in {inside} leaves");
+    }
+}
+
+#[test]
+fn slowest_rate_is_minus_the_largest_real_part_of_the_spectrum() {
+    // A block-diagonal A with eigenvalues −2 ± 5i, −3, −4, …: the slowest rate is 2.
+    let mut a = Mat::zeros();
+    a[(0, 0)] = -2.0;
+    a[(1, 1)] = -2.0;
+    a[(0, 1)] = 5.0;
+    a[(1, 0)] = -5.0;
+    for i in 2..12 {
+        a[(i, i)] = -(i as f64 + 1.0);
+    }
+    assert!((lyapunov::slowest_rate(&a) - 2.0).abs() < 1e-9);
+    // Negative control: one unstable mode (+0.5) makes the rate −0.5.
+    a[(7, 7)] = 0.5;
+    assert!((lyapunov::slowest_rate(&a) + 0.5).abs() < 1e-9);
+}
+
+#[test]
+fn slice_extent_is_the_reach_of_the_level_set_along_its_softest_direction() {
+    // P with a rotated 3-block B (eigenvalues 4, 9, 16) at k = 3: {x_b : x_bᵀ B x_b ≤ c} reaches
+    // √(c / 4) along B's softest eigenvector, and no direction reaches farther.
+    let r = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1).into_inner();
+    let b = r * Matrix3::from_diagonal(&Vector3::new(4.0, 9.0, 16.0)) * r.transpose();
+    let mut p = Mat::identity();
+    for i in 0..3 {
+        for j in 0..3 {
+            p[(3 + i, 3 + j)] = b[(i, j)];
+        }
+    }
+    let c = 2.0;
+    let e = slice_extent(&p, 3, c);
+    assert!((e - (c / 4.0f64).sqrt()).abs() < 1e-12, "{e}");
+    let soft = r * Vector3::x() * e;
+    assert!((soft.dot(&(b * soft)) - c).abs() < 1e-12);
+    for k in 0..50 {
+        let t = k as f64 * 0.37;
+        let u = Vector3::new(t.cos(), t.sin() * (2.0 * t).cos(), (2.0 * t).sin()).normalize() * e;
+        assert!(u.dot(&(b * u)) >= c * (1.0 - 1e-12), "direction {k}");
+    }
 }
 
 /// The numbers of issue 14 (run with `--ignored --nocapture`): the default budget, the sampled level
@@ -278,6 +338,9 @@ fn the_certificate_does_not_depend_on_the_thread_count() {
     };
     let (one, s1) = run(1);
     let (three, s3) = run(3);
+    let json: serde_json::Value = serde_json::from_str(&one).expect("the certificate is JSON");
+    assert_eq!(json["format"], FORMAT);
+    assert!(json["boxes"].as_array().is_some_and(|b| !b.is_empty()));
     assert_eq!(s1, s3);
     assert!(
         one == three,

@@ -112,3 +112,69 @@ pub fn search_q(
         s,
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::certify::CertifyOptions;
+    use model::{HoverController, Reference};
+
+    fn thesis_loop() -> (ChartLoop, Mat) {
+        let c = HoverController::thesis();
+        let chart = ChartLoop::new(&c, &Reference::hover_at(nalgebra::Vector3::zeros()));
+        let a = ChartLoop::midpoint(&chart.jacobian_at_hover().unwrap());
+        (chart, a)
+    }
+
+    #[test]
+    fn the_score_does_not_depend_on_the_scale_of_q() {
+        // Q → tQ scales P by t: c by t and det P by t¹², so 6 log c − ½ log det P is unchanged
+        // (up to the growth rate measured at a fixed whitened radius: linear at R0 = 1e-4).
+        let (chart, a) = thesis_loop();
+        let o = CertifyOptions::default();
+        let q = q_of_blocks([1.0, 7.499, 1000.0, 133.35]);
+        let s1 = score(&chart, &a, &q, o.shift_fraction, o.lambda_fraction).expect("a score");
+        let q100 = q.map(|x| 100.0 * x);
+        let s100 = score(&chart, &a, &q100, o.shift_fraction, o.lambda_fraction).expect("a score");
+        assert!(s1.is_finite() && (s1 - s100).abs() < 1e-3, "{s1} vs {s100}");
+        // Negative control: the score does tell two shapes of Q apart.
+        let flat = score(&chart, &a, &[1.0; 12], o.shift_fraction, o.lambda_fraction).unwrap();
+        assert!((flat - s1).abs() > 0.1, "{flat} vs {s1}");
+    }
+
+    #[test]
+    fn search_q_is_at_least_as_good_as_every_grid_point() {
+        let (chart, a) = thesis_loop();
+        let o = CertifyOptions::default();
+        let (q, best) = search_q(&chart, &a, o.shift_fraction, o.lambda_fraction).expect("a Q");
+        let again = score(
+            &chart,
+            &a,
+            &q_of_blocks(q),
+            o.shift_fraction,
+            o.lambda_fraction,
+        );
+        assert!(again.is_some_and(|s| (s - best).abs() <= 1e-9 * best.abs().max(1.0)));
+        for i in -2..=2 {
+            for j in -2..=2 {
+                for k in -2..=2 {
+                    let g = [
+                        1.0,
+                        10f64.powf(i as f64),
+                        10f64.powf(j as f64),
+                        10f64.powf(k as f64),
+                    ];
+                    if let Some(s) = score(
+                        &chart,
+                        &a,
+                        &q_of_blocks(g),
+                        o.shift_fraction,
+                        o.lambda_fraction,
+                    ) {
+                        assert!(s <= best, "grid point {g:?}: {s} > {best}");
+                    }
+                }
+            }
+        }
+    }
+}

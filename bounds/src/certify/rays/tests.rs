@@ -357,3 +357,57 @@ fn hessian_at_hover() {
         eprintln!("face {face}: sampled max |zᵀH[z,z]| = {best:.3}");
     }
 }
+
+/// A [`HoverForm`] that makes the second-order bound useless (S = 10⁹ I, μ₀ = −10⁹: every term of
+/// [`quadratic_upper`] is ≥ 10⁹ on a face box, where ‖z‖ ≥ 1), so that [`ray_margin`] is decided by
+/// the first-order (mean-value) bound alone.
+fn first_order_only() -> HoverForm {
+    HoverForm {
+        s: std::array::from_fn(|i| std::array::from_fn(|j| point(if i == j { 1e9 } else { 0.0 }))),
+        mu0: -1e9,
+    }
+}
+
+#[test]
+fn the_first_order_ray_bound_is_sound_and_pays_for_a_faster_decay() {
+    // The mean-value bound alone proves the decrease on a thin ray box; the margin holds at sampled
+    // points, and asking for decay λ + δ costs exactly δ·max‖z‖² of margin (G contains
+    // +λ‖z‖², and its upper end is taken at the largest ‖z‖² of the box).
+    let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
+    let w = Whitened { chart: &chart, lt };
+    let jl = JetLoop::new(&w);
+    let hf = first_order_only();
+    let t = [0.0, 0.25, 0.5, 0.75, 1.0];
+    // A thin ray box, z = e_ω₃ (face 19) and s ∈ [0, 0.05]: the first-order bound is an interval
+    // evaluation and closes where the dependency problem is small (not on wide face boxes).
+    let z: [Interval; 12] = std::array::from_fn(|i| point(if i == 9 { 1.0 } else { 0.0 }));
+    let s = interval(0.0, 0.05).unwrap();
+    let mu = ray_margin(&jl, &hf, lambda, &z, s, &t).expect("the first-order bound closes here");
+    assert!(sampled_excess(&w, lambda, mu, &z, s, 400) <= 1e-9);
+    let max_norm_sq = z.iter().map(|v| v.mag().powi(2)).sum::<f64>();
+    let delta = 0.25 * mu / max_norm_sq;
+    let mu_faster = ray_margin(&jl, &hf, lambda + delta, &z, s, &t).expect("still closes");
+    let paid = mu - mu_faster;
+    assert!(
+        (paid - delta * max_norm_sq).abs() <= 1e-9 * mu,
+        "margin {mu} → {mu_faster}: paid {paid}, expected {}",
+        delta * max_norm_sq
+    );
+}
+
+#[test]
+fn ray_split_side_halves_the_widest_z_side_or_the_radius() {
+    // Face 5 (d = 2): z_2 is fixed and never split; z_7 is the widest free side.
+    let (mut z, s) = ray_box(1.0, 5, &[]);
+    for (i, zi) in z.iter_mut().enumerate() {
+        if i != 2 {
+            *zi = interval(0.0, if i == 7 { 0.5 } else { 0.125 }).unwrap();
+        }
+    }
+    z[2] = interval(-10.0, 10.0).unwrap();
+    // s is relatively narrow (width 0.1 of root 1): half the widest z side (0.25) beats it.
+    let narrow_s = interval(0.4, 0.5).unwrap();
+    assert_eq!(split_side(5, &z, narrow_s, 1.0, 1.0), 7);
+    // The whole radius (relative width 1) beats every half z side.
+    assert_eq!(split_side(5, &z, s, 1.0, 1.0), S_DIM);
+}
