@@ -293,6 +293,29 @@ mod tests {
     use super::*;
     use crate::test_support::thesis_analysis;
 
+    #[test]
+    fn the_weighted_block_matrix_weights_w2_by_kappa() {
+        // M_κ = [[W1, −½W̃_κ], [−½W̃_κᵀ, κW2]] (Sec. 8.2 (i)), for κ ≠ 1 where κ and 1/κ differ.
+        let an = thesis_analysis();
+        let (c1, c2) = (0.7, 0.05);
+        for kappa in [0.1, 3.0] {
+            for v in [W2Variant::Printed, W2Variant::Rederived] {
+                let m = an.block_matrix_weighted(c1, c2, v, kappa);
+                let w2 = an.w2(c2, v) * kappa;
+                let half = an.w_tilde_weighted(c1, c2, kappa) * -0.5;
+                let w1 = an.w1(c1);
+                for i in 0..2 {
+                    for j in 0..2 {
+                        assert_eq!(m[(i, j)], w1[(i, j)]);
+                        assert_eq!(m[(2 + i, 2 + j)], w2[(i, j)], "κ = {kappa}");
+                        assert_eq!(m[(i, 2 + j)], half[(i, j)]);
+                        assert_eq!(m[(2 + j, i)], half[(i, j)]);
+                    }
+                }
+            }
+        }
+    }
+
     fn pd_by_trace_det(m: &Matrix2<f64>) -> bool {
         m.trace() > 0.0 && m.determinant() > 0.0
     }

@@ -93,6 +93,33 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
+    #[test]
+    fn sec65_lyapunov_bounds_are_the_printed_quadratic_bounds() {
+        // λ_min(M11)‖z1‖² + λ_min(M21)‖z2‖² and λ_max(M12)‖z1‖² + λ_max(M22)‖z2‖²: each term
+        // homogeneous of degree 2 in its own z, checked against nalgebra's eigenvalues.
+        let an = thesis_analysis();
+        let (c1, c2) = (0.7, 0.05);
+        let eig = |m: nalgebra::Matrix2<f64>| m.symmetric_eigenvalues();
+        for (z1, z2) in [
+            (Vector2::new(0.3, -1.2), Vector2::new(0.0, 0.0)),
+            (Vector2::new(0.0, 0.0), Vector2::new(0.4, 2.0)),
+            (Vector2::new(2.0, 0.5), Vector2::new(-0.1, 0.7)),
+        ] {
+            let (lo, hi) = an.sec65_lyapunov_bounds(z1, z2, c1, c2);
+            let (s1, s2) = (z1.norm_squared(), z2.norm_squared());
+            let want_lo = eig(an.m11(c1)).min() * s1 + eig(an.m21(c2)).min() * s2;
+            let want_hi = eig(an.m12(c1)).max() * s1 + eig(an.m22(c2)).max() * s2;
+            assert!(
+                (lo - want_lo).abs() <= 1e-12 * (1.0 + want_lo.abs()),
+                "{lo} vs {want_lo}"
+            );
+            assert!(
+                (hi - want_hi).abs() <= 1e-12 * (1.0 + want_hi.abs()),
+                "{hi} vs {want_hi}"
+            );
+        }
+    }
+
     fn z(rng: &mut ChaCha8Rng) -> Vector2<f64> {
         Vector2::new(rng.random_range(0.0..2.0), rng.random_range(0.0..2.0))
     }

@@ -420,6 +420,60 @@ mod tests {
         )));
     }
 
+    /// The rational point of an f64 analysis at (c1, c2) (every f64 is a rational, exactly).
+    fn point_of(an: &Analysis, c1: f64, c2: f64) -> Point {
+        let (p, k) = (an.plant, an.gains);
+        Point {
+            m: qf(p.mass),
+            g: qf(p.gravity),
+            kp: qf(k.kp),
+            kv: qf(k.kv),
+            kr: qf(k.kr),
+            kw: qf(k.kw),
+            jmin: qf(p.j_min),
+            jmax: qf(p.j_max),
+            gamma: qf(p.gamma),
+            alpha: qf(an.alpha()),
+            beta: qf(an.beta()),
+            e: qf(an.attitude_error_max()),
+            psi: qf(an.params.psi),
+            c1: qf(c1),
+            c2: qf(c2),
+        }
+    }
+
+    /// The two transcriptions of W1 and W2 — the exact one here and the f64 one of `quantities` —
+    /// agree at the same point, for every statement of W2 (an identity checked in only one of them
+    /// would otherwise say nothing about the other).
+    #[test]
+    fn the_exact_w1_and_w2_are_the_f64_ones() {
+        use num_traits::ToPrimitive;
+        let an = crate::test_support::thesis_analysis();
+        for (c1, c2) in [(0.3, 0.05), (1.1, 0.2), (2.5, 0.01)] {
+            let p = point_of(&an, c1, c2);
+            let cmp = |exact: [[Q; 2]; 2], f: nalgebra::Matrix2<f64>, what: &str| {
+                for i in 0..2 {
+                    for j in 0..2 {
+                        let e = exact[i][j].to_f64().unwrap();
+                        assert!(
+                            (e - f[(i, j)]).abs() <= 1e-12 * (1.0 + e.abs()),
+                            "{what}[{i}][{j}] at ({c1}, {c2}): exact {e}, f64 {}",
+                            f[(i, j)]
+                        );
+                    }
+                }
+            };
+            cmp(p.w1(), an.w1(c1), "W1");
+            for v in [
+                W2Variant::Printed,
+                W2Variant::Proposition,
+                W2Variant::Rederived,
+            ] {
+                cmp(p.w2(v), an.w2(c2, v), &format!("W2 {v:?}"));
+            }
+        }
+    }
+
     #[test]
     fn certificate_is_pd_requires_every_matrix_and_the_final_margin() {
         // At the middle of the (6.8) and (6.9)–(6.10) intervals of the thesis analysis, M11, M21,

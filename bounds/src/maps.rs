@@ -188,6 +188,56 @@ mod tests {
     use crate::test_support::thesis_analysis;
 
     #[test]
+    fn linspace_runs_from_lo_to_hi_in_equal_steps() {
+        let x = linspace(2.0, 4.0, 5);
+        assert_eq!(x, vec![2.0, 2.5, 3.0, 3.5, 4.0]);
+        assert_eq!(linspace(1.0, 3.0, 1), vec![1.0]);
+    }
+
+    /// The number after `name="` in an SVG element.
+    fn attr(el: &str, name: &str) -> f64 {
+        let key = format!(" {name}=\"");
+        let i = el.find(&key).unwrap_or_else(|| panic!("{name} in {el}")) + key.len();
+        el[i..].split('"').next().unwrap().parse().unwrap()
+    }
+
+    #[test]
+    fn svg_cells_tile_the_plot_area_and_span_the_colour_ramp() {
+        let m = Map {
+            title: "t".into(),
+            x_label: "x",
+            y_label: "y",
+            x: vec![0.0, 1.0, 2.0],
+            y: vec![0.0, 1.0],
+            values: vec![vec![0.0, 1.0, 2.0], vec![3.0, 4.0, 5.0]],
+        };
+        let svg = m.to_svg().unwrap();
+        let rects: Vec<&str> = svg
+            .split("<rect")
+            .skip(1)
+            .map(|r| r.split('>').next().unwrap())
+            .collect();
+        // The background and the 6 cells; the cells inside the canvas, between the paddings.
+        assert_eq!(rects.len(), 7, "{svg}");
+        for r in &rects[1..] {
+            let (x, y, w, h) = (
+                attr(r, "x"),
+                attr(r, "y"),
+                attr(r, "width"),
+                attr(r, "height"),
+            );
+            assert!(
+                x >= 60.0 && x + w <= 580.0 && y >= 60.0 && y + h <= 500.0,
+                "{r}"
+            );
+            assert!(w > 100.0 && h > 100.0, "{r}");
+        }
+        // Lowest value blue (255·(1 − 0)), highest red (255·1), green fixed at 40.
+        let low = svg.to_lowercase();
+        assert!(low.contains("#0028ff") && low.contains("#ff2800"), "{svg}");
+    }
+
+    #[test]
     fn c1_map_contains_the_thesis_point_and_renders() {
         let an = thesis_analysis();
         let m = c1_map(&an, (0.55, 1.55), (2.06, 3.06), 3);

@@ -76,6 +76,41 @@ mod tests {
     use crate::test_support::thesis_analysis;
     use crate::tuning::tune;
 
+    /// The obstruction's two numbers are the bounds its comment derives, from the Analysis
+    /// matrices: λ_min(W1) ≤ W1[0,0] at c1^max, λ_min(W2) ≤ W2[1,1] at c2^min (Final); the principal
+    /// minor W1[1,1](c1 = 0)·W2[0,0](√(λ_min(J) k_R)) (Block); against (a + b)², (a + b)²/4 or ab with
+    /// a = W12[1,0], b = W21[1,0]. And the Final upper bound is one: ≥ 4λ_min(W1)λ_min(W2) on the box.
+    #[test]
+    fn the_obstruction_bounds_are_the_derived_ones() {
+        let an = thesis_analysis();
+        let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 * (1.0 + y.abs());
+        let (a, b) = (an.w12(0.0)[(1, 0)], an.w21(0.0)[(1, 0)]);
+        for v in W2Variant::ALL {
+            let c1 = an.c1_interval().unwrap().upper;
+            let c2 = an.c2_interval(v).unwrap();
+            let (w1, w2) = (an.w1(c1)[(0, 0)], an.w2(c2.lower, v)[(1, 1)]);
+            let f = an.obstruction(v, Criterion::Final, false).unwrap();
+            assert!(close(f.good_upper, 4.0 * w1 * w2) && close(f.bad_lower, (a + b).powi(2)));
+            let ff = an.obstruction(v, Criterion::Final, true).unwrap();
+            assert!(close(ff.good_upper, w1 * w2) && close(ff.bad_lower, a * b));
+            let c2cap = (an.plant.j_min * an.gains.kr).sqrt();
+            let minor = an.w1(0.0)[(1, 1)] * an.w2(c2cap, v)[(0, 0)];
+            let bl = an.obstruction(v, Criterion::Block, false).unwrap();
+            assert!(close(bl.good_upper, minor) && close(bl.bad_lower, (a + b).powi(2) / 4.0));
+            let bf = an.obstruction(v, Criterion::Block, true).unwrap();
+            assert!(close(bf.good_upper, minor) && close(bf.bad_lower, a * b));
+            for i in 1..10 {
+                for j in 1..10 {
+                    let x1 = c1 * i as f64 / 10.0;
+                    let x2 = c2.lower + (c2.upper - c2.lower) * j as f64 / 10.0;
+                    let l1 = crate::linalg::lambda_min2(&an.w1(x1));
+                    let l2 = crate::linalg::lambda_min2(&an.w2(x2, v));
+                    assert!(4.0 * l1 * l2 <= f.good_upper, "{v:?} at ({x1}, {x2})");
+                }
+            }
+        }
+    }
+
     #[test]
     fn certificate_agrees_with_optimiser_on_thesis_gains() {
         let an = thesis_analysis();

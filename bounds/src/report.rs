@@ -246,6 +246,51 @@ mod tests {
             text.starts_with("gains (7.6) on this platform: NOT admissible — (6.11) fails"),
             "{text}"
         );
+        // Every statement of W2 and every criterion is named, with its computed status.
+        for words in [
+            "W2 as printed in (6.41)",
+            "W2 as stated in Prop 6.1",
+            "W2 re-derived from (6.36)/(6.37)",
+        ] {
+            assert!(text.contains(words), "{words} in\n{text}");
+        }
+        assert!(text.contains("(6.11) FAIL (certified)"), "{text}");
+        assert!(text.contains("Sec. 8.2 (i) block criterion"), "{text}");
+        let fin = text::criterion_words(Criterion::Final, false);
+        assert!(
+            !fin.is_empty() && text.contains(&format!("  FAIL  {fin}")),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn the_synthesis_runs_each_criterion_with_and_without_kappa() {
+        let cfg = SynthesisConfig {
+            restarts: 1,
+            outer_iters: 2,
+            ..Default::default()
+        };
+        let r = report(
+            &thesis_analysis(),
+            &ReportOptions {
+                synthesize: Some(cfg),
+                ..Default::default()
+            },
+        );
+        let runs: Vec<_> = r
+            .synthesis
+            .iter()
+            .map(|s| (s.config.criterion, s.config.free_kappa, s.config.restarts))
+            .collect();
+        assert_eq!(
+            runs,
+            [
+                (Criterion::Final, false, 1),
+                (Criterion::Final, true, 1),
+                (Criterion::Block, false, 1),
+                (Criterion::Block, true, 1)
+            ]
+        );
     }
 
     /// Issue 18: no Rust names in the text, no Ok/Err/Some wrappers or PascalCase enums in the JSON.
@@ -297,6 +342,7 @@ mod tests {
                 .unwrap();
             &mut v.verdicts[0]
         }
+        assert!(!base.admissibility().is_admissible());
         let mut holds = base.clone();
         if let Some(t) = working(&mut holds).tuned.as_mut() {
             t.holds = true;

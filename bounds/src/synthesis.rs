@@ -188,6 +188,30 @@ mod tests {
     use super::*;
     use crate::test_support::thesis_analysis;
 
+    /// The best multipliers are at least as good as every point of the seed grid.
+    #[test]
+    fn best_multipliers_beat_their_seed_grid() {
+        let an = thesis_analysis();
+        let v = W2Variant::Printed;
+        let c1cap = (an.plant.mass * an.gains.kp).sqrt();
+        let c2cap = (an.plant.j_min * an.gains.kr).sqrt();
+        for crit in [Criterion::Final, Criterion::Block] {
+            let m = best_multipliers(&an, v, crit, false);
+            for i in 0..7 {
+                for j in 0..7 {
+                    let c1 = c1cap * logistic(-6.0 + 2.0 * i as f64);
+                    let c2 = c2cap * logistic(-6.0 + 2.0 * j as f64);
+                    let s = admissibility_score(&an, c1, c2, 1.0, v, crit);
+                    assert!(
+                        s <= m.score + 1e-12,
+                        "{crit:?} ({c1}, {c2}): {s} > {}",
+                        m.score
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn synthesis_is_deterministic_and_scores_its_answer() {
         let an = thesis_analysis();

@@ -209,6 +209,56 @@ mod tests {
     use crate::test_support::thesis_analysis;
 
     #[test]
+    fn logit_inverts_logistic() {
+        for u in [-6.0, -1.5, 0.0, 0.3, 4.0] {
+            assert!((logit(logistic(u)) - u).abs() < 1e-9, "{u}");
+        }
+    }
+
+    /// The score is scale-free: each matrix enters as λ_min(X)/‖X‖_F (here the block matrix M of
+    /// the Block criterion, which binds where M is indefinite).
+    #[test]
+    fn the_block_score_is_lambda_min_over_the_frobenius_norm() {
+        let an = thesis_analysis();
+        let v = W2Variant::Printed;
+        let (c1, c2) = (0.7, 0.05);
+        let rel2 = |m: Matrix2<f64>| m.symmetric_eigenvalues().min() / m.norm();
+        let m = an.block_matrix_weighted(c1, c2, v, 1.0);
+        let rel4 = m.symmetric_eigen().eigenvalues.min() / m.norm();
+        let want = rel2(an.m11(c1)).min(rel2(an.m21(c2))).min(rel4);
+        let got = admissibility_score(&an, c1, c2, 1.0, v, Criterion::Block);
+        assert!(rel4 < 0.0 && (got - want).abs() < 1e-12, "{got} vs {want}");
+        assert!((-1.0..=1.0).contains(&got));
+    }
+
+    /// With κ free, the tuner's answer is at least its own seed grid, which spans κ ∈ [1e-4, 1e4].
+    #[test]
+    fn tune_with_free_kappa_reaches_the_ends_of_the_kappa_range() {
+        let an = thesis_analysis();
+        let v = W2Variant::Printed;
+        let grid = 7;
+        for crit in [Criterion::Final, Criterion::Block] {
+            let t = tune(&an, v, crit, true, grid).unwrap();
+            let bx = search_box(&an, v, crit).unwrap();
+            for i in 0..grid {
+                for j in 0..grid {
+                    let s = |k: usize| (k as f64 + 0.5) / grid as f64;
+                    let c1 = bx[0].0 + (bx[0].1 - bx[0].0) * s(i);
+                    let c2 = bx[1].0 + (bx[1].1 - bx[1].0) * s(j);
+                    for kappa in [1e-4, 1e4] {
+                        let o = raw_objective(&an, c1, c2, kappa, v, crit);
+                        assert!(
+                            o <= t.objective + 1e-9 * o.abs().max(1.0),
+                            "{crit:?} κ {kappa}: {o} > {}",
+                            t.objective
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn nelder_mead_finds_quadratic_minimum() {
         let (x, f) = nelder_mead(
             |p| (p[0] - 1.0).powi(2) + 3.0 * (p[1] + 2.0).powi(2),

@@ -535,6 +535,77 @@ mod tests {
     }
 
     #[test]
+    fn up_rounds_every_end_outward() {
+        for x in [0.0, 1e-300, 0.3, 1.0, 7.5, 1e300] {
+            let u = up(x);
+            assert!(
+                u > x && u <= x * (1.0 + 3e-15) + 2.0 * f64::MIN_POSITIVE,
+                "{x}: {u}"
+            );
+        }
+    }
+
+    /// The V-bound and App. E forms state the printed bounds: their sides against an independent
+    /// transcription (the Analysis matrices M11, M12, M21, M22 and nalgebra's eigenvalues).
+    #[test]
+    fn the_v_bound_and_sqrt_forms_are_the_printed_statements() {
+        let an = thesis_analysis();
+        let c = Consts::from_analysis(&an);
+        let eig = |m: nalgebra::Matrix2<f64>| m.symmetric_eigenvalues();
+        let (lmin, lmax) = (
+            |e: nalgebra::Vector2<f64>| e.min(),
+            |e: nalgebra::Vector2<f64>| e.max(),
+        );
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + b.abs());
+        let mut rng = ChaCha8Rng::seed_from_u64(65);
+        for b in v_region(&c) {
+            for _ in 0..50 {
+                let x: Vec<f64> = b
+                    .iter()
+                    .map(|&(lo, hi)| rng.random_range(lo..=hi))
+                    .collect();
+                let (z1, z2) = (x[0] * x[0] + x[1] * x[1], x[2] * x[2] + x[3] * x[3]);
+                let up1 = lmax(eig(an.m12(x[4]))) * z1;
+                let up2 = lmax(eig(an.m22(x[5]))) * z2;
+                assert!(close(v_upper::<f64, false>(&c, &x).1, up1 + up2));
+                assert!(close(v_upper::<f64, true>(&c, &x).1, up1));
+                let lo = lmin(eig(an.m11(x[4]))) * z1 + lmin(eig(an.m21(x[5]))) * z2;
+                assert!(close(v_lower::<f64, false>(&c, &x).0, lo));
+                assert!(close(v_lower::<f64, true>(&c, &x).0, 0.1 * lo));
+            }
+        }
+        for kr in [1.0, 2.5, 4.0] {
+            let (l, r) = sqrt_comparison::<f64, false>(&c, &[kr]);
+            assert!(close(l, (c.j_min * kr).sqrt()));
+            assert!(close(r, (c.j_max * kr * 2.0 / (2.0 - c.psi)).sqrt()));
+            let (_, w) = sqrt_comparison::<f64, true>(&c, &[kr]);
+            assert!(close(w, (c.j_min * kr * (2.0 - c.psi) / 2.0).sqrt()));
+        }
+    }
+
+    /// A counterexample of a relaxed V form is scaled into 𝒟 (‖e_p‖ ≤ e_p^max, ‖e_R‖ ≤ e_R^max,
+    /// ‖ω‖ ≤ ω^max) with the binding limit at 0.99, and φ is its true value at the scaled ‖e_R‖.
+    #[test]
+    fn realize_v_scales_into_the_domain_to_0_99_of_the_binding_limit() {
+        let c = Consts::from_analysis(&thesis_analysis());
+        let er_max = (c.psi * (2.0 - c.psi)).sqrt();
+        let lims = [c.ep_max, f64::INFINITY, er_max, c.omega_max];
+        for x in [
+            [1.0, 1.0, 1.0, 1.0, 0.1, 0.1, 0.0, 0.0, 0.06, 0.6],
+            [0.01, 1.0, 1.0, 0.01, 0.1, 0.1, 0.0, 0.0, 0.06, 0.6],
+            [1.0, 0.0, 0.001, 1e-4, 0.1, 0.1, 0.0, 0.0, 0.06, 0.6],
+        ] {
+            let y: Vec<f64> = realize_v(&c, &x).iter().map(|v| v.mid()).collect();
+            let ratio = (0..4).map(|i| y[i] / lims[i]).fold(0.0f64, f64::max);
+            assert!((ratio - 0.99).abs() < 1e-12, "{x:?} → {y:?}");
+            let t = y[0] / x[0];
+            assert!((0..4).all(|i| (y[i] - t * x[i]).abs() <= 1e-15 * x[i].max(1.0)));
+            let phi = 1.0 / (1.0 + (1.0 - y[2] * y[2]).sqrt());
+            assert!((y[9] - phi).abs() < 1e-12);
+        }
+    }
+
+    #[test]
     #[ignore = "prints every certificate"]
     fn print_certificates() {
         let an = thesis_analysis();

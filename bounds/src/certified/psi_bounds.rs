@@ -184,6 +184,9 @@ mod tests {
             assert!(close(eq_649::<f64, false>(&c, &[p]).1, p - 0.5 * er2(p)));
             let p = psi * k as f64 / 100.0;
             assert!(close(margin_651(&c, p), er2(p) / (2.0 - psi) - p));
+            // (6.52): both sides at once, ½‖e_R‖² ≤ Ψ ≤ ‖e_R‖²/(2 − ψ): the smaller margin.
+            let both = (p - 0.5 * er2(p)).min(er2(p) / (2.0 - psi) - p);
+            assert!(close(eq_652::<f64, false>(&c, &[p]).1, both));
             assert!(close(
                 eq_653::<f64, false>(&c, &[p]).1,
                 er2(psi).sqrt() - er2(p).sqrt()

@@ -473,6 +473,103 @@ mod tests {
             .collect()
     }
 
+    fn norm3(v: &[f64]) -> f64 {
+        (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+    }
+
+    fn mids(y: &[Interval]) -> Vec<f64> {
+        y.iter().map(|v| v.mid()).collect()
+    }
+
+    /// A refutation must be realisable: each realize map takes points far outside 𝒟 to points of 𝒟,
+    /// scaled to 0.99 of the limit that binds (and leaves a point inside 𝒟 unchanged).
+    #[test]
+    fn counterexamples_are_scaled_into_the_domain_to_0_99_of_the_binding_limit() {
+        let c = Consts::from_analysis(&thesis_analysis());
+        let er_max = er_max_f64(&c);
+        let mut rng = ChaCha8Rng::seed_from_u64(648);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
+        // Every coordinate beyond 10× the largest limit: each limit binds.
+        let far = 10.0 * c.ep_max.max(er_max).max(c.omega_max);
+        for _ in 0..50 {
+            let x: Vec<f64> = (0..7)
+                .map(|i| {
+                    let sign = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+                    if i < 6 {
+                        sign * far * rng.random_range(1.0..3.0)
+                    } else {
+                        0.5
+                    }
+                })
+                .collect();
+            // (6.23), (6.24): e_p within e_p^max, v scaled with it.
+            let y = mids(&realize_v1(&c, &x));
+            let s = norm3(&y[0..3]) / norm3(&x[0..3]);
+            assert!(close(norm3(&y[0..3]), 0.99 * c.ep_max), "{y:?}");
+            assert!(close(norm3(&y[3..6]), s * norm3(&x[3..6])), "{y:?}");
+            // (6.48): e_R and ω each into their own limit.
+            let y = mids(&realize_648(&c, &x));
+            assert!(close(norm3(&y[0..3]), 0.99 * er_max), "{y:?}");
+            assert!(close(norm3(&y[3..6]), 0.99 * c.omega_max), "{y:?}");
+            // (6.54): (‖e_R‖, ‖ω‖) jointly, the binding one at 0.99 of its limit.
+            let z = [x[0].abs(), x[3].abs(), 0.5, 0.0, 0.5, 0.5];
+            let y = mids(&realize_v2(&c, &z));
+            let r = (y[0] / er_max).max(y[1] / c.omega_max);
+            assert!(close(r, 0.99) && close(y[0] / y[1], z[0] / z[1]), "{y:?}");
+        }
+        // Inside 𝒟 already: unchanged.
+        let x = [0.1 * c.ep_max, 0.0, 0.0, 0.3, 0.2, 0.1, 0.5];
+        assert_eq!(mids(&realize_v1(&c, &x)), x.to_vec());
+    }
+
+    /// The Cauchy–Schwarz forms state the printed inequalities: their margins (proved forms) and
+    /// their sides (weakened controls) against an independent f64 transcription, at random points.
+    #[test]
+    fn the_cauchy_schwarz_forms_are_the_printed_inequalities() {
+        let c = Consts::from_analysis(&thesis_analysis());
+        let mut rng = ChaCha8Rng::seed_from_u64(623);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + b.abs());
+        for _ in 0..200 {
+            let x: Vec<f64> = (0..7)
+                .map(|i| {
+                    if i < 6 {
+                        rng.random_range(-1.0..1.0)
+                    } else {
+                        rng.random_range(0.0..1.0)
+                    }
+                })
+                .collect();
+            let (a, b, k) = (&x[0..3], &x[3..6], x[6]);
+            let (na, nb) = (norm3(a), norm3(b));
+            let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+            let slack = |(l, r): (f64, f64)| r - l;
+            // (6.48): c2(‖a‖‖b‖ − |aᵀb|); control: the bound halved.
+            assert!(close(
+                slack(cs648::<f64, false>(&c, &x)),
+                k * (na * nb - dot.abs())
+            ));
+            let half = 0.5 * k * na * nb;
+            assert!(close(
+                slack(cs648::<f64, true>(&c, &x)),
+                (half + k * dot).min(half - k * dot)
+            ));
+            // (6.23): −κ aᵀb ≤ κ‖a‖‖b‖ with κ = c1 k_v/m; control: the rhs halved.
+            let kap = k * c.kv / c.m;
+            assert!(close(
+                slack(cs623::<f64, false>(&c, &x)),
+                kap * (na * nb + dot)
+            ));
+            let (l, r) = cs623::<f64, true>(&c, &x);
+            assert!(close(l, -kap * dot) && close(r, 0.5 * kap * na * nb));
+            // (6.24): (α‖a‖ + ‖b‖)² − ‖αa + b‖²; control: ‖αa + b‖ ≤ α‖a‖.
+            let sum = [k * a[0] + b[0], k * a[1] + b[1], k * a[2] + b[2]];
+            let printed = (k * na + nb).powi(2) - norm3(&sum).powi(2);
+            assert!(close(slack(cs624::<f64, false>(&c, &x)), printed));
+            let (l, r) = cs624::<f64, true>(&c, &x);
+            assert!(close(l, norm3(&sum)) && close(r, k * na));
+        }
+    }
+
     #[test]
     fn every_sandwich_claim_is_proved_and_its_control_refuted() {
         let c = Consts::from_analysis(&thesis_analysis());

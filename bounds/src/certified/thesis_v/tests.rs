@@ -228,3 +228,30 @@ fn print_thesis_verdict() {
     .unwrap();
     println!("{}", serde_json::to_string_pretty(&v).unwrap());
 }
+
+#[test]
+fn the_search_examines_every_corner_of_the_box() {
+    // On a small box the margin is nearly affine, so its maximum is at a corner: the search's grid
+    // includes both ends of each range, so its best margin is at least the margin at every corner.
+    let (lmi, b) = thesis();
+    let mid = |(lo, hi): (f64, f64)| 0.5 * (lo + hi);
+    let (c1, c2) = (mid(b.c1), mid(b.c2));
+    let small = AdmissibleBox {
+        c1: (c1, c1 * (1.0 + 1e-3)),
+        c2: (c2, c2 * (1.0 + 1e-3)),
+        kappa: (2.0, 2.0 * (1.0 + 1e-3)),
+        ..b
+    };
+    let (_, best) = search(&lmi, &small);
+    for &a in &[small.c1.0, small.c1.1] {
+        for &c in &[small.c2.0, small.c2.1] {
+            for &k in &[small.kappa.0, small.kappa.1] {
+                let corner = lmi.margin(y_of(a, c, k)).0;
+                assert!(
+                    best >= corner - 1e-12 * corner.abs(),
+                    "corner ({a}, {c}, {k}): {corner} > best {best}"
+                );
+            }
+        }
+    }
+}
