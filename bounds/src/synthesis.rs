@@ -188,6 +188,32 @@ mod tests {
     use super::*;
     use crate::test_support::thesis_analysis;
 
+    /// With κ free the seed grid spans κ ∈ 10^[−3, 3], and the answer is at least as good.
+    #[test]
+    fn best_multipliers_with_free_kappa_reach_the_ends_of_the_kappa_range() {
+        let an = thesis_analysis();
+        let v = W2Variant::Printed;
+        let c1cap = (an.plant.mass * an.gains.kp).sqrt();
+        let c2cap = (an.plant.j_min * an.gains.kr).sqrt();
+        for crit in [Criterion::Final, Criterion::Block] {
+            let m = best_multipliers(&an, v, crit, true);
+            for i in 0..7 {
+                for j in 0..7 {
+                    let c1 = c1cap * logistic(-6.0 + 2.0 * i as f64);
+                    let c2 = c2cap * logistic(-6.0 + 2.0 * j as f64);
+                    for kappa in [1e-3, 1e3] {
+                        let s = admissibility_score(&an, c1, c2, kappa, v, crit);
+                        assert!(
+                            s <= m.score + 1e-12,
+                            "{crit:?} κ {kappa}: {s} > {}",
+                            m.score
+                        );
+                    }
+                }
+            }
+        }
+    }
+
     /// The best multipliers are at least as good as every point of the seed grid.
     #[test]
     fn best_multipliers_beat_their_seed_grid() {

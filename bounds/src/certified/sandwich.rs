@@ -570,6 +570,31 @@ mod tests {
         }
     }
 
+    /// The (6.54) control: V2 ≤ ½k_R‖e_R‖² + c2‖e_R‖‖ω‖ + ½λ_max(J)‖ω‖² (M22[0,0] replaced by k_R),
+    /// its upper margin against an independent transcription where it is the smaller one.
+    #[test]
+    fn the_654_control_is_the_printed_weakening() {
+        let c = Consts::from_analysis(&thesis_analysis());
+        let mut rng = ChaCha8Rng::seed_from_u64(654);
+        let mut seen = 0;
+        for b in v2_region(&c) {
+            for _ in 0..100 {
+                let x = random_point(&mut rng, &b);
+                let (lo, v, _) = v657_printed(&c, &v2_as_v(&x), 0.5);
+                let (er, w, c2) = (x[0], x[1], x[2]);
+                let hi = 0.5 * c.kr * er * er + c2 * er * w + 0.5 * c.j_max * w * w;
+                let (_, slack) = v2::<f64, true>(&c, &x);
+                let want = (v - lo).min(hi - v);
+                assert!((slack - want).abs() <= 1e-9 * (1.0 + want.abs()), "{x:?}");
+                seen += usize::from(hi - v < v - lo);
+            }
+        }
+        assert!(
+            seen > 20,
+            "the upper margin was the smaller one at {seen} points only"
+        );
+    }
+
     #[test]
     fn every_sandwich_claim_is_proved_and_its_control_refuted() {
         let c = Consts::from_analysis(&thesis_analysis());

@@ -411,3 +411,43 @@ fn ray_split_side_halves_the_widest_z_side_or_the_radius() {
     // The whole radius (relative width 1) beats every half z side.
     assert_eq!(split_side(5, &z, s, 1.0, 1.0), S_DIM);
 }
+
+#[test]
+fn the_ray_search_closes_near_hover_within_its_budget_and_stops_beyond() {
+    // Experimental: on the thesis loop the ray search closes only very near hover (every face
+    // root decreasing at c = 1e-8) and not in 12 dimensions further out (module doc): there it
+    // must stop at its box budget and say so.
+    let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
+    let w = Whitened { chart: &chart, lt };
+    let rs = RaySetup {
+        w: &w,
+        jl: JetLoop::new(&w),
+        hf: hover_form(&w, lambda).unwrap(),
+        h0: crate::certify::region::residual_norm(&w).unwrap(),
+    };
+    let opts = RegionOptions {
+        lambda,
+        t_splits: vec![0.0, 0.5, 1.0],
+        max_boxes: 100,
+        max_depth: 60,
+        bisection_steps: 0,
+        split: Default::default(),
+        second_order: false,
+    };
+    let ray = RayOptions::default();
+    let seen = std::cell::Cell::new(0usize);
+    let near = certify_rays(&rs, 1e-8, &opts, &ray, &|n| seen.set(n)).expect("closes at 1e-8");
+    assert_eq!(near.leaves.len(), 24);
+    assert!(near.boxes_examined <= opts.max_boxes && seen.get() == near.boxes_examined);
+    // h(0) ≠ 0 in rounding, so the decrease is proved only outside a ball of radius ρ > 0.
+    assert!(
+        rs.h0 > 0.0 && near.inner_radius > 0.0,
+        "ρ {}",
+        near.inner_radius
+    );
+    assert!(certify_rays(&rs, 1e-4, &opts, &ray, &|n| seen.set(n)).is_none());
+    assert!(seen.get() <= opts.max_boxes);
+    // The level search brackets up from 1e-8 by ×4 and keeps the largest level that closed.
+    let best = largest_ray_level(&rs, 1e-8, &opts, &ray, &|_| {}).expect("a level closes");
+    assert!(best.c >= 1e-8 && best.c < 1e-4, "c {}", best.c);
+}
