@@ -188,6 +188,55 @@ mod tests {
     use super::*;
     use crate::test_support::thesis_analysis;
 
+    /// Nelder–Mead never returns a point worse than its start, and a start inside the gain box
+    /// costs no penalty: the answer is at least as good as the first restart's random start.
+    #[test]
+    fn synthesis_is_at_least_as_good_as_its_start() {
+        let an = thesis_analysis();
+        for seed in 0..4 {
+            let cfg = SynthesisConfig {
+                restarts: 1,
+                outer_iters: 30,
+                seed,
+                lower: [0.5, 0.5, 0.5, 0.05],
+                upper: [20.0, 20.0, 20.0, 5.0],
+                ..Default::default()
+            };
+            let r = synthesize(&an, &cfg);
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let x0: Vec<f64> = (0..4)
+                .map(|i| {
+                    rng.random_range(cfg.lower[i].ln()..=cfg.upper[i].ln())
+                        .exp()
+                })
+                .collect();
+            let mut a = an;
+            a.gains = Gains {
+                kp: x0[0],
+                kv: x0[1],
+                kr: x0[2],
+                kw: x0[3],
+            };
+            let start = best_multipliers(&a, cfg.variant, cfg.criterion, cfg.free_kappa).score;
+            assert!(
+                r.best.score >= start - 1e-12,
+                "seed {seed}: {} < start {start}",
+                r.best.score
+            );
+            for (g, (lo, hi)) in [
+                r.best_gains.kp,
+                r.best_gains.kv,
+                r.best_gains.kr,
+                r.best_gains.kw,
+            ]
+            .into_iter()
+            .zip(cfg.lower.into_iter().zip(cfg.upper))
+            {
+                assert!(lo * (1.0 - 1e-12) <= g && g <= hi * (1.0 + 1e-12));
+            }
+        }
+    }
+
     /// With κ free the seed grid spans κ ∈ 10^[−3, 3], and the answer is at least as good.
     #[test]
     fn best_multipliers_with_free_kappa_reach_the_ends_of_the_kappa_range() {
