@@ -242,22 +242,16 @@ mod tests {
     fn best_multipliers_with_free_kappa_reach_the_ends_of_the_kappa_range() {
         let an = thesis_analysis();
         let v = W2Variant::Printed;
-        let c1cap = (an.plant.mass * an.gains.kp).sqrt();
-        let c2cap = (an.plant.j_min * an.gains.kr).sqrt();
         for crit in [Criterion::Final, Criterion::Block] {
             let m = best_multipliers(&an, v, crit, true);
-            for i in 0..7 {
-                for j in 0..7 {
-                    let c1 = c1cap * logistic(-6.0 + 2.0 * i as f64);
-                    let c2 = c2cap * logistic(-6.0 + 2.0 * j as f64);
-                    for kappa in [1e-3, 1e3] {
-                        let s = admissibility_score(&an, c1, c2, kappa, v, crit);
-                        assert!(
-                            s <= m.score + 1e-12,
-                            "{crit:?} κ {kappa}: {s} > {}",
-                            m.score
-                        );
-                    }
+            for (c1, c2) in seed_grid(&an) {
+                for kappa in [1e-3, 1e3] {
+                    let s = admissibility_score(&an, c1, c2, kappa, v, crit);
+                    assert!(
+                        s <= m.score + 1e-12,
+                        "{crit:?} κ {kappa}: {s} > {}",
+                        m.score
+                    );
                 }
             }
         }
@@ -268,23 +262,32 @@ mod tests {
     fn best_multipliers_beat_their_seed_grid() {
         let an = thesis_analysis();
         let v = W2Variant::Printed;
-        let c1cap = (an.plant.mass * an.gains.kp).sqrt();
-        let c2cap = (an.plant.j_min * an.gains.kr).sqrt();
         for crit in [Criterion::Final, Criterion::Block] {
             let m = best_multipliers(&an, v, crit, false);
-            for i in 0..7 {
-                for j in 0..7 {
-                    let c1 = c1cap * logistic(-6.0 + 2.0 * i as f64);
-                    let c2 = c2cap * logistic(-6.0 + 2.0 * j as f64);
-                    let s = admissibility_score(&an, c1, c2, 1.0, v, crit);
-                    assert!(
-                        s <= m.score + 1e-12,
-                        "{crit:?} ({c1}, {c2}): {s} > {}",
-                        m.score
-                    );
-                }
+            for (c1, c2) in seed_grid(&an) {
+                let s = admissibility_score(&an, c1, c2, 1.0, v, crit);
+                assert!(
+                    s <= m.score + 1e-12,
+                    "{crit:?} ({c1}, {c2}): {s} > {}",
+                    m.score
+                );
             }
         }
+    }
+
+    /// The 7 × 7 seed grid of `best_multipliers`: c_i = cap_i · logistic(−6 + 2k), k = 0, …, 6.
+    fn seed_grid(an: &Analysis) -> Vec<(f64, f64)> {
+        let c1cap = (an.plant.mass * an.gains.kp).sqrt();
+        let c2cap = (an.plant.j_min * an.gains.kr).sqrt();
+        (0..7)
+            .flat_map(|i| (0..7).map(move |j| (i, j)))
+            .map(|(i, j)| {
+                (
+                    c1cap * logistic(-6.0 + 2.0 * i as f64),
+                    c2cap * logistic(-6.0 + 2.0 * j as f64),
+                )
+            })
+            .collect()
     }
 
     #[test]
