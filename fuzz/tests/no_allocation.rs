@@ -2,36 +2,22 @@
 //! for sample → Point → shared chain → every claim (headline and full value), and bounds the random
 //! phase of a campaign to a few allocations per chunk of samples, none per sample.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use fuzz::claims::{Chain, Constants};
 use fuzz::point::Point;
 use fuzz::sampler::{Mode, sample};
 use fuzz::{Budget, CLAIMS, Setup, Shard, claim, random_phase};
 use rand::SeedableRng;
 
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+// The model's per-thread counting allocator (one file for every no-allocation test).
+#[path = "../../model/tests/common/counting.rs"]
+mod counting;
+use counting::{Counting, count};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn count() -> usize {
-    ALLOCATIONS.load(Ordering::SeqCst)
-}
-
-/// One test (the counter is global: a second test running beside it would be counted).
+/// One test. The counter is per thread, so the random phase runs on a one-thread pool and is
+/// counted there (inside `install`).
 #[test]
 fn the_per_point_path_does_not_allocate_and_the_random_phase_allocates_per_chunk() {
     per_point_path_does_not_allocate();
@@ -93,4 +79,6 @@ fn random_phase_allocates_per_chunk_not_per_sample() {
     // 36 more chunks of 128 samples (4,608 samples) cost a few allocations each, not one per sample.
     let per_extra_chunk = (large - small) as f64 / 36.0;
     assert!(per_extra_chunk <= 8.0, "{small} vs {large} allocations");
+    // Not vacuous: the counter sees the campaign's own allocations on the pool's thread.
+    assert!(small > 0, "no allocation counted in the random phase");
 }

@@ -1,25 +1,13 @@
 //! The hot paths never touch the heap: a counting global allocator proves it.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use model::integrator::rkmk4_step;
 use model::so3::exp_so3;
 use model::{HoverController, Reference, State};
 use nalgebra::Vector3;
 
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+#[path = "common/counting.rs"]
+mod counting;
+use counting::{Counting, count};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -34,15 +22,15 @@ fn controller_step_and_rk4_step_do_not_allocate() {
         r: exp_so3(&Vector3::new(0.2, 0.1, -0.3)),
         omega: Vector3::new(0.1, 0.2, 0.0),
     };
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = count();
     for _ in 0..1000 {
         let u = ctrl.control(&s, &reference);
         s = rkmk4_step(&s, 0.002, |x| ctrl.plant.derivative(x, &u));
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = count();
     assert_eq!(after - before, 0, "the closed-loop step allocated");
     // Negative control: the counter does see a heap allocation.
     let v: Vec<u8> = Vec::with_capacity(16);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > after);
+    assert!(count() > after);
     drop(v);
 }
