@@ -81,10 +81,18 @@ run() {
   # they are still run — seen 2026-12-16 night. Harmless: the tally counts what ran.)
 }
 
-for file in $(cut -f1 "$out/sample.tsv" | sort -u); do
+# Two checkouts can share one sample (each its own in-place run, one output directory): give each a
+# MUTANTS_OUT pointing at the same directory, MUTANTS_FILES = a file listing the source files it takes
+# (e.g. the sample's files split in two, or the same list reversed), and MUTANTS_SHARED=1 so that a
+# file whose directory exists is skipped (the other checkout started it). Without MUTANTS_SHARED a
+# started but unfinished file is re-run (resume after an interruption). Used 2026-12-17 for verify 0/50.
+files=$(cut -f1 "$out/sample.tsv" | sort -u)
+[ -n "${MUTANTS_FILES:-}" ] && files=$(grep -Fxf <(echo "$files") "$MUTANTS_FILES")
+for file in $files; do
   dir=$out/pass1/$(echo "$file" | tr / _)
-  mkdir -p "$dir"
   [ -f "$dir/mutants.out/outcomes.json" ] && continue   # resumable: a finished file is kept
+  [ "${MUTANTS_SHARED:-}" = 1 ] && [ -d "$dir" ] && continue
+  mkdir -p "$dir"
   awk -F'\t' -v f="$file" '$1 == f { print $2 }' "$out/sample.tsv" > "$dir/names.txt"
   unit=$(unit_of "$file")
   if [ "$crate" = verify ]; then
@@ -96,6 +104,10 @@ for file in $(cut -f1 "$out/sample.tsv" | sort -u); do
   fi
   echo "$(date -u +%T) $file: $(cat "$dir"/mutants.out/{caught,missed,timeout,unviable}.txt 2>/dev/null | wc -l) done"
 done
+
+# A shared run stops here: pass 2 and the tally once, after every checkout has finished, by the same
+# command without MUTANTS_FILES (finished files are kept).
+[ -n "${MUTANTS_FILES:-}" ] && { echo "pass 1 of the listed files done"; exit 0; }
 
 # Pass 2: the missed, with the whole suite — only for verify: for model, bounds and fuzz pass 1 already
 # ran the crate's whole suite, so pass 2 would repeat it.
