@@ -746,3 +746,56 @@ pub fn run_all(setup: &Setup, budget: &Budget, seed: u64) -> Result<Vec<ClaimRep
         .map(|c| run_claim(c, setup, budget, seed, false))
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The K/N shards partition the chunks: each chunk belongs to exactly one of them.
+    #[test]
+    fn the_shards_partition_the_chunks() {
+        for n in 1..5 {
+            let shards: Vec<Shard> = (0..n)
+                .map(|k| Shard::parse(&format!("{k}/{n}")).unwrap())
+                .collect();
+            for c in 0..20 {
+                let owners = shards.iter().filter(|s| s.owns(c)).count();
+                assert_eq!(owners, 1, "chunk {c} of {n} shards has {owners} owners");
+            }
+        }
+    }
+
+    /// A budget with a finite positive time limit is accepted; a zero, negative or NaN one is not.
+    #[test]
+    fn a_budget_with_a_valid_time_limit_is_accepted() {
+        let with = |s: f64| Budget {
+            seconds: Some(s),
+            ..Budget::default()
+        };
+        assert!(with(1.5).validate().is_ok());
+        assert!(Budget::default().validate().is_ok());
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(with(bad).validate().is_err(), "{bad}");
+        }
+    }
+
+    /// unsquash inverts squash, and stays finite where tanh rounds to 1 (a far-out y maps to the
+    /// region's rim, whose preimage is clamped just inside it).
+    #[test]
+    fn unsquash_inverts_squash_and_stays_finite_at_the_rim() {
+        let r = [0.5, 2.0, 0.9, 3.0];
+        let y: Vec<f64> = (0..12).map(|i| 0.1 * i as f64 - 0.5).collect();
+        let back = unsquash(&squash(&y, &r), &r);
+        for i in 0..12 {
+            assert!(
+                (back[i] - y[i]).abs() < 1e-9,
+                "{i}: {} vs {}",
+                back[i],
+                y[i]
+            );
+        }
+        let far: Vec<f64> = (0..12).map(|i| 40.0 + i as f64).collect();
+        let back = unsquash(&squash(&far, &r), &r);
+        assert!(back.iter().all(|v| v.is_finite()), "{back:?}");
+    }
+}

@@ -400,6 +400,15 @@ mod tests {
     use crate::sampler::{Mode, sample};
     use rand::SeedableRng;
 
+    /// A fixed-capacity list is empty until something is pushed.
+    #[test]
+    fn a_small_list_is_empty_until_pushed() {
+        let mut s: Small<u8, 3> = Small::default();
+        assert!(s.is_empty() && s.len() == 0);
+        s.push(7);
+        assert!(!s.is_empty() && s.len() == 1);
+    }
+
     /// The headline is the full value's lhs, rhs and relation bit for bit (thesis and weakened,
     /// every claim, every sample mode), and the shared chain gives the same steps as a fresh one.
     /// Negative control: a headline read from another claim differs somewhere.
