@@ -606,19 +606,6 @@ mod tests {
     }
 
     #[test]
-    #[ignore = "prints every certificate"]
-    fn print_certificates() {
-        let an = thesis_analysis();
-        for cl in certified_claims() {
-            let cert = certify(&cl, &an, Budget::default());
-            println!(
-                "{} => {:?}\n   control => {:?}",
-                cl.form.label, cert.proof.outcome, cert.control.outcome
-            );
-        }
-    }
-
-    #[test]
     fn upper_bound_is_proved_and_its_weakening_refuted() {
         let an = thesis_analysis();
         let cert = certify(

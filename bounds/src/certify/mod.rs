@@ -14,8 +14,7 @@ pub mod rays;
 pub mod region;
 pub mod sampling;
 pub mod second_order;
-#[cfg(test)]
-pub(crate) mod test_support;
+pub mod test_support;
 pub mod weights;
 pub mod whitened;
 

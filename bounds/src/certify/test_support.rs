@@ -1,4 +1,4 @@
-//! Test fixtures shared by the certifier's unit tests.
+//! Fixtures shared by the certifier's unit tests and its diagnostics (`bounds/examples/certify_diagnostics.rs`).
 
 use super::imat::Mat;
 use super::lyapunov::{certify_les, slowest_rate};

@@ -212,24 +212,6 @@ fn vdot_along_the_closed_loop_field_agrees_in_sign() {
 }
 
 #[test]
-#[ignore = "prints the thesis numbers (a few seconds)"]
-fn print_thesis_verdict() {
-    let eq = enclose_equilibrium(&model::chart::ChartLoop::new(
-        &HoverController::thesis(),
-        &Reference::hover_at(Vector3::zeros()),
-    ))
-    .unwrap();
-    println!("{:?}", eq.test);
-    let v = thesis_v_near_hover(
-        &Platform::thesis_quadrotor(),
-        &Gains::THESIS,
-        &AnalysisParams::thesis_reproduction(),
-    )
-    .unwrap();
-    println!("{}", serde_json::to_string_pretty(&v).unwrap());
-}
-
-#[test]
 fn the_search_examines_every_corner_of_the_box() {
     // On a small box the margin is nearly affine, so its maximum is at a corner: the search's grid
     // includes both ends of each range, so its best margin is at least the margin at every corner.
