@@ -35,16 +35,6 @@ fn main() {
     }
 }
 
-/// The ray search's setup of the whitened loop `w` with decay rate `lambda`.
-fn ray_setup<'a>(w: &'a Whitened<'a>, lambda: f64) -> RaySetup<'a> {
-    RaySetup {
-        w,
-        jl: JetLoop::new(w),
-        hf: hover_form(w, lambda).unwrap(),
-        h0: region::residual_norm(w).unwrap(),
-    }
-}
-
 /// Diagnostics of the region step (not a check): .
 fn diagnose_region() {
     use inari::Interval;
@@ -169,7 +159,7 @@ fn diagnose_q_search() {
 fn diagnose_rays() {
     let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
     let w = Whitened { chart: &chart, lt };
-    let rs = ray_setup(&w, lambda);
+    let rs = RaySetup::new(&w, lambda).unwrap();
     let mut opts = RegionOptions {
         lambda,
         t_splits: vec![0.0, 0.25, 0.5, 0.75, 1.0],

@@ -243,6 +243,19 @@ pub struct RaySetup<'a> {
     pub h0: f64,
 }
 
+impl<'a> RaySetup<'a> {
+    /// The setup of the whitened loop `w` with decay rate `lambda` (`None` if S or ‖h(0)‖ cannot be
+    /// enclosed).
+    pub fn new(w: &'a Whitened<'a>, lambda: f64) -> Option<Self> {
+        Some(RaySetup {
+            w,
+            jl: JetLoop::new(w),
+            hf: hover_form(w, lambda)?,
+            h0: super::region::residual_norm(w)?,
+        })
+    }
+}
+
 /// The ray partition at level c, or `None` if the capped search does not close (breadth first,
 /// each generation in parallel, deterministic).
 pub fn certify_rays(

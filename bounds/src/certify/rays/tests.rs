@@ -2,16 +2,6 @@ use super::*;
 use crate::certify::region::RegionOptions;
 use crate::certify::test_support::thesis_setup;
 
-/// The ray search's setup of the whitened loop `w` with decay rate `lambda`.
-fn ray_setup<'a>(w: &'a Whitened<'a>, lambda: f64) -> RaySetup<'a> {
-    RaySetup {
-        w,
-        jl: JetLoop::new(w),
-        hf: hover_form(w, lambda).unwrap(),
-        h0: crate::certify::region::residual_norm(w).unwrap(),
-    }
-}
-
 fn sampled_excess(
     w: &Whitened<'_>,
     lambda: f64,
@@ -143,7 +133,7 @@ fn the_ray_search_closes_near_hover_within_its_budget_and_stops_beyond() {
     // must stop at its box budget and say so.
     let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
     let w = Whitened { chart: &chart, lt };
-    let rs = ray_setup(&w, lambda);
+    let rs = RaySetup::new(&w, lambda).unwrap();
     let opts = RegionOptions {
         lambda,
         t_splits: vec![0.0, 0.5, 1.0],
