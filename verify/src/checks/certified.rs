@@ -226,15 +226,14 @@ pub fn sec_6_5_v_lower_bound(ctx: &AuditContext) -> Outcome {
 }
 
 /// Sec 6.5 vdot-bound: V̇ ≤ −λ_min(W1)‖z1‖² + ‖W̃‖‖z1‖‖z2‖ − λ_min(W2)‖z2‖² at the audited W1, W̃, W2
-/// over (6.8)–(6.10), certified (factored gaps). Not yet the registry's check: the entry's name
-/// `sec_6_5_vdot_bound` is taken by the sampled check in `lyapunov_algebra` (general random
-/// matrices); wiring it means renaming that one to a fallback and this one to the label's name.
-pub fn vdot_bound_certified(ctx: &AuditContext) -> Outcome {
+/// over (6.8)–(6.10), certified (the three gaps factored as squares, `bounds::certified::claims`); the
+/// sampled check over random matrices is the fallback.
+pub fn sec_6_5_vdot_bound(ctx: &AuditContext) -> Outcome {
     certified(
         ctx,
         "Sec 6.5 vdot-bound",
         Control::MustRefute,
-        la::sec_6_5_vdot_bound,
+        la::sec_6_5_vdot_bound_sampled,
     )
 }
 
@@ -444,7 +443,7 @@ mod tests {
             assert!(o.evidence["negative_control"]["outcome"]["result"] == "refuted");
         }
         assert_eq!(sec_6_5_thesis_v_near_hover(&ctx).verdict, Verdict::Violated);
-        assert_eq!(vdot_bound_certified(&ctx).verdict, Verdict::Verified);
+        assert_eq!(sec_6_5_vdot_bound(&ctx).verdict, Verdict::Verified);
         let w = sec_8_2_weighted_v_near_hover(&ctx);
         assert_eq!(w.verdict, Verdict::Verified, "{}", w.summary);
         assert!(w.summary.contains("exact equilibrium"), "{}", w.summary);

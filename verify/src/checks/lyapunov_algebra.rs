@@ -211,8 +211,10 @@ fn random_sym(rng: &mut ChaCha8Rng) -> Matrix2<f64> {
     a * a.transpose() + Matrix2::identity() * 0.01
 }
 
-/// Sec 6.5 vdot-bound: from (6.43), V̇ ≤ −λ_min(W1)‖z1‖² + ‖W̃‖‖z1‖‖z2‖ − λ_min(W2)‖z2‖² (symmetric PD W1, W2, any W̃).
-pub fn sec_6_5_vdot_bound(ctx: &AuditContext) -> Outcome {
+/// Sec 6.5 vdot-bound, sampled: from (6.43), V̇ ≤ −λ_min(W1)‖z1‖² + ‖W̃‖‖z1‖‖z2‖ − λ_min(W2)‖z2‖² for
+/// random symmetric PD W1, W2 and any W̃ — the fallback of the certified check
+/// (`checks::certified::sec_6_5_vdot_bound`) where its prover is inconclusive.
+pub fn sec_6_5_vdot_bound_sampled(ctx: &AuditContext) -> Outcome {
     sec_6_5_vdot_bound_with(ctx, |m| eig2(m).0)
 }
 

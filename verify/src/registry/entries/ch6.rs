@@ -560,7 +560,7 @@ pub(super) fn claims() -> Vec<Claim> {
             STEP,
             "6.5",
             "V̇ ≤ −λ_min(W1)‖z1‖² + ‖W̃‖‖z1‖‖z2‖ − λ_min(W2)‖z2‖² (from (6.43)).",
-            check!(la::sec_6_5_vdot_bound),
+            check!(cert::sec_6_5_vdot_bound),
         ),
         c(
             "Sec 6.5 thesis-V-near-hover",
