@@ -404,7 +404,8 @@ mod tests {
     #[test]
     fn a_small_list_is_empty_until_pushed() {
         let mut s: Small<u8, 3> = Small::default();
-        assert!(s.is_empty() && s.len() == 0);
+        assert!(s.is_empty());
+        assert_eq!(s.len(), 0);
         s.push(7);
         assert!(!s.is_empty() && s.len() == 1);
     }
