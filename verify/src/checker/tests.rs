@@ -218,3 +218,26 @@ fn an_older_format_is_refused_with_the_reason() {
         other => panic!("{other:?}"),
     }
 }
+
+/// The inner radius must pay for the residual h(0) ≠ 0: each box's margin must exceed 2‖h(0)‖/ρ. A
+/// file claiming the decrease down to a far smaller ρ (1e-200) is rejected at the boxes — which a
+/// checker that bounded ‖h(0)‖ by 0 would accept (a pass-1 mutation survivor, 2026-12-17).
+#[test]
+fn an_inner_radius_too_small_for_the_residual_is_rejected() {
+    let mut c = cert();
+    c.inner_radius = "1e-200".into();
+    assert_eq!(step_of(check(&c.seal())), "decreasing boxes");
+}
+
+/// The message a user reads names the failing step and says what failed.
+#[test]
+fn a_failure_message_names_the_step_and_the_reason() {
+    let mut c = cert();
+    c.lambda = format!("{:?}", -1.0);
+    let e = check(&c.seal()).unwrap_err();
+    let text = e.to_string();
+    assert!(text.starts_with("step 'decay rate' fails: "), "{text}");
+    assert!(text.contains("λ must be > 0"), "{text}");
+    let u = CheckError::Unreadable("x.json: nope".into()).to_string();
+    assert_eq!(u, "unreadable certificate: x.json: nope");
+}
