@@ -4,9 +4,11 @@
 use verify::registry::{AuditContext, Verdict};
 use verify::report::run_audit;
 
-/// The audit the snapshot pins: thesis platform, gains (7.6), default seed and budget.
-fn default_audit() -> verify::report::AuditReport {
-    run_audit(&AuditContext::thesis_default())
+/// The audit the snapshot pins: thesis platform, gains (7.6), default seed and budget — run once
+/// for the tests of this file that only read it (`two_runs_give_byte_identical_json` runs its own two).
+fn default_audit() -> &'static verify::report::AuditReport {
+    static REPORT: std::sync::OnceLock<verify::report::AuditReport> = std::sync::OnceLock::new();
+    REPORT.get_or_init(|| run_audit(&AuditContext::thesis_default()))
 }
 
 #[test]
@@ -44,6 +46,22 @@ fn summaries_match_the_reviewed_snapshot() {
     insta::assert_snapshot!("default_audit_summaries", text.join("\n"));
 }
 
+/// The bottom line — the first thing a referee reads — with its numbers made stable as above. The
+/// claims' snapshots do not see it: a wrong answer of the bottom line's own logic (a flipped test in
+/// "gains sufficient", a wrong factor in "V decreases near hover") survived the whole suite as
+/// mutants until this snapshot (docs/mutants.md, verify 0/50 pass 2).
+#[test]
+fn bottom_line_matches_the_reviewed_snapshot() {
+    let report = default_audit();
+    let text: Vec<String> = report
+        .summary
+        .lines()
+        .iter()
+        .map(|l| stable_numbers(l))
+        .collect();
+    insta::assert_snapshot!("default_audit_bottom_line", text.join("\n"));
+}
+
 /// Rewrites the computed numbers of `s` (those printed with an exponent or three or more decimals; labels
 /// such as "(4.3)" or "7.3.1" stay) in a platform-stable form: |x| < 1e-12 as "≈0", others to 3
 /// significant digits.
@@ -65,8 +83,8 @@ fn stable_numbers(s: &str) -> String {
 
 #[test]
 fn two_runs_give_byte_identical_json() {
-    let a = default_audit().to_json();
-    let b = default_audit().to_json();
+    let a = run_audit(&AuditContext::thesis_default()).to_json();
+    let b = run_audit(&AuditContext::thesis_default()).to_json();
     assert_eq!(a, b);
     let v: serde_json::Value = serde_json::from_str(&a).unwrap();
     for key in [
@@ -79,7 +97,7 @@ fn two_runs_give_byte_identical_json() {
 
 #[test]
 fn outcomes_are_honest() {
-    for c in default_audit().claims {
+    for c in &default_audit().claims {
         match c.verdict {
             Verdict::Violated | Verdict::Undischarged => assert!(
                 c.counterexample.is_some(),
