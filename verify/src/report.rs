@@ -553,3 +553,18 @@ fn one_line(s: &str, max: usize) -> String {
         format!("{}…", s.chars().take(max - 1).collect::<String>())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::one_line;
+
+    /// A summary longer than the column is cut to it with an ellipsis; a short one, or width 0
+    /// (no limit), is kept whole; newlines become spaces.
+    #[test]
+    fn one_line_cuts_to_the_column_with_an_ellipsis() {
+        assert_eq!(one_line("abcdef", 4), "abc…");
+        assert_eq!(one_line("abc", 4), "abc");
+        assert_eq!(one_line("a\nbcdef", 0), "a bcdef");
+        assert_eq!(one_line("αβγδε", 3).chars().count(), 3);
+    }
+}

@@ -419,6 +419,23 @@ mod tests {
         )
     }
 
+    /// Downstream and upstream are the transitive closures along uses and premises, the label itself
+    /// excluded: in the toy graph a ← b ← c ← main and a ← d ← main, a ← e.
+    #[test]
+    fn downstream_and_upstream_are_the_transitive_closures() {
+        let g = toy();
+        let names = |s: BTreeSet<NodeIndex>| {
+            s.into_iter()
+                .map(|n| g.label(n).to_string())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(names(g.downstream("a")), ["b", "c", "d", "e", "main"]);
+        assert_eq!(names(g.downstream("c")), ["main"]);
+        assert!(g.downstream("main").is_empty());
+        assert_eq!(names(g.upstream("main")), ["a", "b", "c", "d"]);
+        assert!(g.upstream("a").is_empty());
+    }
+
     #[test]
     fn a_planted_violation_makes_its_downstream_unsupported() {
         let g = toy();
