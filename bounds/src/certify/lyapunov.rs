@@ -12,9 +12,7 @@
 //! unique in a box X* of half-width ≈ 1e-13), and the Jacobian is enclosed over all of X*, so the proof
 //! holds at x* itself: "LES at hover" is a statement about the exact equilibrium.
 
-use inari::Interval;
 use model::chart::{ChartLoop, IntervalMatrix};
-use model::interval::point;
 use nalgebra::{DMatrix, DVector};
 
 use super::imat::{Mat, negative_definite_margin};
@@ -132,12 +130,9 @@ pub fn certify_les(chart: &ChartLoop, q: &Mat, alpha: f64) -> Result<LocalStabil
         chart,
         lt: l.transpose(),
     };
-    // Y* = Lᵀ X* (interval hull): x_of_y maps it onto a box that contains X*.
-    let y_star: [Interval; 12] = std::array::from_fn(|i| {
-        (i..12).fold(point(0.0), |acc, j| acc + point(w.lt[(i, j)]) * x_star[j])
-    });
+    // Y* ⊇ Lᵀ X*: x_of_y maps it onto a box that contains X*.
     let n = w
-        .dh_enclosure(&y_star)
+        .dh_enclosure(&w.y_enclosure(&x_star))
         .map_err(|e| LesFailure::Evaluation(e.to_string()))?;
     let s: IntervalMatrix = std::array::from_fn(|i| std::array::from_fn(|j| n[i][j] + n[j][i]));
     let margin = negative_definite_margin(&s).ok_or(LesFailure::NotDecreasing)?;

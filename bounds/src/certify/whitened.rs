@@ -55,6 +55,13 @@ impl Whitened<'_> {
         Ok(std::array::from_fn(|i| h[i].re))
     }
 
+    /// An enclosure of {Lᵀx : x ∈ X}: the whitened box of a chart box.
+    pub fn y_enclosure(&self, x: &[Interval; 12]) -> [Interval; 12] {
+        let xv = SVector::<Iv, 12>::from_fn(|i, _| Iv::constant(x[i]));
+        let y = lt_times(&self.lt, &xv);
+        std::array::from_fn(|i| y[i].re)
+    }
+
     /// An enclosure of {Dh(y) : y ∈ Y}.
     pub fn dh_enclosure(&self, y: &[Interval; 12]) -> Result<IntervalMatrix, Events> {
         let yv = SVector::<IvDual<12>, 12>::from_fn(|i, _| IvDual::variable(y[i], i));

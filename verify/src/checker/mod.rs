@@ -53,15 +53,14 @@ pub(crate) fn fail(step: &'static str, detail: impl Into<String>) -> CheckError 
 pub fn check_file(path: &Path) -> Result<CheckedValues, CheckError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CheckError::Unreadable(format!("{}: {e}", path.display())))?;
+    let unreadable =
+        |e: serde_json::Error| CheckError::Unreadable(format!("{}: {e}", path.display()));
+    let value: serde_json::Value = serde_json::from_str(&text).map_err(unreadable)?;
     // The format tag first: an older file lacks fields of this one, and "missing field" would hide why.
-    let tag = serde_json::from_str::<serde_json::Value>(&text)
-        .ok()
-        .and_then(|v| v.get("format").and_then(|f| f.as_str()).map(str::to_owned));
-    if let Some(tag) = tag {
-        check_format(&tag)?;
+    if let Some(tag) = value.get("format").and_then(|f| f.as_str()) {
+        check_format(tag)?;
     }
-    let cert: Certificate = serde_json::from_str(&text)
-        .map_err(|e| CheckError::Unreadable(format!("{}: {e}", path.display())))?;
+    let cert: Certificate = serde_json::from_value(value).map_err(unreadable)?;
     check(&cert)
 }
 
@@ -69,7 +68,11 @@ fn check_format(tag: &str) -> Result<(), CheckError> {
     if FORMATS_READ.contains(&tag) {
         return Ok(());
     }
-    let why = if tag.starts_with("hoverproof-certificate/") {
+    let older = tag
+        .strip_prefix("hoverproof-certificate/")
+        .and_then(|n| n.parse::<u32>().ok())
+        .is_some_and(|n| n < 3);
+    let why = if older {
         " (an older format: its LES step was proved at the f64 point x = 0, not at the exact equilibrium; re-certify)"
     } else {
         ""

@@ -217,6 +217,16 @@ fn an_older_format_is_refused_with_the_reason() {
         }
         other => panic!("{other:?}"),
     }
+    // A newer tag is refused too, but not called older.
+    v["format"] = "hoverproof-certificate/9".into();
+    std::fs::write(&p, v.to_string()).unwrap();
+    match check_file(&p) {
+        Err(CheckError::Failed { step, detail }) => {
+            assert_eq!(step, "format");
+            assert!(!detail.contains("older"), "{detail}");
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 /// The inner radius must pay for the residual h(0) ≠ 0: each box's margin must exceed 2‖h(0)‖/ρ. A
