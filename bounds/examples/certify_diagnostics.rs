@@ -370,6 +370,45 @@ fn hessian_at_hover() {
         "Σ|H| = {total:.3}; per component {per_i:.2?}; mu0 {}",
         hf.mu0
     );
+    // The ball form: on ‖y‖ = r, V̇ ≈ −mu0 r² + yᵀH[y,y]; |yᵀH[y,y]| ≤ κ r³ with
+    // κ = √(Σ_i ρ(|H^i|)²) (Cauchy–Schwarz over i, ρ of the entrywise |·| per slice).
+    {
+        use nalgebra::{SMatrix, SymmetricEigen};
+        let rho: Vec<f64> = h
+            .iter()
+            .map(|m| {
+                let a = SMatrix::<f64, 12, 12>::from_fn(|j, k| m[j][k].abs());
+                SymmetricEigen::new(a).eigenvalues.max()
+            })
+            .collect();
+        let kappa = rho.iter().map(|r| r * r).sum::<f64>().sqrt();
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(5);
+        let mut best = 0.0f64;
+        for _ in 0..200000 {
+            let g: [f64; 12] = std::array::from_fn(|_| {
+                rand_distr::Distribution::<f64>::sample(&rand_distr::StandardNormal, &mut rng)
+            });
+            let nrm = g.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let z = g.map(|x| x / nrm);
+            let mut c = 0.0;
+            for i in 0..12 {
+                for j in 0..12 {
+                    for k in 0..12 {
+                        c += z[i] * z[j] * z[k] * h[i][j][k];
+                    }
+                }
+            }
+            best = best.max(c.abs());
+        }
+        let r_k = (hf.mu0 - lambda) / kappa;
+        let r_s = (hf.mu0 - lambda) / best;
+        eprintln!(
+            "ball: mu0 {:.4} λ {lambda:.4}; ρ per slice {rho:.2?}; κ {kappa:.3} → r {r_k:.3} (c {:.3}); sampled sphere max {best:.3} → r {r_s:.3} (c {:.3})",
+            hf.mu0,
+            r_k * r_k,
+            r_s * r_s
+        );
+    }
     // Sampled max over each face of |Σ_i z_i zᵀ H^i z| (the cubic coefficient at hover).
     let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(9);
     for face in [0u8, 6, 12, 18] {

@@ -9,7 +9,7 @@
 //! the original. Both sides are then homogeneous of degree 2 in (z1, z2), so the claim holds
 //! on ℝ⁴₊ iff it holds on the faces {max zᵢ = 1} — the region the prover covers.
 
-use super::prover::{Consts, ScalarForm};
+use super::prover::{Consts, PRINTED, Relation, ScalarForm, WEAKENED};
 use super::scalar::{Sc, lambda_max2, lambda_min2, operator_norm2};
 
 /// Rounds an upper end outward by a relative 1e-15 (the region must cover the open interval whose
@@ -324,7 +324,7 @@ fn vdot_gaps<T: Sc + SignOf>(c: &Consts, x: &[T]) -> [T; 3] {
 /// Sec 6.5 vdot-bound: the factored form; weakened: the printed form with the ‖W̃‖ term dropped.
 fn vdot_bound_form<T: Sc + SignOf, const WEAK: bool>(c: &Consts, x: &[T]) -> (T, T) {
     if WEAK {
-        return vdot_bound::<T, true>(c, x);
+        return vdot_bound::<T, WEAKENED>(c, x);
     }
     vdot_factored(c, x)
 }
@@ -350,12 +350,12 @@ fn vdot_region(c: &Consts) -> Vec<Vec<(f64, f64)>> {
 }
 
 macro_rules! form {
-    ($label:expr, $statement:expr, $names:expr, $strict:expr, $region:expr, $f:ident, $w:expr) => {
+    ($label:expr, $statement:expr, $names:expr, $relation:expr, $region:expr, $f:ident, $w:expr) => {
         ScalarForm {
             label: $label,
             statement: $statement,
             names: $names,
-            strict: $strict,
+            relation: $relation,
             affine: if $names.len() == 10 { V_AFFINE } else { &[] },
             realize: if $names.len() == 10 {
                 Some(realize_v)
@@ -396,19 +396,19 @@ fn sec_6_5_and_app_e() -> Vec<CertifiedClaim> {
                 "Sec 6.5 v-upper-bound",
                 "V <= lmax(M12)|z1|^2 + lmax(M22)|z2|^2.",
                 V_NAMES,
-                false,
+                Relation::AtMost,
                 v_region,
                 v_upper,
-                false
+                PRINTED
             ),
             weakened: form!(
                 "Sec 6.5 v-upper-bound",
                 "weakened: V <= lmax(M12)|z1|^2",
                 V_NAMES,
-                false,
+                Relation::AtMost,
                 v_region,
                 v_upper,
-                true
+                WEAKENED
             ),
             weakening: "lmax(M22)|z2|^2 dropped",
         },
@@ -417,19 +417,19 @@ fn sec_6_5_and_app_e() -> Vec<CertifiedClaim> {
                 "Sec 6.5 v-lower-bound",
                 "lmin(M11)|z1|^2 + lmin(M21)|z2|^2 <= V (as printed).",
                 V_NAMES,
-                false,
+                Relation::AtMost,
                 v_region,
                 v_lower,
-                false
+                PRINTED
             ),
             weakened: form!(
                 "Sec 6.5 v-lower-bound",
                 "control: 0.1 (lmin(M11)|z1|^2 + lmin(M21)|z2|^2) <= V (inside the 1/2 of (6.57)), c1, c2 <= 1/2 of their (E.1), (E.3) ends",
                 V_NAMES,
-                false,
+                Relation::AtMost,
                 v_region_inner,
                 v_lower,
-                true
+                WEAKENED
             ),
             weakening: "lhs scaled by 0.1 (the control must be proved, the printed form refuted)",
         },
@@ -438,19 +438,19 @@ fn sec_6_5_and_app_e() -> Vec<CertifiedClaim> {
                 "Sec 6.5 vdot-bound",
                 "-z1'W1z1 + z1'W~z2 - z2'W2z2 <= -lmin(W1)|z1|^2 + |W~||z1||z2| - lmin(W2)|z2|^2 at the thesis's W1, W~, W2 (printed), (c1, c2) over (6.8)-(6.10), proved as 0 <= min of three gaps whose sum is the margin: z1'(W1 - lmin I)z1 = (sqrt(d + r) x + sgn(b) sqrt(r - d) y)^2, the same for W2, and |W~||z1||z2| - z1'W~z2 = (z1'(lmax(G) I - G)z1/(|W~||z1| + |u|))|z2| + 1/2 |u||z2| |u/|u| - z2/|z2||^2 (u = W~'z1, G = W~W~', the numerator a square); each gap homogeneous (degree 2 in z1, (1, 1), degree 2 in z2): z1 and z2 each on the faces max = 1 of the unit square.",
                 &["|e_p|", "|v|", "|e_R|", "|omega|", "c1", "c2"],
-                false,
+                Relation::AtMost,
                 vdot_region,
                 vdot_bound_form,
-                false
+                PRINTED
             ),
             weakened: form!(
                 "Sec 6.5 vdot-bound",
                 "weakened: |W~||z1||z2| dropped",
                 &["|e_p|", "|v|", "|e_R|", "|omega|", "c1", "c2"],
-                false,
+                Relation::AtMost,
                 vdot_region,
                 vdot_bound_form,
-                true
+                WEAKENED
             ),
             weakening: "|W~||z1||z2| dropped",
         },
@@ -459,19 +459,19 @@ fn sec_6_5_and_app_e() -> Vec<CertifiedClaim> {
                 "App E sqrt-comparison",
                 "sqrt(lmin(J) kR) < sqrt(lmax(J) kR 2/(2 - psi)) for every kR > 0 (both sides scale as sqrt(kR): kR in [1, 4] covers all).",
                 &["kR"],
-                true,
+                Relation::Below,
                 kr_region,
                 sqrt_comparison,
-                false
+                PRINTED
             ),
             weakened: form!(
                 "App E sqrt-comparison",
                 "weakened: sqrt(lmin(J) kR) < sqrt(lmin(J) kR (2 - psi)/2)",
                 &["kR"],
-                true,
+                Relation::Below,
                 kr_region,
                 sqrt_comparison,
-                true
+                WEAKENED
             ),
             weakening: "rhs replaced by sqrt(lmin(J) kR (2 - psi)/2)",
         },
@@ -567,18 +567,18 @@ mod tests {
                 let (z1, z2) = (x[0] * x[0] + x[1] * x[1], x[2] * x[2] + x[3] * x[3]);
                 let up1 = lmax(eig(an.m12(x[4]))) * z1;
                 let up2 = lmax(eig(an.m22(x[5]))) * z2;
-                assert!(close(v_upper::<f64, false>(&c, &x).1, up1 + up2));
-                assert!(close(v_upper::<f64, true>(&c, &x).1, up1));
+                assert!(close(v_upper::<f64, PRINTED>(&c, &x).1, up1 + up2));
+                assert!(close(v_upper::<f64, WEAKENED>(&c, &x).1, up1));
                 let lo = lmin(eig(an.m11(x[4]))) * z1 + lmin(eig(an.m21(x[5]))) * z2;
-                assert!(close(v_lower::<f64, false>(&c, &x).0, lo));
-                assert!(close(v_lower::<f64, true>(&c, &x).0, 0.1 * lo));
+                assert!(close(v_lower::<f64, PRINTED>(&c, &x).0, lo));
+                assert!(close(v_lower::<f64, WEAKENED>(&c, &x).0, 0.1 * lo));
             }
         }
         for kr in [1.0, 2.5, 4.0] {
-            let (l, r) = sqrt_comparison::<f64, false>(&c, &[kr]);
+            let (l, r) = sqrt_comparison::<f64, PRINTED>(&c, &[kr]);
             assert!(close(l, (c.j_min * kr).sqrt()));
             assert!(close(r, (c.j_max * kr * 2.0 / (2.0 - c.psi)).sqrt()));
-            let (_, w) = sqrt_comparison::<f64, true>(&c, &[kr]);
+            let (_, w) = sqrt_comparison::<f64, WEAKENED>(&c, &[kr]);
             assert!(close(w, (c.j_min * kr * (2.0 - c.psi) / 2.0).sqrt()));
         }
     }
@@ -664,7 +664,7 @@ mod tests {
                     .iter()
                     .map(|&(lo, hi)| rng.random_range(lo..=hi))
                     .collect();
-                let (lhs, rhs) = vdot_bound::<f64, false>(&c, &x);
+                let (lhs, rhs) = vdot_bound::<f64, PRINTED>(&c, &x);
                 let g: f64 = vdot_gaps::<f64>(&c, &x).iter().sum();
                 assert!((rhs - lhs - g).abs() <= 1e-9 * (1.0 + lhs.abs()), "{x:?}");
             }

@@ -37,7 +37,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::claims::rayleigh_gap;
-use super::prover::Consts;
+use super::prover::{Consts, PRINTED};
 use super::psi_bounds::{eq_649, er2, margin_651, numerator_653};
 use super::sandwich::{cs_margins, v1_printed, v2_as_v, v657_margins, v657_printed};
 use super::scalar::{Sc, lambda_min2};
@@ -323,7 +323,10 @@ fn identity_psi(c: &Consts) -> Identity<'_> {
             let p = x[0];
             let psi = Exact::cst(c.psi);
             vec![
-                (eq_649::<Exact, false>(c, x).1, p - Exact::cst(0.5) * er2(p)),
+                (
+                    eq_649::<Exact, PRINTED>(c, x).1,
+                    p - Exact::cst(0.5) * er2(p),
+                ),
                 (margin_651(c, p), er2(p) / (Exact::cst(2.0) - psi) - p),
                 (numerator_653(c, p), er2(psi) - er2(p)),
             ]

@@ -60,6 +60,39 @@ pub type Boxes = Vec<Vec<(f64, f64)>>;
 /// Maps a relaxed counterexample to a realisable point (enclosure).
 pub type Realize = fn(&Consts, &[f64]) -> Vec<Interval>;
 
+/// The const-generic selector of a form function `f::<T, WEAK>`: the thesis's statement…
+pub const PRINTED: bool = false;
+/// …or its deliberately wrong copy, the negative control the same prover must refute.
+pub const WEAKENED: bool = true;
+
+/// Which inequality a form states between its two sides.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Relation {
+    /// lhs ≤ rhs: proved where the slack rhs − lhs is certainly ≥ 0.
+    AtMost,
+    /// lhs < rhs: proved where the slack is certainly > 0.
+    Below,
+}
+
+impl Relation {
+    /// Whether the slack enclosure `s` proves the relation on its whole box.
+    fn proved_by(self, s: Interval) -> bool {
+        !s.is_empty()
+            && match self {
+                Relation::AtMost => s.inf() >= 0.0,
+                Relation::Below => s.inf() > 0.0,
+            }
+    }
+
+    /// Whether the f64 sides at one point break the relation (a candidate counterexample).
+    fn broken_at(self, lhs: f64, rhs: f64) -> bool {
+        match self {
+            Relation::AtMost => rhs < lhs,
+            Relation::Below => rhs <= lhs,
+        }
+    }
+}
+
 /// A claim's scalar form, written once (generic) and instantiated for f64 and intervals.
 #[derive(Clone, Copy)]
 pub struct ScalarForm {
@@ -68,8 +101,8 @@ pub struct ScalarForm {
     /// What is proved, in words (including the reduction from the thesis's statement).
     pub statement: &'static str,
     pub names: &'static [&'static str],
-    /// lhs < rhs instead of lhs ≤ rhs.
-    pub strict: bool,
+    /// lhs ≤ rhs or lhs < rhs.
+    pub relation: Relation,
     /// Variables in which rhs − lhs is concave, separately in each (for every value of the others)
     /// — multi-affine forms, and the minimum of the two multi-affine margins of a two-sided claim:
     /// its least value over a box is then attained with those variables at their endpoints, so
@@ -176,12 +209,7 @@ fn slack_iv(form: &ScalarForm, c: &Consts, b: &[(f64, f64)]) -> Interval {
 }
 
 fn decided(form: &ScalarForm, s: Interval) -> bool {
-    !s.is_empty()
-        && if form.strict {
-            s.inf() > 0.0
-        } else {
-            s.inf() >= 0.0
-        }
+    form.relation.proved_by(s)
 }
 
 /// Runs the branch-and-bound.
@@ -229,7 +257,7 @@ fn run(form: &ScalarForm, c: &Consts, region: &[Vec<(f64, f64)>], budget: Budget
         }
         let mid: Vec<f64> = b.iter().map(|&(lo, hi)| 0.5 * (lo + hi)).collect();
         let (lf, rf) = (form.sides_f64)(c, &mid);
-        let violated_f64 = if form.strict { rf <= lf } else { rf < lf };
+        let violated_f64 = form.relation.broken_at(lf, rf);
         if violated_f64 || !(lf.is_finite() && rf.is_finite()) {
             let xp: Vec<Interval> = match form.realize {
                 Some(f) => f(c, &mid),
@@ -295,7 +323,7 @@ mod tests {
     }
 
     fn form(
-        strict: bool,
+        relation: Relation,
         region: fn(&Consts) -> Boxes,
         sides_f64: fn(&Consts, &[f64]) -> (f64, f64),
         sides_iv: fn(&Consts, &[Interval]) -> (Interval, Interval),
@@ -304,7 +332,7 @@ mod tests {
             label: "test",
             statement: "test",
             names: &["x", "y"],
-            strict,
+            relation,
             affine: &[],
             realize: None,
             region,
@@ -323,7 +351,7 @@ mod tests {
         // 0 < x − x is false everywhere, but at every point the slack is exactly 0: no point has
         // slack certainly < 0, so the claim is not refuted (and, being false, not proved).
         let eq = form(
-            true,
+            Relation::Below,
             |_| vec![vec![(0.0, 1.0)]],
             |_, x| (0.0, x[0] - x[0]),
             |_, x| (point(0.0), x[0] - x[0]),
@@ -332,7 +360,7 @@ mod tests {
         assert!(matches!(out, ProofOutcome::Inconclusive { .. }), "{out:?}");
         // Negative control: 0 < x − x − 1 is refuted, with a certified negative slack.
         let neg = form(
-            true,
+            Relation::Below,
             |_| vec![vec![(0.0, 1.0)]],
             |_, x| (0.0, x[0] - x[0] - 1.0),
             |_, x| (point(0.0), x[0] - x[0] - point(1.0)),
@@ -349,7 +377,7 @@ mod tests {
         // w_x ≤ 2.5e-4, two splits of x. Splitting by relative width alternates x and y and
         // proves it in a few dozen boxes; splitting by absolute width would split only y.
         let thin = form(
-            false,
+            Relation::AtMost,
             |_| vec![vec![(0.0, 1e-3), (0.0, 1.0)]],
             |_, x| (x[0] - x[0], 2.5e-4),
             |_, x| (x[0] - x[0], point(2.5e-4)),

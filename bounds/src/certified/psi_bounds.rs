@@ -14,7 +14,7 @@
 use inari::Interval;
 
 use super::claims::CertifiedClaim;
-use super::prover::{Consts, ScalarForm};
+use super::prover::{Consts, PRINTED, Relation, ScalarForm, WEAKENED};
 use super::scalar::Sc;
 
 const NAMES: &[&str] = &["Psi"];
@@ -93,23 +93,23 @@ macro_rules! pair {
                 label: $label,
                 statement: $statement,
                 names: NAMES,
-                strict: false,
+                relation: Relation::AtMost,
                 affine: &[],
                 realize: None,
                 region: $region,
-                sides_f64: $f::<f64, false>,
-                sides_iv: $f::<Interval, false>,
+                sides_f64: $f::<f64, PRINTED>,
+                sides_iv: $f::<Interval, PRINTED>,
             },
             weakened: ScalarForm {
                 label: $label,
                 statement: $weak,
                 names: NAMES,
-                strict: false,
+                relation: Relation::AtMost,
                 affine: &[],
                 realize: None,
                 region: $region,
-                sides_f64: $f::<f64, true>,
-                sides_iv: $f::<Interval, true>,
+                sides_f64: $f::<f64, WEAKENED>,
+                sides_iv: $f::<Interval, WEAKENED>,
             },
             weakening: $weakening,
         }
@@ -181,14 +181,14 @@ mod tests {
         for k in 0..=100 {
             let p = 2.0 * k as f64 / 100.0;
             let close = |a: f64, b: f64| (a - b).abs() <= 1e-12;
-            assert!(close(eq_649::<f64, false>(&c, &[p]).1, p - 0.5 * er2(p)));
+            assert!(close(eq_649::<f64, PRINTED>(&c, &[p]).1, p - 0.5 * er2(p)));
             let p = psi * k as f64 / 100.0;
             assert!(close(margin_651(&c, p), er2(p) / (2.0 - psi) - p));
             // (6.52): both sides at once, ½‖e_R‖² ≤ Ψ ≤ ‖e_R‖²/(2 − ψ): the smaller margin.
             let both = (p - 0.5 * er2(p)).min(er2(p) / (2.0 - psi) - p);
-            assert!(close(eq_652::<f64, false>(&c, &[p]).1, both));
+            assert!(close(eq_652::<f64, PRINTED>(&c, &[p]).1, both));
             assert!(close(
-                eq_653::<f64, false>(&c, &[p]).1,
+                eq_653::<f64, PRINTED>(&c, &[p]).1,
                 er2(psi).sqrt() - er2(p).sqrt()
             ));
         }

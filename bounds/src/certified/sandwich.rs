@@ -25,7 +25,7 @@
 use inari::Interval;
 
 use super::claims::{CertifiedClaim, faces, multiplier_ranges};
-use super::prover::{Consts, ScalarForm};
+use super::prover::{Consts, PRINTED, Relation, ScalarForm, WEAKENED};
 use super::scalar::{Sc, point};
 
 /// q = 1/(2 − ψ) − ½ = ψ/(2(2 − ψ)) ≥ 0, written so that its enclosure has a non-negative lower end.
@@ -353,23 +353,23 @@ macro_rules! pair {
                 label: $label,
                 statement: $statement,
                 names: $names,
-                strict: false,
+                relation: Relation::AtMost,
                 affine: $affine,
                 realize: Some($realize),
                 region: $region,
-                sides_f64: $f::<f64, false>,
-                sides_iv: $f::<Interval, false>,
+                sides_f64: $f::<f64, PRINTED>,
+                sides_iv: $f::<Interval, PRINTED>,
             },
             weakened: ScalarForm {
                 label: $label,
                 statement: $weak_statement,
                 names: $names,
-                strict: false,
+                relation: Relation::AtMost,
                 affine: $affine,
                 realize: Some($realize),
                 region: $region,
-                sides_f64: $f::<f64, true>,
-                sides_iv: $f::<Interval, true>,
+                sides_f64: $f::<f64, WEAKENED>,
+                sides_iv: $f::<Interval, WEAKENED>,
             },
             weakening: $weakening,
         }
@@ -545,27 +545,27 @@ mod tests {
             let slack = |(l, r): (f64, f64)| r - l;
             // (6.48): c2(‖a‖‖b‖ − |aᵀb|); control: the bound halved.
             assert!(close(
-                slack(cs648::<f64, false>(&c, &x)),
+                slack(cs648::<f64, PRINTED>(&c, &x)),
                 k * (na * nb - dot.abs())
             ));
             let half = 0.5 * k * na * nb;
             assert!(close(
-                slack(cs648::<f64, true>(&c, &x)),
+                slack(cs648::<f64, WEAKENED>(&c, &x)),
                 (half + k * dot).min(half - k * dot)
             ));
             // (6.23): −κ aᵀb ≤ κ‖a‖‖b‖ with κ = c1 k_v/m; control: the rhs halved.
             let kap = k * c.kv / c.m;
             assert!(close(
-                slack(cs623::<f64, false>(&c, &x)),
+                slack(cs623::<f64, PRINTED>(&c, &x)),
                 kap * (na * nb + dot)
             ));
-            let (l, r) = cs623::<f64, true>(&c, &x);
+            let (l, r) = cs623::<f64, WEAKENED>(&c, &x);
             assert!(close(l, -kap * dot) && close(r, 0.5 * kap * na * nb));
             // (6.24): (α‖a‖ + ‖b‖)² − ‖αa + b‖²; control: ‖αa + b‖ ≤ α‖a‖.
             let sum = [k * a[0] + b[0], k * a[1] + b[1], k * a[2] + b[2]];
             let printed = (k * na + nb).powi(2) - norm3(&sum).powi(2);
-            assert!(close(slack(cs624::<f64, false>(&c, &x)), printed));
-            let (l, r) = cs624::<f64, true>(&c, &x);
+            assert!(close(slack(cs624::<f64, PRINTED>(&c, &x)), printed));
+            let (l, r) = cs624::<f64, WEAKENED>(&c, &x);
             assert!(close(l, norm3(&sum)) && close(r, k * na));
         }
     }
@@ -583,7 +583,7 @@ mod tests {
                 let (lo, v, _) = v657_printed(&c, &v2_as_v(&x), 0.5);
                 let (er, w, c2) = (x[0], x[1], x[2]);
                 let hi = 0.5 * c.kr * er * er + c2 * er * w + 0.5 * c.j_max * w * w;
-                let (_, slack) = v2::<f64, true>(&c, &x);
+                let (_, slack) = v2::<f64, WEAKENED>(&c, &x);
                 let want = (v - lo).min(hi - v);
                 assert!((slack - want).abs() <= 1e-9 * (1.0 + want.abs()), "{x:?}");
                 seen += usize::from(hi - v < v - lo);
