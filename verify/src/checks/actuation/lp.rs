@@ -145,3 +145,31 @@ pub(super) fn kernel_thrust_certificate(
         (f2 * &u).norm() <= 1e-6 * f2.norm() * u.norm() && (f1 * &u).norm() > 1e-6 * s1 * u.norm();
     ok.then_some(u)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// (4.5)'s kernel: the equality rows of F2 u = 0 are Im(F2ᵀ) whatever the units of F2 — a
+    /// rank-2 F2 gives 2 rows at every scale, spanning the same space (the rank threshold is
+    /// relative to σ_max, so rounding at 1e8 is not a third row and 1e-8 is not rank 0).
+    #[test]
+    fn row_space_does_not_depend_on_the_scale() {
+        // Row 3 = row 1 + row 2: rank 2.
+        let f2 = DMatrix::from_row_slice(
+            3,
+            4,
+            &[
+                1.0, -1.0, 0.5, 0.0, 0.0, 1.0, -1.0, 2.0, 1.0, 0.0, -0.5, 2.0,
+            ],
+        );
+        let q1 = row_space(&f2);
+        assert_eq!(q1.nrows(), 2);
+        let proj = |q: &DMatrix<f64>| q.transpose() * q;
+        for c in [1e-8, 1e8] {
+            let q = row_space(&(&f2 * c));
+            assert_eq!(q.nrows(), 2, "scale {c:e}");
+            assert!((proj(&q) - proj(&q1)).norm() < 1e-9, "scale {c:e}");
+        }
+    }
+}

@@ -228,4 +228,52 @@ mod tests {
         });
         assert_eq!(o.verdict, Verdict::Violated);
     }
+
+    /// A "tuner" that returns a point outside the search box: pick 0/1 moves c2 above/below it, 2/3
+    /// moves c1 above/below it (the other multiplier at the box's middle), claiming an unbeatable
+    /// objective.
+    fn outside_the_box(an: &Analysis, v: W2Variant, pick: usize) -> Option<bounds::tuning::Tuning> {
+        let bx = bounds::tuning::search_box(an, v, Criterion::Final)?;
+        let mid = |k: usize| 0.5 * (bx[k].0 + bx[k].1);
+        let out = |k: usize, above: bool| {
+            let w = 0.1 * (bx[k].1 - bx[k].0);
+            if above { bx[k].1 + w } else { bx[k].0 - w }
+        };
+        let (c1, c2) = match pick {
+            0 => (mid(0), out(1, true)),
+            1 => (mid(0), out(1, false)),
+            2 => (out(0, true), mid(1)),
+            _ => (out(0, false), mid(1)),
+        };
+        Some(bounds::tuning::Tuning {
+            criterion: Criterion::Final,
+            c1,
+            c2,
+            kappa: 1.0,
+            objective: f64::INFINITY,
+            holds: true,
+        })
+    }
+
+    /// Sec 8.2 tuning: the result must lie inside (6.8)–(6.10) in *both* multipliers — a tuner
+    /// whose c1 or c2 leaves the box is flagged "outside" even when its claimed objective is
+    /// unbeatable (so the grid comparison cannot be what flags it).
+    #[test]
+    fn a_tuned_point_outside_the_box_in_either_multiplier_is_flagged() {
+        let c = ctx();
+        let outcomes = [
+            check_tuning(&c, |an, v| outside_the_box(an, v, 0)),
+            check_tuning(&c, |an, v| outside_the_box(an, v, 1)),
+            check_tuning(&c, |an, v| outside_the_box(an, v, 2)),
+            check_tuning(&c, |an, v| outside_the_box(an, v, 3)),
+        ];
+        for (i, o) in outcomes.iter().enumerate() {
+            assert_eq!(o.verdict, Verdict::Violated, "pick {i}: {}", o.summary);
+            assert!(
+                o.summary.contains("outside (6.8)–(6.10)"),
+                "pick {i}: {}",
+                o.summary
+            );
+        }
+    }
 }

@@ -258,3 +258,37 @@ pub use definitions::*;
 pub use lyapunov_function::*;
 pub use regrouping::*;
 pub use statements::*;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    /// The broad box of [`Sym::random`] is the premise set its checks sample: every draw must lie
+    /// in it as documented — in particular λ_min(J) ≤ λ_max(J) ≤ 4 λ_min(J), so no check ever
+    /// judges a claim at an inertia that is not one.
+    #[test]
+    fn sym_random_draws_points_of_the_broad_box() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..2000 {
+            let s = Sym::random(&mut rng);
+            assert!(
+                (0.2..=20.0).contains(&s.m) && (1.0..20.0).contains(&s.g),
+                "{s:?}"
+            );
+            assert!((0.005..=0.5).contains(&s.jmin), "{s:?}");
+            assert!(s.jmin <= s.jmax && s.jmax <= 4.0 * s.jmin, "{s:?}");
+            assert!((0.1..=20.0).contains(&s.gamma), "{s:?}");
+            for k in [s.kp, s.kv, s.kr, s.kw] {
+                assert!((0.01..=50.0).contains(&k), "{s:?}");
+            }
+            assert!(
+                s.psi > 0.0 && s.psi < 1.0 && (0.0..0.95).contains(&s.delta),
+                "{s:?}"
+            );
+            assert!((0.01..=20.0).contains(&s.wmax) && (0.01..=20.0).contains(&s.epmax));
+            assert!(s.c1 >= 0.0 && s.c1 < 2.0 * (s.m * s.kp).sqrt(), "{s:?}");
+            assert!(s.c2 >= 0.0 && s.c2 < 2.0 * (s.jmin * s.kr).sqrt(), "{s:?}");
+        }
+    }
+}
