@@ -119,3 +119,64 @@ pub fn rel(a: &[f64], b: &[f64]) -> f64 {
     let nb: f64 = b.iter().map(|x| x * x).sum::<f64>().sqrt();
     d / 1f64.max(na).max(nb)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::judge::Verdict;
+
+    fn ctx() -> AuditContext {
+        AuditContext::thesis_default().with_budget(10)
+    }
+
+    /// Sample k of the inequality harness: lhs = k, rhs = 4.5 — samples 5..9 violate (excess
+    /// (k − 4.5)/k), 0..4 hold; the worst is k = 9.
+    fn counting(k: &mut usize) -> (f64, f64, Value) {
+        let x = *k as f64;
+        *k += 1;
+        (x, 4.5, json!(x))
+    }
+
+    #[test]
+    fn an_inequality_counts_its_violations_and_keeps_the_worst() {
+        let mut k = 0;
+        let o = inequality_on_samples(&ctx(), "t", "counting", |_| counting(&mut k));
+        assert_eq!(o.verdict, Verdict::Violated);
+        assert_eq!(o.evidence["violations"], 5, "{}", o.evidence);
+        assert_eq!(o.evidence["samples"], 10);
+        assert!(
+            o.summary.starts_with("fails at 5 of 10 samples"),
+            "{}",
+            o.summary
+        );
+        assert_eq!(o.counterexample.as_ref().unwrap()["point"], 9.0);
+        // Control: the same samples against rhs = 20 all hold, slack min over k of (20 − k)/20.
+        let o = inequality_on_samples(&ctx(), "t", "counting", |_| {
+            let (l, _, p) = counting(&mut k);
+            (l - 10.0, 20.0, p)
+        });
+        assert_eq!(o.verdict, Verdict::HoldsOnSamples);
+        assert_eq!(o.evidence["violations"], 0);
+        assert!((o.evidence["min_relative_slack"].as_f64().unwrap() - 11.0 / 20.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_nan_side_or_residual_is_a_violation_and_rounding_is_not() {
+        let o = inequality_on_samples(&ctx(), "t", "nan", |_| (f64::NAN, 1.0, json!(0)));
+        assert_eq!(o.verdict, Verdict::Violated);
+        let tol = ctx().tolerance;
+        let o = inequality_on_samples(&ctx(), "t", "rounding", |_| {
+            (1.0 + 0.5 * tol, 1.0, json!(0))
+        });
+        assert_eq!(o.verdict, Verdict::HoldsOnSamples, "{}", o.summary);
+        let o = identity_on_samples(&ctx(), "t", "nan", |_| (f64::NAN, json!(0)));
+        assert_eq!(o.verdict, Verdict::Violated);
+        let o = identity_on_samples(&ctx(), "t", "rounding", |_| (0.5 * tol, json!(0)));
+        assert_eq!(o.verdict, Verdict::Verified);
+        let o = identity_on_samples(&ctx(), "t", "off", |_| (2.0 * tol, json!(1)));
+        assert_eq!(
+            (o.verdict, o.counterexample),
+            (Verdict::Violated, Some(json!(1)))
+        );
+    }
+}
