@@ -410,6 +410,29 @@ mod tests {
         );
     }
 
+    /// (3.12), (3.13): the points the check evaluates are those of the sampler its evidence names
+    /// (α ∈ [0.02, 0.98]·π/2, l ∈ [0.1, 1], c_f ∈ [1e-3, 1e-1], c_τ ∈ [1e-4, 1e-2]).
+    #[test]
+    fn closed_form_points_lie_in_the_stated_sampler() {
+        let seen = std::cell::RefCell::new(Vec::new());
+        let record = |a: f64, l: f64, cf: f64, ct: f64| {
+            seen.borrow_mut().push([a, l, cf, ct]);
+            let t = tilted_quadrotor(a, l, cf, ct);
+            (t.f1, t.f2)
+        };
+        tilted_closed_form_with(&ctx(), ClosedForm::F2, record);
+        let seen = seen.into_inner();
+        assert_eq!(seen.len(), 150);
+        let within =
+            |x: f64, lo: f64, hi: f64| (lo * (1.0 - 1e-12)..=hi * (1.0 + 1e-12)).contains(&x);
+        for [a, l, cf, ct] in seen {
+            assert!(within(a, 0.02 * FRAC_PI_2, 0.98 * FRAC_PI_2), "α {a}");
+            assert!(within(l, 0.1, 1.0), "l {l}");
+            assert!(within(cf, 1e-3, 1e-1), "c_f {cf}");
+            assert!(within(ct, 1e-4, 1e-2), "c_τ {ct}");
+        }
+    }
+
     #[test]
     fn negative_controls() {
         let c = ctx();
