@@ -336,6 +336,20 @@ mod tests {
         assert!(o.evidence["conformance"].is_object());
     }
 
+    /// Sec 6.5 pd-conditions: the evidence's "why" — the re-derived σ is below the printed one only
+    /// when γ ≥ 1 — is what the counts show: no sampled point with γ < 1 has a re-derived W2 that is
+    /// not positive definite.
+    #[test]
+    fn the_rederived_w2_fails_only_at_gamma_at_least_1() {
+        let o = sec_6_5_pd_conditions(&ctx());
+        assert_eq!(o.verdict, Verdict::HoldsOnSamples, "{}", o.summary);
+        let e = &o.evidence;
+        assert_eq!(e["w2_rederived_not_pd_with_gamma_below_1"], 0, "{e}");
+        let used = e["samples"].as_u64().unwrap();
+        let rederived = e["w2_rederived_pd"].as_u64().unwrap();
+        assert!(rederived > 0 && rederived <= used, "{e}");
+    }
+
     #[test]
     fn negative_controls_of_prop_6_1_conditions() {
         let c = ctx();
