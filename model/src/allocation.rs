@@ -480,4 +480,24 @@ mod tests {
             assert!(v.dot(&unit).abs() > 1.0 - 1e-12, "c = {c:e}: {v}");
         }
     }
+
+    /// The basis's sign is deterministic: in every column the entry of largest magnitude is positive
+    /// (so reports and snapshots do not flip with the eigensolver's choice of ±v).
+    #[test]
+    fn range_basis_columns_have_a_positive_largest_entry() {
+        let m = DMatrix::from_row_slice(
+            3,
+            4,
+            &[
+                -1.0, 0.2, 0.0, 0.3, 0.1, -2.0, 0.4, 0.0, 0.0, 0.3, -0.5, 1.5,
+            ],
+        );
+        for sign in [1.0, -1.0] {
+            let q = range_basis(&(&m * sign), 3);
+            for k in 0..3 {
+                let v = q.column(k);
+                assert!(v[v.iamax()] > 0.0, "sign {sign}, column {k}: {v}");
+            }
+        }
+    }
 }

@@ -678,3 +678,157 @@ fn no_sampled_hover_input_beats(
         }
     }
 }
+
+/// Def. 3.1: the thesis's abbreviations of the three coupling classes.
+#[test]
+fn coupling_abbreviations_are_the_thesis_s() {
+    let names = [
+        Coupling::FullyCoupled,
+        Coupling::PartiallyCoupled,
+        Coupling::FullyDecoupled,
+    ]
+    .map(Coupling::abbreviation);
+    assert_eq!(names, ["FC", "PC", "FD"]);
+}
+
+/// Sec. 5.1: a platform with n < 4 rotors is outside the thesis class, and the structure says so; one
+/// with n ≥ 4 gets no such caveat.
+#[test]
+fn fewer_than_four_rotors_is_a_caveat_and_more_is_not() {
+    let tri = Layout {
+        n: 3,
+        arm_length: 0.3,
+        phi_deg: 0.0,
+        alpha_deg: 20.0,
+        beta_deg: 10.0,
+        thrust_coefficient: 1.0,
+        drag_coefficient: 0.1,
+        directions: None,
+        thrust_min: 0.0,
+        thrust_max: f64::INFINITY,
+    };
+    let n_caveat = |p: &Platform| {
+        ActuationStructure::of(&Allocation::new(p))
+            .caveats
+            .iter()
+            .any(|c| c.contains("< 4 rotors"))
+    };
+    assert!(n_caveat(&from_layout(&tri)));
+    assert!(!n_caveat(&example("y_hexarotor")));
+    assert!(!n_caveat(&Platform::thesis_quadrotor()));
+}
+
+/// (4.8): the nominal input ū = mg/Σc_f, which is also the margin scale of an unlimited rotor, and the
+/// range u_max − u_min that of a limited one.
+#[test]
+fn input_limits_scale_margins_by_the_range_or_the_nominal_input() {
+    let y = example("y_hexarotor");
+    let l = InputLimits::of(&y);
+    let total_cf: f64 = y.rotors.iter().map(|r| r.thrust_coefficient).sum();
+    let nominal = y.mass * y.gravity / total_cf;
+    assert!(
+        (l.nominal - nominal).abs() <= 1e-12 * nominal,
+        "{} vs {nominal}",
+        l.nominal
+    );
+    for (i, r) in y.rotors.iter().enumerate() {
+        let (lo, hi) = r.input_limits();
+        assert_eq!((l.lower[i], l.upper[i], l.scale[i]), (lo, hi, hi - lo));
+    }
+    let mut rotors = y.rotors.clone();
+    rotors[2].thrust_max = f64::INFINITY;
+    let p = Platform::new("unlimited 3", y.mass, y.inertia, y.gravity, rotors).unwrap();
+    assert_eq!(InputLimits::of(&p).scale[2], nominal);
+}
+
+/// (4.8): the margin of u is its smallest scaled distance to either limit, and the limiting rotor is
+/// the one that attains it — here rotor 3 near its upper limit.
+#[test]
+fn the_margin_is_the_distance_to_the_nearer_limit() {
+    let l = InputLimits {
+        lower: vec![0.0; 4],
+        upper: vec![10.0; 4],
+        scale: vec![10.0; 4],
+        nominal: 5.0,
+    };
+    let u = DVector::from_vec(vec![5.0, 4.0, 9.0, 6.0]);
+    let (m, i) = l.margin(&u);
+    assert!((m - 0.1).abs() < 1e-15 && i == 2, "{m} at {i}");
+    let u = DVector::from_vec(vec![5.0, 0.5, 9.0, 6.0]);
+    let (m, i) = l.margin(&u);
+    assert!((m - 0.05).abs() < 1e-15 && i == 1, "{m} at {i}");
+}
+
+/// Stuck rotors: an index outside 1..=n names no rotor and is ignored (the hover is the full one),
+/// instead of reading a column that does not exist.
+#[test]
+fn a_stuck_rotor_index_outside_the_platform_is_ignored() {
+    let p = example("y_hexarotor");
+    let alloc = Allocation::new(&p);
+    let full = hover_direction(&p, &alloc).unwrap();
+    for bad in [0usize, 7] {
+        let s =
+            hover_with_stuck_rotors(&p, &alloc, &[(bad, 3.0)], &HoverOptions::default()).unwrap();
+        assert_eq!(s.hover_input.len(), 6, "index {bad}");
+        assert!((s.margin - full.margin).abs() < 1e-9, "index {bad}");
+    }
+}
+
+/// (4.8) with nonzero lower limits on the flat standard hexarotor (rank F = 4: the margin LP has two
+/// free directions at each force, so its limit rows decide u — on a tilted hexarotor u is fixed by the
+/// force): (a) thrust_min 3.5 N on every rotor against ≈ 4.1 N of hover thrust, so the lower limits
+/// bind; (b) thrust_min 0, 2, 0, 3, 0, 1 N under thrust_max 5.5 N, so the upper limits bind while the
+/// lower ones are nonzero and unequal. Each time every input stays within its limits, the limiting
+/// rotor is nearer the limit that binds, and no sampled zero-moment hover input beats the search.
+#[test]
+fn the_margin_search_respects_nonzero_lower_limits() {
+    let y = example("standard_hexarotor");
+    for (case, lower_binds) in [("a", true), ("b", false)] {
+        let mut rotors = y.rotors.clone();
+        for (i, r) in rotors.iter_mut().enumerate() {
+            if lower_binds {
+                r.thrust_min = 3.5;
+            } else {
+                r.thrust_min = [0.0, 2.0, 0.0, 3.0, 0.0, 1.0][i];
+                r.thrust_max = 5.5;
+            }
+        }
+        let p = Platform::new(case, y.mass, y.inertia, y.gravity, rotors).unwrap();
+        let alloc = Allocation::new(&p);
+        let best = hover_direction(&p, &alloc).unwrap();
+        let limits = InputLimits::of(&p);
+        assert!(best.within_limits && best.margin > 0.0, "{case}: {best:?}");
+        for i in 0..6 {
+            let u = best.hover_input[i];
+            assert!(
+                u >= limits.lower[i] && u <= limits.upper[i],
+                "{case}: rotor {}",
+                i + 1
+            );
+        }
+        let i = best.limiting_rotor - 1;
+        let (to_lower, to_upper) = (
+            best.hover_input[i] - limits.lower[i],
+            limits.upper[i] - best.hover_input[i],
+        );
+        assert_eq!(to_lower < to_upper, lower_binds, "{case}");
+        no_sampled_hover_input_beats(&p, &alloc, &limits, best.margin, 17);
+    }
+}
+
+/// Stuck rotors: the reported residual measures the full wrench, the stuck rotors' moment included,
+/// and is at round-off.
+#[test]
+fn a_stuck_rotor_hover_reports_a_round_off_residual() {
+    let p = example("y_hexarotor");
+    let alloc = Allocation::new(&p);
+    let full = hover_direction(&p, &alloc).unwrap();
+    let s = hover_with_stuck_rotors(
+        &p,
+        &alloc,
+        &[(1, 0.8 * full.hover_input[0])],
+        &HoverOptions::default(),
+    )
+    .unwrap();
+    assert!(s.residual < 1e-9, "{}", s.residual);
+}

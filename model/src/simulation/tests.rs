@@ -14,6 +14,23 @@ fn builtins_validate_and_round_trip_through_toml() {
     assert!(Scenario::builtin("7.3.4").is_none());
 }
 
+/// Sec. 7.2: saturation is on unless a scenario turns it off; a 200-byte name is still a name.
+#[test]
+fn omitted_fields_take_their_documented_defaults() {
+    let base = Scenario::builtin("7.3.1").unwrap();
+    let text: String = base
+        .to_toml()
+        .lines()
+        .filter(|l| !l.starts_with("saturation"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(!text.contains("saturation"));
+    assert!(Scenario::from_toml(&text).unwrap().saturation);
+    let mut s = base.clone();
+    s.name = "x".repeat(200);
+    s.validate().unwrap();
+}
+
 #[test]
 fn bad_fields_are_named() {
     let base = Scenario::builtin("7.3.1").unwrap();
@@ -53,6 +70,15 @@ fn bad_fields_are_named() {
         (Box::new(|s| s.region.psi = 1.0), "region.psi"),
         (Box::new(|s| s.region.ep_max = 0.0), "region.ep_max"),
         (Box::new(|s| s.name = " ".into()), "name"),
+        (Box::new(|s| s.name = "x".repeat(201)), "name"),
+        (Box::new(|s| s.region.psi = 0.0), "region.psi"),
+        (
+            Box::new(|s| {
+                s.duration = 0.004;
+                s.control_period = 0.005;
+            }),
+            "control_period",
+        ),
     ];
     for (mutate, field) in cases {
         let mut s = base.clone();
