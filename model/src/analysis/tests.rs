@@ -832,3 +832,28 @@ fn a_stuck_rotor_hover_reports_a_round_off_residual() {
     .unwrap();
     assert!(s.residual < 1e-9, "{}", s.residual);
 }
+
+/// The rank gap σ_r / σ_{r+1}: finite when the dropped singular value is a nonzero "dirty zero",
+/// ∞ only when nothing was dropped or it is exactly zero.
+#[test]
+fn the_rank_gap_is_the_ratio_across_the_cut() {
+    let m = DMatrix::from_diagonal(&DVector::from_vec(vec![2.0, 1.0, 1e-13]));
+    let d = RankDecision::of(&m);
+    assert_eq!(d.rank, 2);
+    let gap = d.gap().unwrap();
+    assert!((gap - 1e13).abs() <= 1e-3 * 1e13, "{gap}");
+    let exact = DMatrix::from_diagonal(&DVector::from_vec(vec![2.0, 1.0, 0.0]));
+    assert_eq!(RankDecision::of(&exact).gap(), Some(f64::INFINITY));
+}
+
+/// Im(M) with no positive reference scale (a zero F1): no direction counts, the basis is empty.
+#[test]
+fn a_column_space_without_a_positive_reference_is_empty() {
+    let m = DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+    assert_eq!(rank::column_space_basis(&m, 1.0).ncols(), 2);
+    assert_eq!(rank::column_space_basis(&m, 0.0).ncols(), 0);
+    assert_eq!(
+        rank::column_space_basis(&DMatrix::zeros(3, 0), 1.0).shape(),
+        (3, 0)
+    );
+}
