@@ -445,6 +445,40 @@ mod tests {
     use crate::analysis::{Analysis, InputLimits};
     use crate::platform::Platform;
 
+    /// The report's hover vectors are the analysis's, rounded by `clean` (n entries of u, three of
+    /// d*), and its Table 3.1 cell is one of the table's names, not an empty string.
+    #[test]
+    fn the_report_carries_the_hover_vectors_and_the_table_cell() {
+        let names = [
+            "FC", "PC & SD1", "PC & SD2", "FD & SD1", "FD & SD2", "D3 (FD)", "N/A",
+        ];
+        let y = include_str!("../../../examples/platforms/y_hexarotor.toml");
+        for p in [
+            Platform::thesis_quadrotor(),
+            Platform::from_toml(y).unwrap(),
+        ] {
+            let a = Analysis::of(&p);
+            let r = AnalysisReport::new(&a);
+            let cell = &r.classification.as_ref().unwrap().table_3_1;
+            assert!(names.contains(&cell.as_str()), "{}: {cell:?}", p.name);
+            let s = a.hover.solution.as_ref().unwrap();
+            let h = r.hover.as_ref().unwrap();
+            let close = |x: &[f64], y: &[f64]| {
+                x.len() == y.len()
+                    && x.iter()
+                        .zip(y)
+                        .all(|(a, b)| (a - b).abs() <= 1e-9 * b.abs() + 1e-14)
+            };
+            assert!(
+                close(&h.hover_input, s.hover_input.as_slice()),
+                "{}",
+                p.name
+            );
+            assert!(close(&h.d_star, s.d_star.as_slice()), "{}", p.name);
+            assert!(close(&h.b_hat, s.b_hat.as_slice()), "{}", p.name);
+        }
+    }
+
     /// `round_only` rounds to the 10 significant digits of `clean` but never flushes to 0.
     #[test]
     fn round_only_rounds_without_flushing() {

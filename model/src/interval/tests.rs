@@ -233,3 +233,24 @@ fn abs_diff_and_relative_eq_decide_closeness_both_ways() {
     assert!(certified(|| a.relative_eq(&b, eps, eps)).unwrap());
     assert!(!certified(|| a.relative_eq(&far, eps, eps)).unwrap());
 }
+
+/// `try_sqrt` (nalgebra's guarded √, `ComplexField::try_sqrt`, used by the closed loop's normalisations): a value
+/// enclosure ≥ 0 gives its √ with no event; one that straddles 0 gives `None` and one undecided event;
+/// one entirely below 0 gives `None` and no undecided event (the comparison is decided: no √).
+#[test]
+fn try_sqrt_decides_on_the_sign_of_the_enclosure() {
+    let pos = Iv::constant(interval(4.0, 9.0).unwrap());
+    let r = certified(|| ComplexField::try_sqrt(pos)).unwrap().unwrap();
+    assert!(r.re.contains(2.0) && r.re.contains(3.0) && r.re.inf() > 1.99 && r.re.sup() < 3.01);
+    let zero_end = Iv::constant(interval(0.0, 1.0).unwrap());
+    assert!(
+        certified(|| ComplexField::try_sqrt(zero_end))
+            .unwrap()
+            .is_some()
+    );
+    let straddle = Iv::constant(interval(-1.0, 1.0).unwrap());
+    let e = certified(|| ComplexField::try_sqrt(straddle)).unwrap_err();
+    assert_eq!(e.undecided, 1);
+    let neg = Iv::constant(interval(-2.0, -1.0).unwrap());
+    assert_eq!(certified(|| ComplexField::try_sqrt(neg)).unwrap(), None);
+}

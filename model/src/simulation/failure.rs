@@ -701,12 +701,12 @@ mod tests {
         let mut tracker = FailureTracker::new(&plan, 6, 5000);
         for k in 0..=5000 {
             let low = if k % 4 == 0 { 1 << 2 } else { 0 };
-            let high = if k % 2 == 0 { 1 } else { 0 };
+            let high = if k % 2 == 0 { 1 | 1 << 5 } else { 0 };
             let ep = if k == 1500 { 1.0 } else { 0.0 };
             tracker.push(&row(k as f64 * 0.002, ep, low, high));
         }
-        // k = 1000..=5000: 4001 instants; rotor 1 at its upper limit on the even ones (2001), rotor 3
-        // at its lower limit on the multiples of 4 (1001).
+        // k = 1000..=5000: 4001 instants; rotors 1 and 6 at their upper limits on the even ones (2001),
+        // rotor 3 at its lower limit on the multiples of 4 (1001).
         assert_eq!(tracker.samples, 4001);
         let s = tracker.finish(false);
         let saturated: Vec<(usize, f64, f64)> = s
@@ -722,7 +722,11 @@ mod tests {
             .collect();
         assert_eq!(
             saturated,
-            vec![(1, 0.0, 2001.0 / 4001.0), (3, 1001.0 / 4001.0, 0.0)]
+            vec![
+                (1, 0.0, 2001.0 / 4001.0),
+                (3, 1001.0 / 4001.0, 0.0),
+                (6, 0.0, 2001.0 / 4001.0)
+            ]
         );
         assert!(s.recovery.recovered);
         let recovery = s.recovery.recovery_time.unwrap();
