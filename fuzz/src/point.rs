@@ -53,6 +53,25 @@ mod norm_tests {
     use super::*;
     use rand::{Rng, SeedableRng};
 
+    /// A double top singular value with exact entries (diagonal matrices, in every position): the
+    /// case the Rayleigh refinement is for, where A − λ0 I can have rank 1 exactly (every cross
+    /// product of its rows vanishes) and the trigonometric root must be kept.
+    #[test]
+    fn spectral_norm_of_a_double_top_singular_value_is_exact() {
+        for (d, want) in [
+            ([2.0, 2.0, 1.0], 2.0),
+            ([1.0, 2.0, 2.0], 2.0),
+            ([2.0, 1.0, 2.0], 2.0),
+            ([3.0, 3.0, 1.0], 3.0),
+            ([4.0, 4.0, 2.0], 4.0),
+            ([0.5, 0.5, 0.25], 0.5),
+        ] {
+            let m = Matrix3::from_diagonal(&nalgebra::Vector3::from(d));
+            let n = norm2(&m);
+            assert!((n - want).abs() <= 1e-15 * want, "{d:?}: {n} vs {want}");
+        }
+    }
+
     #[test]
     fn closed_form_spectral_norm_matches_svd() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);

@@ -292,6 +292,34 @@ mod tests {
         }
     }
 
+    /// The inverse CDF maps u = 0 to the lower end of the angle range exactly (θ = 0, the identity
+    /// rotation, when lo = 0: F has a triple root there, which Newton alone approaches only
+    /// linearly) and u = 1 to the upper end up to rounding.
+    #[test]
+    fn haar_angle_maps_the_ends_of_the_unit_interval_to_the_ends_of_the_range() {
+        for (lo, hi) in [(0.0, 0.9), (0.0, std::f64::consts::PI), (0.2, 1.3)] {
+            assert_eq!(haar_angle(lo, hi, 0.0), lo, "[{lo}, {hi}]");
+            assert!((haar_angle(lo, hi, 1.0) - hi).abs() < 1e-12, "[{lo}, {hi}]");
+        }
+    }
+
+    /// Haar on all of SO(3): the angle has density (1 − cos θ)/π on [0, π], so
+    /// E[cos θ] = (1/π)∫₀^π (cos θ − cos²θ) dθ = −½ (equivalently E[tr R] = 1 + 2E[cos θ] = 0, the
+    /// trace of a Haar rotation has mean 0). E[cos²θ] = ½, so sd(cos θ) = ½ and over 4,000 seeded
+    /// draws the standard error is 0.008: a tolerance of 0.05 is > 6 of them. A uniform angle (the
+    /// negative control) has E[cos θ] = 0 (standard error 0.011).
+    #[test]
+    fn haar_angles_on_so3_have_mean_cosine_minus_one_half() {
+        let mut rng = ChaCha8Rng::seed_from_u64(33);
+        let n = 4000;
+        let pi = std::f64::consts::PI;
+        let mean = |f: &mut dyn FnMut() -> f64| (0..n).map(|_| f().cos()).sum::<f64>() / n as f64;
+        let haar = mean(&mut || haar_angle(0.0, pi, rng.random()));
+        assert!((haar + 0.5).abs() < 0.05, "{haar}");
+        let uniform = mean(&mut || pi * rng.random::<f64>());
+        assert!(uniform.abs() < 0.05 && (uniform + 0.5).abs() > 0.3, "{uniform}");
+    }
+
     /// Haar on the ball: P(θ ≤ θ_max/2) = F(θ_max/2)/F(θ_max) ≈ 1/8 for small θ_max, not ½ as a
     /// uniform-angle sampler would give (the negative control).
     #[test]

@@ -263,3 +263,51 @@ fn sorted_eigenvalues(j: &Matrix3<f64>) -> [f64; 3] {
     v.sort_by(f64::total_cmp);
     v
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix2;
+
+    /// Positive definite by Sylvester's criterion (independent of bounds' eigenvalue code).
+    fn pd(m: &Matrix2<f64>) -> bool {
+        m[(0, 0)] > 0.0 && m.determinant() > 0.0
+    }
+
+    /// (6.9)–(6.10), (6.17): re-choosing c1, c2 with the same parameters (`with_params`, the second
+    /// constructor) gives the same multipliers as `Setup::new`: c2 the midpoint of the printed-W2
+    /// interval, strictly inside it, and the re-derived-W2 flag true exactly when M21(c2) and the
+    /// re-derived W2(c2) are positive definite.
+    #[test]
+    fn with_params_rechooses_c2_at_the_midpoint_of_its_interval() {
+        let s = Setup::thesis().unwrap();
+        let again = s.with_params(s.analysis.params, s.v_max).unwrap();
+        let (lo, hi) = again.c2_interval;
+        assert_eq!(again.c2, 0.5 * (lo + hi));
+        assert!(lo < again.c2 && again.c2 < hi, "{lo} < {} < {hi}", again.c2);
+        assert_eq!((again.c1, again.c2), (s.c1, s.c2));
+        let a = &again.analysis;
+        let rederived_pd = pd(&a.m21(again.c2)) && pd(&a.w2(again.c2, W2Variant::Rederived));
+        assert_eq!(again.c2_admissible_rederived, rederived_pd);
+        assert_eq!(again.c2_admissible_rederived, s.c2_admissible_rederived);
+
+    }
+
+    /// (D.8): the heading factor is 1 + δ/(1 − δ²), here in the form (1 + δ − δ²)/((1 − δ)(1 + δ)),
+    /// at the thesis δ and at δ/2 (setups re-chosen by `with_params`), and 1 at δ = 0.
+    #[test]
+    fn d8_heading_factor_is_one_plus_delta_over_one_minus_delta_squared() {
+        let s = Setup::thesis().unwrap();
+        let d0 = s.analysis.params.delta;
+        assert!(d0 > 0.0);
+        for delta in [0.0, 0.5 * d0, d0] {
+            let params = AnalysisParams {
+                delta,
+                ..s.analysis.params
+            };
+            let hf = s.with_params(params, s.v_max).unwrap().heading_factor();
+            let want = (1.0 + delta - delta * delta) / ((1.0 - delta) * (1.0 + delta));
+            assert!((hf - want).abs() < 1e-14, "delta {delta}: {hf} vs {want}");
+        }
+    }
+}

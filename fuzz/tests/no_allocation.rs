@@ -82,3 +82,35 @@ fn random_phase_allocates_per_chunk_not_per_sample() {
     // Not vacuous: the counter sees the campaign's own allocations on the pool's thread.
     assert!(small > 0, "no allocation counted in the random phase");
 }
+
+/// Within one chunk the random phase allocates nothing per sample: its two lists of worst points
+/// are allocated once, with room for the trimming threshold (4 × keep + 1 before a trim), so a chunk
+/// of 1 sample and a full chunk of 128 cost the same allocations. (6.23) has no premises, so
+/// both lists receive every sample (a list with less room, or none, would grow mid-chunk).
+#[test]
+fn a_chunk_of_the_random_phase_allocates_the_same_for_1_and_128_samples() {
+    let setup = Setup::thesis().unwrap();
+    let c = claim("(6.23)").unwrap();
+    assert!(c.premises.is_empty());
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let run = |samples: usize| {
+        let budget = Budget {
+            samples,
+            ..Budget::default()
+        };
+        pool.install(|| {
+            let before = count();
+            let phase = random_phase(c, &setup, &budget, 7, false, Shard::WHOLE).unwrap();
+            assert_eq!(phase.tried, samples);
+            count() - before
+        })
+    };
+    run(1);
+    let (one, full) = (run(1), run(128));
+    assert_eq!(one, full, "1 sample: {one} allocations, 128 samples: {full}");
+    // Not vacuous: the counter sees the chunk's own allocations (its lists among them).
+    assert!(one > 0, "no allocation counted in the random phase");
+}

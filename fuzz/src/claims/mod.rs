@@ -410,6 +410,45 @@ mod tests {
         assert!(!s.is_empty() && s.len() == 1);
     }
 
+    /// A side that is not finite scores the largest ratio, 1, whichever side it is and whatever the
+    /// other (a NaN ratio would drop out of the search's ranking); finite sides give (lhs − rhs)/(|lhs|
+    /// + |rhs| + floor).
+    #[test]
+    fn a_non_finite_side_scores_the_ratio_one() {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for rel in [Relation::Le, Relation::Eq] {
+                assert_eq!(violation_ratio(bad, 1.0, rel), 1.0, "{bad} {rel:?}");
+                assert_eq!(violation_ratio(-2.0, bad, rel), 1.0, "{bad} {rel:?}");
+                assert_eq!(violation_ratio(bad, bad, rel), 1.0, "{bad} {rel:?}");
+            }
+        }
+        assert_eq!(violation_ratio(3.0, 1.0, Relation::Le), 2.0 / (4.0 + RATIO_FLOOR));
+        assert_eq!(violation_ratio(1.0, 3.0, Relation::Eq), 2.0 / (4.0 + RATIO_FLOOR));
+    }
+
+    /// A value buffer reused from claim to claim ([`Claim::evaluate_into`]) holds the last claim's
+    /// steps and terms only: the same as a fresh evaluation, however many claims it held before.
+    #[test]
+    fn a_reused_value_buffer_holds_only_the_last_claims_steps_and_terms() {
+        let setup = Setup::thesis().unwrap();
+        let k = Constants::new(&setup);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let x = sample(&setup, Domain::Region, Mode::Uniform, &mut rng);
+        let p = Point::new(&setup, &x);
+        let chain = Chain::new(&k, &p);
+        let mut buf = Value::from_headline(Headline::le(0.0, 0.0));
+        for _round in 0..3 {
+            for c in CLAIMS {
+                c.evaluate_into(&k, &p, &chain, false, &mut buf);
+                let fresh = c.evaluate(&setup, &p, false);
+                assert_eq!(buf.steps.len(), fresh.steps.len(), "{}", c.id);
+                assert_eq!(buf.terms.len(), fresh.terms.len(), "{}", c.id);
+                let names = |v: &Value| v.terms.iter().map(|t| t.0).collect::<Vec<_>>();
+                assert_eq!(names(&buf), names(&fresh), "{}", c.id);
+            }
+        }
+    }
+
     /// The headline is the full value's lhs, rhs and relation bit for bit (thesis and weakened,
     /// every claim, every sample mode), and the shared chain gives the same steps as a fresh one.
     /// Negative control: a headline read from another claim differs somewhere.

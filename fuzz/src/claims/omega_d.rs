@@ -122,3 +122,29 @@ pub(crate) fn d636(_k: &Constants, p: &Point, c: &Chain, _w: bool, v: &mut Value
         .term("|f_r|", p.f_norm)
         .term("|r1' f_r_hat|", p.heading_cos.abs());
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::claims::v1_rate::s625;
+    use crate::sampler::{Domain, Mode, sample};
+    use crate::setup::Setup;
+    use rand::SeedableRng;
+
+    /// Sec. 6.3.2, the last step of (6.36): the τ_r bound is k_R‖e_R‖ plus the (6.25) bound of
+    /// ‖S(ω)J − k_ω I‖ times ‖ω‖, and it holds, on seeded states of 𝒟.
+    #[test]
+    fn sec632_tau_bound_is_kr_er_plus_the_625_bound_times_omega() {
+        let setup = Setup::thesis().unwrap();
+        let k = Constants::new(&setup);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(632);
+        for i in 0..200 {
+            let mode = [Mode::Uniform, Mode::Boundary, Mode::Premises][i % 3];
+            let p = Point::new(&setup, &sample(&setup, Domain::Region, mode, &mut rng));
+            let s = step_tau(&k, &p);
+            let want = k.kr * p.z2[0] + s625(&k, &p, false).rhs * p.z2[1];
+            assert!((s.rhs - want).abs() <= 1e-12 * (1.0 + want), "{s:?} vs {want}");
+            assert!(!s.violated(), "{s:?}");
+        }
+    }
+}

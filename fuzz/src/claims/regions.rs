@@ -43,3 +43,36 @@ pub(crate) fn d_footnote1(_k: &Constants, p: &Point, _c: &Chain, _w: bool, v: &m
         .term("|e_R|", p.z2[0])
         .term("Psi", p.flow.terms.psi);
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::claims::claim;
+    use crate::point::Point;
+    use crate::sampler::{Domain, Mode, sample};
+    use crate::setup::Setup;
+    use rand::SeedableRng;
+
+    /// Sec. 6.1 D-a-subset-D: the value names Ψ = 1 − cos θ (C.5), ‖e_R‖ = sin θ and e_R^max =
+    /// √(ψ(2 − ψ)) (6.53), on seeded states of the claim's domain (6.14): R anywhere on SO(3) with
+    /// ‖e_R‖ < e_R^max.
+    #[test]
+    fn da_subset_d_reports_psi_the_attitude_error_and_its_maximum() {
+        let setup = Setup::thesis().unwrap();
+        let c = claim("Sec 6.1 D-a-subset-D").unwrap();
+        let psi_max = setup.analysis.params.psi;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(61);
+        for _ in 0..100 {
+            let x = sample(&setup, c.domain, Mode::Uniform, &mut rng);
+            let p = Point::new(&setup, &x);
+            let v = c.evaluate(&setup, &p, false);
+            let t: Vec<_> = v.terms.iter().copied().collect();
+            let names: Vec<_> = t.iter().map(|t| t.0).collect();
+            assert_eq!(names, ["Psi", "|e_R|", "e_R^max"]);
+            let th = x.angle();
+            assert!((t[0].1 - (1.0 - th.cos())).abs() < 1e-12, "{t:?} at {th}");
+            assert!((t[1].1 - th.sin()).abs() < 1e-12, "{t:?} at {th}");
+            assert!((t[2].1 - (psi_max * (2.0 - psi_max)).sqrt()).abs() < 1e-15);
+        }
+        assert_eq!(c.domain, Domain::RegionAConditions);
+    }
+}

@@ -179,3 +179,58 @@ pub(crate) fn d628(k: &Constants, p: &Point, c: &Chain, _w: bool, v: &mut Value)
         .term("V1dot (exact)", p.flow.v1_dot)
         .term("z1'W12 z2", form(&p.z1, &k.w12, &p.z2));
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampler::{Domain, Mode, sample};
+    use crate::setup::Setup;
+    use rand::SeedableRng;
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * (1.0 + a.abs() + b.abs())
+    }
+
+    /// (6.28), Sec. 6.3.1: the pieces of the chain add up. The bound of the spurious term is the
+    /// product of the (6.24), (6.26) and (6.25) bounds, that of the X term the (6.24) bound times the
+    /// force triangle times ‖e_R‖; the display before (6.28) is the two exact quadratic terms plus the
+    /// bounds of (6.23), the spurious and the X term; and the left sides of those three steps plus the
+    /// same quadratic terms are the exact V̇1 ((6.21) split into the parts the steps bound). On 300
+    /// seeded states of 𝒟 in every sample mode, and at the origin of z1 (only the attitude blocks).
+    #[test]
+    fn the_628_chain_adds_up_to_its_display_and_to_the_exact_v1_dot() {
+        let setup = Setup::thesis().unwrap();
+        let k = Constants::new(&setup);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(628);
+        let mut states: Vec<_> = (0..300)
+            .map(|i| {
+                let mode = [Mode::Uniform, Mode::Boundary, Mode::Premises][i % 3];
+                sample(&setup, Domain::Region, mode, &mut rng)
+            })
+            .collect();
+        let mut x = states[0];
+        x.e_p = [0.0; 3];
+        x.v = [0.0; 3];
+        states.push(x);
+        for x in &states {
+            let p = Point::new(&setup, x);
+            let s = steps_628(&k, &p, f64::NAN);
+            let (s623, s624, s625, s626) = (s[1], s[2], s[3], s[4]);
+            let (spurious, x_term, before) = (s[5], s[6], s[7].rhs);
+            let (ep, v, er, w) = (p.z1[0], p.z1[1], p.z2[0], p.z2[1]);
+            let triangle = steps_627(&k, &p)[2].rhs;
+            let spurious_bound = s624.rhs * s626.rhs * (s625.rhs * w + k.kr * er);
+            assert!(close(spurious.rhs, spurious_bound), "{x:?}");
+            assert!(close(x_term.rhs, s624.rhs * triangle * er), "{x:?}");
+            let quadratic = -(k.kv - k.c1) * v.powi(2) - k.c1 * k.kp / k.m * ep.powi(2);
+            let display = quadratic + s623.rhs + spurious.rhs + x_term.rhs;
+            assert!(close(before, display), "{x:?}: {before} vs {display}");
+            let exact = quadratic + s623.lhs + spurious.lhs + x_term.lhs;
+            assert!(
+                (exact - p.flow.v1_dot).abs() <= 1e-9 * (1.0 + p.flow.v1_dot.abs()),
+                "{x:?}: {exact} vs {}",
+                p.flow.v1_dot
+            );
+        }
+    }
+}

@@ -232,3 +232,72 @@ pub(crate) fn d_sec65_upper(k: &Constants, p: &Point, c: &Chain, _w: bool, v: &m
         .term("lmax(M12)", k.lmax_m12)
         .term("lmax(M22)", k.lmax_m22);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::claims::claim;
+    use crate::sampler::{Domain, Mode, sample};
+    use crate::setup::Setup;
+    use rand::SeedableRng;
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * (1.0 + a.abs() + b.abs())
+    }
+
+    /// The full values of Sec. 6.4 at seeded states of 𝒟: (6.47), (6.48) and (6.57) report both of
+    /// their sides as steps, the headline being the worse one; (6.48)'s sides are ∓c2‖e_R‖‖ω‖ around
+    /// c2 e_Rᵀω and hold (Cauchy–Schwarz); (6.49) reports Ψ = 1 − cos θ (C.5, θ the rotation angle
+    /// of R_dᵀR); (6.53)'s identity step ‖e_R‖ = √(Ψ(2 − Ψ)) holds and its right side squared is sin²θ;
+    /// Sec. 6.5 v-upper-bound reports (6.57)'s upper side ½z1ᵀM12z1 + ½z2ᵀM22z2.
+    #[test]
+    fn sec64_values_report_their_sides_and_identities() {
+        let setup = Setup::thesis().unwrap();
+        let k = Constants::new(&setup);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(64);
+        let value = |id: &str, p: &Point| {
+            let c = claim(id).unwrap();
+            c.evaluate_with(&k, p, &Chain::new(&k, p), false)
+        };
+        for i in 0..200 {
+            let mode = [Mode::Uniform, Mode::Boundary, Mode::Premises][i % 3];
+            let x = sample(&setup, Domain::Region, mode, &mut rng);
+            let p = Point::new(&setup, &x);
+            for id in ["(6.47)", "(6.48)", "(6.57)"] {
+                let v = value(id, &p);
+                let s: Vec<_> = v.steps.iter().copied().collect();
+                assert!(s.len() >= 2, "{id}: {s:?}");
+                assert_eq!(v.headline(), Headline::two_sided(&s[0], &s[1]), "{id}");
+            }
+            let v = value("(6.48)", &p);
+            let s: Vec<_> = v.steps.iter().copied().collect();
+            let (_, _, e_r, om) = p.vectors();
+            let b = k.c2 * e_r.norm() * om.norm();
+            assert!(close(s[0].lhs, -b) && close(s[1].rhs, b), "{s:?}");
+            assert!(close(s[0].rhs, k.c2 * e_r.dot(&om)) && s[0].rhs == s[1].lhs);
+            assert!(!s[0].violated() && !s[1].violated(), "{s:?}");
+
+            let theta = x.angle();
+            let v = value("(6.49)", &p);
+            let psi: Vec<_> = v.terms.iter().filter(|t| t.0 == "Psi").collect();
+            assert_eq!(psi.len(), 1);
+            assert!((psi[0].1 - (1.0 - theta.cos())).abs() < 1e-12, "{psi:?}");
+
+            let v = value("(6.53)", &p);
+            let s: Vec<_> = v.steps.iter().copied().collect();
+            assert_eq!(s.len(), 2);
+            // Squares, and the step's verdict only where Ψ ≥ 1e-8: √ amplifies the rounding floor
+            // of Ψ = (3 − tr R_dᵀR)/2 (≈ 1e-16) to ≈ 1e-16/√Ψ, past the step's 1e-10 at Ψ ≈ 1e-12.
+            let sin2 = theta.sin().powi(2);
+            assert!((s[0].rhs.powi(2) - sin2).abs() < 1e-14, "{s:?}");
+            assert!(p.flow.terms.psi < 1e-8 || !s[0].violated(), "{s:?}");
+
+            let v = value("Sec 6.5 v-upper-bound", &p);
+            let s: Vec<_> = v.steps.iter().copied().collect();
+            let upper = 0.5 * (p.z1.dot(&(k.m12 * p.z1)) + p.z2.dot(&(k.m22 * p.z2)));
+            assert_eq!(s.len(), 1);
+            assert!(s[0].lhs == p.v && close(s[0].rhs, upper), "{s:?} vs {upper}");
+            assert_eq!(v.terms.len(), 3);
+        }
+    }
+}

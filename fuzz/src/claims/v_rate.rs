@@ -60,3 +60,55 @@ pub(crate) fn d_sec65_vdot(k: &Constants, p: &Point, c: &Chain, _w: bool, v: &mu
         .term("lmin(W2)", l2)
         .term("|W~|", wn);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::claims::claim;
+    use crate::sampler::{Domain, Mode, sample};
+    use crate::setup::Setup;
+    use rand::SeedableRng;
+
+    /// Sec. 6.5 vdot-bound: the three eigenvalue steps are −z1ᵀW1z1 ≤ −λ_min(W1)‖z1‖²,
+    /// z1ᵀW̃z2 ≤ ‖W̃‖‖z1‖‖z2‖ and −z2ᵀW2z2 ≤ −λ_min(W2)‖z2‖² (Rayleigh and Cauchy–Schwarz: they hold
+    /// at every z, in 𝒟 or not). Both sides of each against the printed forms, written out from the
+    /// matrices' entries, on 200 seeded states and at scaled copies (z ↦ 10⁻³ z, 10³ z: the sides
+    /// are quadratic in z).
+    #[test]
+    fn sec65_vdot_eigenvalue_steps_are_the_printed_rayleigh_bounds_and_hold() {
+        let setup = Setup::thesis().unwrap();
+        let k = Constants::new(&setup);
+        let c = claim("Sec 6.5 vdot-bound").unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(65);
+        let quad = |m: &nalgebra::Matrix2<f64>, a: &nalgebra::Vector2<f64>, b: &nalgebra::Vector2<f64>| {
+            m[(0, 0)] * a[0] * b[0] + m[(0, 1)] * a[0] * b[1] + m[(1, 0)] * a[1] * b[0] + m[(1, 1)] * a[1] * b[1]
+        };
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + a.abs() + b.abs());
+        for i in 0..200 {
+            let mode = [Mode::Uniform, Mode::Boundary][i % 2];
+            let x = sample(&setup, Domain::Region, mode, &mut rng);
+            let mut p = Point::new(&setup, &x);
+            for scale in [1.0, 1e-3, 1e3] {
+                p.z1 = p.z1 * scale;
+                p.z2 = p.z2 * scale;
+                let chain = Chain::new(&k, &p);
+                let v = c.evaluate_with(&k, &p, &chain, false);
+                let s: Vec<_> = v.steps.iter().copied().collect();
+                assert_eq!(s.len(), 4);
+                let (z1, z2) = (p.z1, p.z2);
+                let (n1, n2) = (z1.norm_squared().sqrt(), z2.norm_squared().sqrt());
+                assert!(close(s[1].lhs, -quad(&k.w1, &z1, &z1)));
+                assert!(close(s[1].rhs, -k.lmin_w1 * z1.norm_squared()), "{:?}", s[1]);
+                assert!(close(s[2].lhs, quad(&k.w_tilde, &z1, &z2)));
+                assert!(close(s[2].rhs, k.norm_w_tilde * n1 * n2), "{:?}", s[2]);
+                assert!(close(s[3].lhs, -quad(&k.w2_printed, &z2, &z2)), "{:?}", s[3]);
+                assert!(close(s[3].rhs, -k.lmin_w2 * z2.norm_squared()));
+                for step in &s[1..] {
+                    assert!(!step.violated(), "{step:?} at {x:?} scaled {scale}");
+                }
+                p.z1 = p.z1 / scale;
+                p.z2 = p.z2 / scale;
+            }
+        }
+    }
+}
