@@ -271,3 +271,111 @@ impl ClaimReport {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::claims::claim;
+    use crate::engine::{Budget, run_claim};
+
+    fn state(e_p: f64, v: f64, angle: f64, omega: f64) -> ErrorState {
+        ErrorState {
+            e_p: [0.0, e_p, 0.0],
+            v: [0.0, 0.0, v],
+            attitude: [angle, 0.0, 0.0],
+            omega: [0.0, omega, 0.0],
+        }
+    }
+
+    /// A counterexample names the boundaries of 𝒟 it sits near — within 1 % of e_p^max, the
+    /// sampler's v_max, ψ (6.50) (from below), ω^max, of δ in |r̂1ᵀf̂_r| (D.8), of mg in ‖f_r‖ — or
+    /// Ψ > 1 (outside L1), or the origin (every block within 1 % of its scale); each label exactly
+    /// when its rule holds, on hand-chosen states where each rule is true and false at least once.
+    /// It copies the value's sides, steps and terms.
+    #[test]
+    fn a_counterexample_names_the_boundaries_it_sits_on_and_copies_the_value() {
+        let setup = Setup::thesis().unwrap();
+        let prm = setup.analysis.params;
+        let (mg, kv) = (setup.weight(), setup.controller.gains.kv);
+        let c = claim("(6.28)").unwrap();
+        // v_x that tilts f_r = (−k_v v_x, 0, mg) to |r̂1ᵀf̂_r| = t (e_p = 0, R = R_d).
+        let tilt = |t: f64| -t / (1.0 - t * t).sqrt() * mg / kv;
+        let (ep, vm, th, wm) = (prm.ep_max, setup.v_max, setup.angle_max(), prm.omega_max);
+        let mut states = vec![
+            state(0.995 * ep, 0.995 * vm, 0.999 * th, 0.995 * wm),
+            state(0.9 * ep, 0.9 * vm, 0.9 * th, 0.9 * wm),
+            state(1e-3 * ep, 1e-3 * vm, 1e-3, 1e-3 * wm),
+            state(0.5 * ep, 1e-3 * vm, 1e-3, 1e-3 * wm),
+            state(0.0, 0.0, 2.0, 0.0),
+        ];
+        for t in [prm.delta, 0.995 * prm.delta, 0.5 * prm.delta, 0.3] {
+            let mut x = state(0.0, 0.0, 0.0, 0.0);
+            x.v[0] = tilt(t);
+            states.push(x);
+        }
+        let mut seen = std::collections::HashMap::new();
+        for x in &states {
+            let p = Point::new(&setup, x);
+            let v = c.evaluate(&setup, &p, false);
+            let cx = Counterexample::build(&setup, &p, &v, vec![], "random", 0.5);
+            let n = |a: &[f64; 3]| nalgebra::Vector3::from(*a).norm();
+            let psi = p.flow.terms.psi;
+            let small = |a: f64, b: f64| a <= 0.01 * b;
+            let rules = [
+                ("|e_p| near ep_max", n(&x.e_p) >= 0.99 * ep),
+                ("|v| near the sampler's v_max", n(&x.v) >= 0.99 * vm),
+                ("Psi near psi (6.50)", psi >= 0.99 * prm.psi && psi <= prm.psi),
+                ("Psi > 1 (outside L1 of (6.12))", psi > 1.0),
+                ("|w| near w_max", n(&x.omega) >= 0.99 * wm),
+                (
+                    "near the origin",
+                    small(n(&x.e_p), ep)
+                        && small(n(&x.v), vm)
+                        && small(x.angle(), 1.0)
+                        && small(n(&x.omega), wm),
+                ),
+                (
+                    "|r1' f_r_hat| near delta (D.8)",
+                    (p.heading_cos.abs() - prm.delta).abs() <= 0.01 * prm.delta,
+                ),
+                ("|f_r| near mg", (p.f_norm - mg).abs() <= 0.01 * mg),
+            ];
+            for (label, holds) in rules {
+                let listed = cx.sits_on.iter().any(|t| t == label);
+                assert_eq!(listed, holds, "{label} at {x:?}: {:?}", cx.sits_on);
+                *seen.entry((label, holds)).or_insert(0) += 1;
+            }
+            assert_eq!((cx.lhs, cx.rhs), (v.lhs, v.rhs));
+            assert_eq!(cx.steps.len(), v.steps.len());
+            assert_eq!(cx.terms.len(), v.terms.len());
+            assert_eq!(cx.ratio_before_shrinking, 0.5);
+            assert_eq!(cx.found_by, "random");
+        }
+        assert_eq!(seen.len(), 16, "each rule true and false somewhere: {seen:?}");
+    }
+
+    /// The one-line summary names the claim, the verdict and the counts of the report, for a claim
+    /// that holds ((6.23)) and for its weakened copy, which a tiny campaign falsifies.
+    #[test]
+    fn the_summary_line_states_the_verdict_and_the_counts() {
+        let setup = Setup::thesis().unwrap();
+        let budget = Budget {
+            samples: 256,
+            local_starts: 1,
+            local_iters: 20,
+            ..Budget::default()
+        };
+        let c = claim("(6.23)").unwrap();
+        let holds = run_claim(c, &setup, &budget, 1, false).unwrap();
+        let line = holds.summary_line();
+        assert!(line.starts_with(&format!("{:<40} holds on 256 samples (+", "(6.23)")), "{line}");
+        let worst = format!("worst ratio {:.3e}", holds.worst_ratio);
+        assert!(line.ends_with(&worst), "{line}");
+        let broken = run_claim(c, &setup, &budget, 1, true).unwrap();
+        assert!(matches!(broken.verdict, Verdict::Violated { .. }));
+        let line = broken.summary_line();
+        let counts = format!("{} of 256 samples", broken.violations);
+        assert!(line.starts_with(&format!("{:<40} VIOLATED (", "(6.23)")), "{line}");
+        assert!(line.contains(&counts), "{line}");
+    }
+}
