@@ -798,4 +798,64 @@ mod tests {
         let back = unsquash(&squash(&far, &r), &r);
         assert!(back.iter().all(|v| v.is_finite()), "{back:?}");
     }
+
+    /// The random phase reports as its worst points those an independent loop over the same samples
+    /// finds: chunk c of 128 draws from `chunk_rng(seed, id, c)`, sample i of the campaign (global
+    /// index c·128 + i) in the mode uniform, uniform, boundary, premise-conditioned by i mod 4; each
+    /// ranked by its headline's violation ratio, ties to the lower index; the k worst overall and
+    /// among the samples meeting the premises, with their indices and states. A weakened (6.36)
+    /// (App. D's premises; violated) and (6.40), on 3 chunks and a part of a fourth, and (6.40) on
+    /// shard 128/129 of 129 chunks: chunk 128 alone (global indices from 16,384), drawn as the whole
+    /// campaign draws it.
+    #[test]
+    fn the_random_phase_reports_the_worst_samples_an_independent_loop_finds() {
+        let setup = Setup::thesis().unwrap();
+        let k = Constants::new(&setup);
+        let budget = |samples: usize| Budget {
+            samples,
+            local_starts: 2,
+            ..Budget::default()
+        };
+        let far = Shard {
+            index: 128,
+            count: 129,
+        };
+        let top = |mut v: Vec<(f64, u64, ErrorState)>| {
+            v.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            v.truncate(2);
+            v
+        };
+        let as_tuples = |v: &[Ranked]| v.iter().map(|r| (r.ratio, r.index, r.x)).collect::<Vec<_>>();
+        let cases = [
+            ("(6.36)", true, 3 * CHUNK + 17, Shard::WHOLE),
+            ("(6.40)", false, 3 * CHUNK + 17, Shard::WHOLE),
+            ("(6.40)", false, 129 * CHUNK, far),
+        ];
+        for (id, weakened, samples, shard) in cases {
+            let c = crate::claims::claim(id).unwrap();
+            let phase = random_phase(c, &setup, &budget(samples), 9, weakened, shard).unwrap();
+            let (mut all, mut met, mut violations) = (Vec::new(), Vec::new(), 0);
+            for chunk in (0..samples.div_ceil(CHUNK)).filter(|&c| shard.owns(c)) {
+                let mut rng = chunk_rng(9, c.id, chunk);
+                for i in chunk * CHUNK..samples.min((chunk + 1) * CHUNK) {
+                    let mode = [Mode::Uniform, Mode::Uniform, Mode::Boundary, Mode::Premises][i % 4];
+                    let x = sample(&setup, c.domain, mode, &mut rng);
+                    let p = Point::new(&setup, &x);
+                    let h = c.headline(&k, &p, weakened);
+                    let a = p.assumptions(&setup);
+                    all.push((h.ratio(), i as u64, x));
+                    if c.premises.iter().all(|q| q.met(&a)) {
+                        met.push((h.ratio(), i as u64, x));
+                    }
+                    violations += h.violated() as usize;
+                }
+            }
+            assert_eq!(phase.tried, all.len());
+            assert_eq!(phase.violations, violations, "{id}");
+            assert_eq!(phase.met.all_premises, met.len(), "{id}");
+            assert_eq!(as_tuples(&phase.worst), top(all), "{id}");
+            assert_eq!(as_tuples(&phase.worst_premises), top(met), "{id}");
+            assert!(weakened == (violations > 0), "{id}: {violations} violations");
+        }
+    }
 }
