@@ -426,6 +426,36 @@ mod tests {
         assert_eq!(violation_ratio(1.0, 3.0, Relation::Eq), 2.0 / (4.0 + RATIO_FLOOR));
     }
 
+    /// The negative controls that rescale one side are the named change: "rhs halved" halves the
+    /// right side, "|e_R| doubled" doubles it (an equality in ‖e_R‖), "lhs doubled" doubles the left
+    /// side; the other side is the thesis statement's, on seeded states of each claim's domain.
+    #[test]
+    fn rescaling_negative_controls_are_the_named_weakenings() {
+        let setup = Setup::thesis().unwrap();
+        let k = Constants::new(&setup);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut checked = 0;
+        for c in CLAIMS {
+            let (lhs_factor, rhs_factor) = match c.weakening {
+                "rhs halved" => (1.0, 0.5),
+                "|e_R| doubled" => (1.0, 2.0),
+                "lhs doubled" => (2.0, 1.0),
+                _ => continue,
+            };
+            checked += 1;
+            for _ in 0..20 {
+                let x = sample(&setup, c.domain, Mode::Uniform, &mut rng);
+                let p = Point::new(&setup, &x);
+                let (h, w) = (c.headline(&k, &p, false), c.headline(&k, &p, true));
+                let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * (a.abs() + b.abs());
+                assert!(close(w.lhs, lhs_factor * h.lhs), "{}: {w:?} vs {h:?}", c.id);
+                assert!(close(w.rhs, rhs_factor * h.rhs), "{}: {w:?} vs {h:?}", c.id);
+                assert_eq!(w.relation, h.relation);
+            }
+        }
+        assert!(checked >= 8, "{checked} claims");
+    }
+
     /// A value buffer reused from claim to claim ([`Claim::evaluate_into`]) holds the last claim's
     /// steps and terms only: the same as a fresh evaluation, however many claims it held before.
     #[test]
