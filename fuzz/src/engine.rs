@@ -797,6 +797,32 @@ mod tests {
         let far: Vec<f64> = (0..12).map(|i| 40.0 + i as f64).collect();
         let back = unsquash(&squash(&far, &r), &r);
         assert!(back.iter().all(|v| v.is_finite()), "{back:?}");
+        // A zero block (the origin of e_p, v, ξ or ω: where shrinking leads) maps to zero, not NaN.
+        let mut a = squash(&y, &r).to_array();
+        a[9..12].fill(0.0);
+        let back = unsquash(&ErrorState::from_array(&a), &r);
+        assert_eq!(&back[9..12], &[0.0; 3]);
+        assert!(back.iter().all(|v| v.is_finite()), "{back:?}");
+    }
+
+    /// A time limit that does not bind changes nothing: with a limit of 10⁶ s the random phase is
+    /// the unlimited one, every chunk run.
+    #[test]
+    fn a_time_limit_that_does_not_bind_changes_nothing() {
+        let setup = Setup::thesis().unwrap();
+        let c = crate::claims::claim("(6.40)").unwrap();
+        let budget = Budget {
+            samples: 3 * CHUNK,
+            ..Budget::default()
+        };
+        let limited = Budget {
+            seconds: Some(1e6),
+            ..budget.clone()
+        };
+        let free = random_phase(c, &setup, &budget, 3, false, Shard::WHOLE).unwrap();
+        let capped = random_phase(c, &setup, &limited, 3, false, Shard::WHOLE).unwrap();
+        assert_eq!(capped.tried, 3 * CHUNK);
+        assert_eq!(capped, free);
     }
 
     /// The random phase reports as its worst points those an independent loop over the same samples
@@ -825,7 +851,11 @@ mod tests {
             v.truncate(2);
             v
         };
-        let as_tuples = |v: &[Ranked]| v.iter().map(|r| (r.ratio, r.index, r.x)).collect::<Vec<_>>();
+        let as_tuples = |v: &[Ranked]| {
+            v.iter()
+                .map(|r| (r.ratio, r.index, r.x))
+                .collect::<Vec<_>>()
+        };
         let cases = [
             ("(6.36)", true, 3 * CHUNK + 17, Shard::WHOLE),
             ("(6.40)", false, 3 * CHUNK + 17, Shard::WHOLE),
@@ -838,7 +868,8 @@ mod tests {
             for chunk in (0..samples.div_ceil(CHUNK)).filter(|&c| shard.owns(c)) {
                 let mut rng = chunk_rng(9, c.id, chunk);
                 for i in chunk * CHUNK..samples.min((chunk + 1) * CHUNK) {
-                    let mode = [Mode::Uniform, Mode::Uniform, Mode::Boundary, Mode::Premises][i % 4];
+                    let mode =
+                        [Mode::Uniform, Mode::Uniform, Mode::Boundary, Mode::Premises][i % 4];
                     let x = sample(&setup, c.domain, mode, &mut rng);
                     let p = Point::new(&setup, &x);
                     let h = c.headline(&k, &p, weakened);
@@ -855,7 +886,10 @@ mod tests {
             assert_eq!(phase.met.all_premises, met.len(), "{id}");
             assert_eq!(as_tuples(&phase.worst), top(all), "{id}");
             assert_eq!(as_tuples(&phase.worst_premises), top(met), "{id}");
-            assert!(weakened == (violations > 0), "{id}: {violations} violations");
+            assert!(
+                weakened == (violations > 0),
+                "{id}: {violations} violations"
+            );
         }
     }
 }

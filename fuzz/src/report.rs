@@ -324,7 +324,10 @@ mod tests {
             let rules = [
                 ("|e_p| near ep_max", n(&x.e_p) >= 0.99 * ep),
                 ("|v| near the sampler's v_max", n(&x.v) >= 0.99 * vm),
-                ("Psi near psi (6.50)", psi >= 0.99 * prm.psi && psi <= prm.psi),
+                (
+                    "Psi near psi (6.50)",
+                    psi >= 0.99 * prm.psi && psi <= prm.psi,
+                ),
                 ("Psi > 1 (outside L1 of (6.12))", psi > 1.0),
                 ("|w| near w_max", n(&x.omega) >= 0.99 * wm),
                 (
@@ -351,7 +354,11 @@ mod tests {
             assert_eq!(cx.ratio_before_shrinking, 0.5);
             assert_eq!(cx.found_by, "random");
         }
-        assert_eq!(seen.len(), 16, "each rule true and false somewhere: {seen:?}");
+        assert_eq!(
+            seen.len(),
+            16,
+            "each rule true and false somewhere: {seen:?}"
+        );
     }
 
     /// The one-line summary names the claim, the verdict and the counts of the report, for a claim
@@ -368,14 +375,20 @@ mod tests {
         let c = claim("(6.23)").unwrap();
         let holds = run_claim(c, &setup, &budget, 1, false).unwrap();
         let line = holds.summary_line();
-        assert!(line.starts_with(&format!("{:<40} holds on 256 samples (+", "(6.23)")), "{line}");
+        assert!(
+            line.starts_with(&format!("{:<40} holds on 256 samples (+", "(6.23)")),
+            "{line}"
+        );
         let worst = format!("worst ratio {:.3e}", holds.worst_ratio);
         assert!(line.ends_with(&worst), "{line}");
         let broken = run_claim(c, &setup, &budget, 1, true).unwrap();
         assert!(matches!(broken.verdict, Verdict::Violated { .. }));
         let line = broken.summary_line();
         let counts = format!("{} of 256 samples", broken.violations);
-        assert!(line.starts_with(&format!("{:<40} VIOLATED (", "(6.23)")), "{line}");
+        assert!(
+            line.starts_with(&format!("{:<40} VIOLATED (", "(6.23)")),
+            "{line}"
+        );
         assert!(line.contains(&counts), "{line}");
     }
 }

@@ -317,7 +317,10 @@ mod tests {
         let haar = mean(&mut || haar_angle(0.0, pi, rng.random()));
         assert!((haar + 0.5).abs() < 0.05, "{haar}");
         let uniform = mean(&mut || pi * rng.random::<f64>());
-        assert!(uniform.abs() < 0.05 && (uniform + 0.5).abs() > 0.3, "{uniform}");
+        assert!(
+            uniform.abs() < 0.05 && (uniform + 0.5).abs() > 0.3,
+            "{uniform}"
+        );
     }
 
     /// Haar on the ball: P(θ ≤ θ_max/2) = F(θ_max/2)/F(θ_max) ≈ 1/8 for small θ_max, not ½ as a
@@ -336,6 +339,41 @@ mod tests {
         let want = f(hi / 2.0) / f(hi);
         assert!((below - want).abs() < 0.02, "{below} vs {want}");
         assert!((below - 0.5).abs() > 0.2);
+    }
+
+    /// (6.12), (6.14): the balls of 𝒟 in e_p, v (the sampler's bound) and ω are open — a state on
+    /// the sphere ‖e_p‖ = e_p^max, ‖v‖ = v_max or ‖ω‖ = ω^max is outside, every domain — and the
+    /// attitude bound of `Region` is closed (θ ≤ θ_max, Ψ ≤ ψ of (6.50)).
+    #[test]
+    fn the_balls_of_d_are_open_and_the_attitude_bound_closed() {
+        let setup = Setup::thesis().unwrap();
+        let p = setup.analysis.params;
+        let zero = ErrorState::from_array(&[0.0; 12]);
+        for domain in [
+            Domain::Region,
+            Domain::RegionAConditions,
+            Domain::WholeAttitude,
+        ] {
+            assert!(domain.contains(&setup, &zero));
+            for (block, r) in [(0, p.ep_max), (3, setup.v_max), (9, p.omega_max)] {
+                let mut a = [0.0; 12];
+                a[block + 1] = r;
+                assert!(
+                    !domain.contains(&setup, &ErrorState::from_array(&a)),
+                    "{domain:?} {block}"
+                );
+                a[block + 1] = r * (1.0 - 1e-12);
+                assert!(
+                    domain.contains(&setup, &ErrorState::from_array(&a)),
+                    "{domain:?} {block}"
+                );
+            }
+        }
+        let mut a = [0.0; 12];
+        a[6] = setup.angle_max();
+        assert!(Domain::Region.contains(&setup, &ErrorState::from_array(&a)));
+        a[6] = setup.angle_max() * (1.0 + 1e-12);
+        assert!(!Domain::Region.contains(&setup, &ErrorState::from_array(&a)));
     }
 
     #[test]

@@ -290,7 +290,18 @@ mod tests {
         let rederived_pd = pd(&a.m21(again.c2)) && pd(&a.w2(again.c2, W2Variant::Rederived));
         assert_eq!(again.c2_admissible_rederived, rederived_pd);
         assert_eq!(again.c2_admissible_rederived, s.c2_admissible_rederived);
+    }
 
+    /// Bad input to `with_params` gets an error naming the field: the sampler's v_max must be
+    /// finite and > 0 (0, a negative value, ∞ and NaN are rejected; a small positive one is not).
+    #[test]
+    fn with_params_rejects_a_v_max_that_is_not_finite_and_positive() {
+        let s = Setup::thesis().unwrap();
+        for bad in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+            let e = s.with_params(s.analysis.params, bad).unwrap_err();
+            assert!(e.to_string().starts_with("invalid v_max:"), "{bad}: {e}");
+        }
+        assert!(s.with_params(s.analysis.params, 1e-3).is_ok());
     }
 
     /// (D.8): the heading factor is 1 + δ/(1 − δ²), here in the form (1 + δ − δ²)/((1 − δ)(1 + δ)),

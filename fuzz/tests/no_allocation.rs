@@ -110,7 +110,10 @@ fn a_chunk_of_the_random_phase_allocates_the_same_for_1_and_128_samples() {
     };
     run(1);
     let (one, full) = (run(1), run(128));
-    assert_eq!(one, full, "1 sample: {one} allocations, 128 samples: {full}");
+    assert_eq!(
+        one, full,
+        "1 sample: {one} allocations, 128 samples: {full}"
+    );
     // Not vacuous: the counter sees the chunk's own allocations (its lists among them).
     assert!(one > 0, "no allocation counted in the random phase");
 }

@@ -422,8 +422,14 @@ mod tests {
                 assert_eq!(violation_ratio(bad, bad, rel), 1.0, "{bad} {rel:?}");
             }
         }
-        assert_eq!(violation_ratio(3.0, 1.0, Relation::Le), 2.0 / (4.0 + RATIO_FLOOR));
-        assert_eq!(violation_ratio(1.0, 3.0, Relation::Eq), 2.0 / (4.0 + RATIO_FLOOR));
+        assert_eq!(
+            violation_ratio(3.0, 1.0, Relation::Le),
+            2.0 / (4.0 + RATIO_FLOOR)
+        );
+        assert_eq!(
+            violation_ratio(1.0, 3.0, Relation::Eq),
+            2.0 / (4.0 + RATIO_FLOOR)
+        );
     }
 
     /// The negative controls that rescale one side are the named change: "rhs halved" halves the

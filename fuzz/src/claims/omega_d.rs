@@ -143,7 +143,10 @@ mod tests {
             let p = Point::new(&setup, &sample(&setup, Domain::Region, mode, &mut rng));
             let s = step_tau(&k, &p);
             let want = k.kr * p.z2[0] + s625(&k, &p, false).rhs * p.z2[1];
-            assert!((s.rhs - want).abs() <= 1e-12 * (1.0 + want), "{s:?} vs {want}");
+            assert!(
+                (s.rhs - want).abs() <= 1e-12 * (1.0 + want),
+                "{s:?} vs {want}"
+            );
             assert!(!s.violated(), "{s:?}");
         }
     }

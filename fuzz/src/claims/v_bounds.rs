@@ -296,7 +296,10 @@ mod tests {
             let s: Vec<_> = v.steps.iter().copied().collect();
             let upper = 0.5 * (p.z1.dot(&(k.m12 * p.z1)) + p.z2.dot(&(k.m22 * p.z2)));
             assert_eq!(s.len(), 1);
-            assert!(s[0].lhs == p.v && close(s[0].rhs, upper), "{s:?} vs {upper}");
+            assert!(
+                s[0].lhs == p.v && close(s[0].rhs, upper),
+                "{s:?} vs {upper}"
+            );
             assert_eq!(v.terms.len(), 3);
         }
     }

@@ -80,17 +80,22 @@ mod tests {
         let k = Constants::new(&setup);
         let c = claim("Sec 6.5 vdot-bound").unwrap();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(65);
-        let quad = |m: &nalgebra::Matrix2<f64>, a: &nalgebra::Vector2<f64>, b: &nalgebra::Vector2<f64>| {
-            m[(0, 0)] * a[0] * b[0] + m[(0, 1)] * a[0] * b[1] + m[(1, 0)] * a[1] * b[0] + m[(1, 1)] * a[1] * b[1]
-        };
+        let quad =
+            |m: &nalgebra::Matrix2<f64>, a: &nalgebra::Vector2<f64>, b: &nalgebra::Vector2<f64>| {
+                m[(0, 0)] * a[0] * b[0]
+                    + m[(0, 1)] * a[0] * b[1]
+                    + m[(1, 0)] * a[1] * b[0]
+                    + m[(1, 1)] * a[1] * b[1]
+            };
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + a.abs() + b.abs());
         for i in 0..200 {
             let mode = [Mode::Uniform, Mode::Boundary][i % 2];
             let x = sample(&setup, Domain::Region, mode, &mut rng);
-            let mut p = Point::new(&setup, &x);
+            let base = Point::new(&setup, &x);
             for scale in [1.0, 1e-3, 1e3] {
-                p.z1 = p.z1 * scale;
-                p.z2 = p.z2 * scale;
+                let mut p = base;
+                p.z1 = base.z1 * scale;
+                p.z2 = base.z2 * scale;
                 let chain = Chain::new(&k, &p);
                 let v = c.evaluate_with(&k, &p, &chain, false);
                 let s: Vec<_> = v.steps.iter().copied().collect();
@@ -98,16 +103,22 @@ mod tests {
                 let (z1, z2) = (p.z1, p.z2);
                 let (n1, n2) = (z1.norm_squared().sqrt(), z2.norm_squared().sqrt());
                 assert!(close(s[1].lhs, -quad(&k.w1, &z1, &z1)));
-                assert!(close(s[1].rhs, -k.lmin_w1 * z1.norm_squared()), "{:?}", s[1]);
+                assert!(
+                    close(s[1].rhs, -k.lmin_w1 * z1.norm_squared()),
+                    "{:?}",
+                    s[1]
+                );
                 assert!(close(s[2].lhs, quad(&k.w_tilde, &z1, &z2)));
                 assert!(close(s[2].rhs, k.norm_w_tilde * n1 * n2), "{:?}", s[2]);
-                assert!(close(s[3].lhs, -quad(&k.w2_printed, &z2, &z2)), "{:?}", s[3]);
+                assert!(
+                    close(s[3].lhs, -quad(&k.w2_printed, &z2, &z2)),
+                    "{:?}",
+                    s[3]
+                );
                 assert!(close(s[3].rhs, -k.lmin_w2 * z2.norm_squared()));
                 for step in &s[1..] {
                     assert!(!step.violated(), "{step:?} at {x:?} scaled {scale}");
                 }
-                p.z1 = p.z1 / scale;
-                p.z2 = p.z2 / scale;
             }
         }
     }
