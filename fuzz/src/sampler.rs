@@ -292,6 +292,37 @@ mod tests {
         }
     }
 
+    /// The inverse CDF maps u = 0 to the lower end of the angle range exactly (θ = 0, the identity
+    /// rotation, when lo = 0: F has a triple root there, which Newton alone approaches only
+    /// linearly) and u = 1 to the upper end up to rounding.
+    #[test]
+    fn haar_angle_maps_the_ends_of_the_unit_interval_to_the_ends_of_the_range() {
+        for (lo, hi) in [(0.0, 0.9), (0.0, std::f64::consts::PI), (0.2, 1.3)] {
+            assert_eq!(haar_angle(lo, hi, 0.0), lo, "[{lo}, {hi}]");
+            assert!((haar_angle(lo, hi, 1.0) - hi).abs() < 1e-12, "[{lo}, {hi}]");
+        }
+    }
+
+    /// Haar on all of SO(3): the angle has density (1 − cos θ)/π on [0, π], so
+    /// E[cos θ] = (1/π)∫₀^π (cos θ − cos²θ) dθ = −½ (equivalently E[tr R] = 1 + 2E[cos θ] = 0, the
+    /// trace of a Haar rotation has mean 0). E[cos²θ] = ½, so sd(cos θ) = ½ and over 4,000 seeded
+    /// draws the standard error is 0.008: a tolerance of 0.05 is > 6 of them. A uniform angle (the
+    /// negative control) has E[cos θ] = 0 (standard error 0.011).
+    #[test]
+    fn haar_angles_on_so3_have_mean_cosine_minus_one_half() {
+        let mut rng = ChaCha8Rng::seed_from_u64(33);
+        let n = 4000;
+        let pi = std::f64::consts::PI;
+        let mean = |f: &mut dyn FnMut() -> f64| (0..n).map(|_| f().cos()).sum::<f64>() / n as f64;
+        let haar = mean(&mut || haar_angle(0.0, pi, rng.random()));
+        assert!((haar + 0.5).abs() < 0.05, "{haar}");
+        let uniform = mean(&mut || pi * rng.random::<f64>());
+        assert!(
+            uniform.abs() < 0.05 && (uniform + 0.5).abs() > 0.3,
+            "{uniform}"
+        );
+    }
+
     /// Haar on the ball: P(θ ≤ θ_max/2) = F(θ_max/2)/F(θ_max) ≈ 1/8 for small θ_max, not ½ as a
     /// uniform-angle sampler would give (the negative control).
     #[test]
@@ -308,6 +339,41 @@ mod tests {
         let want = f(hi / 2.0) / f(hi);
         assert!((below - want).abs() < 0.02, "{below} vs {want}");
         assert!((below - 0.5).abs() > 0.2);
+    }
+
+    /// (6.12), (6.14): the balls of 𝒟 in e_p, v (the sampler's bound) and ω are open — a state on
+    /// the sphere ‖e_p‖ = e_p^max, ‖v‖ = v_max or ‖ω‖ = ω^max is outside, every domain — and the
+    /// attitude bound of `Region` is closed (θ ≤ θ_max, Ψ ≤ ψ of (6.50)).
+    #[test]
+    fn the_balls_of_d_are_open_and_the_attitude_bound_closed() {
+        let setup = Setup::thesis().unwrap();
+        let p = setup.analysis.params;
+        let zero = ErrorState::from_array(&[0.0; 12]);
+        for domain in [
+            Domain::Region,
+            Domain::RegionAConditions,
+            Domain::WholeAttitude,
+        ] {
+            assert!(domain.contains(&setup, &zero));
+            for (block, r) in [(0, p.ep_max), (3, setup.v_max), (9, p.omega_max)] {
+                let mut a = [0.0; 12];
+                a[block + 1] = r;
+                assert!(
+                    !domain.contains(&setup, &ErrorState::from_array(&a)),
+                    "{domain:?} {block}"
+                );
+                a[block + 1] = r * (1.0 - 1e-12);
+                assert!(
+                    domain.contains(&setup, &ErrorState::from_array(&a)),
+                    "{domain:?} {block}"
+                );
+            }
+        }
+        let mut a = [0.0; 12];
+        a[6] = setup.angle_max();
+        assert!(Domain::Region.contains(&setup, &ErrorState::from_array(&a)));
+        a[6] = setup.angle_max() * (1.0 + 1e-12);
+        assert!(!Domain::Region.contains(&setup, &ErrorState::from_array(&a)));
     }
 
     #[test]
