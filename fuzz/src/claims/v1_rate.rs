@@ -118,15 +118,22 @@ fn expansion_621(k: &Constants, p: &Point) -> f64 {
         + a.dot(&(t.spurious_force + t.misalignment))
 }
 
-/// The display before (6.28): V̇1 bounded with ‖e_R‖, ‖e_p‖ still free (B1).
-fn bound_before_628(k: &Constants, p: &Point) -> f64 {
+/// Sec 6.3.1 v1-bound-before-emax, the display before (6.28): V̇1 bounded with ‖e_R‖, ‖e_p‖ still
+/// free (B1). The one implementation: the fuzz chain below and the audit's printed-𝒟 check use it.
+pub fn bound_before_628(k: &Constants, p: &Point) -> f64 {
     let (ep, v) = (p.z1[0], p.z1[1]);
     let (er, w) = (p.z2[0], p.z2[1]);
     let a = k.c1 / k.m * ep + v;
     -(k.kv - k.c1) * v * v - k.c1 * k.kp / k.m * ep * ep
         + k.c1 * k.kv / k.m * ep * v
         + a * k.gamma * ((k.jmax * k.wmax + k.kw) * w + k.kr * er)
-        + a * force_triangle(k, p) * er
+        + x_term_bound(k, p)
+}
+
+/// (6.24), (6.27): the misalignment (X) term of the display before (6.28),
+/// (c1/m ‖e_p‖ + ‖v‖)(k_p‖e_p‖ + k_v‖v‖ + mg)‖e_R‖ — the term the audit's negative control drops.
+pub fn x_term_bound(k: &Constants, p: &Point) -> f64 {
+    (k.c1 / k.m * p.z1[0] + p.z1[1]) * force_triangle(k, p) * p.z2[0]
 }
 
 /// (6.28): the chain from the exact V̇1 through (6.21), (6.23)–(6.26) to the bound

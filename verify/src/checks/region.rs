@@ -91,32 +91,25 @@ pub fn sec_6_3_1_v1_bound_before_emax(ctx: &AuditContext) -> Outcome {
 }
 
 /// The same bound, with or without its misalignment (X) term (dropping it is the negative control).
+/// The bound is fuzz's one implementation of the display ([`fuzz::claims::v1_rate::bound_before_628`]);
+/// this check evaluates it on the printed 𝒟 with the exact V̇1.
 pub fn sec_6_3_1_v1_bound_before_emax_with(ctx: &AuditContext, keep_x_term: bool) -> Outcome {
+    use fuzz::claims::v1_rate::{bound_before_628, x_term_bound};
     let setup = setup_or_return!(ctx);
-    let a = setup.analysis;
-    let (m, mg) = (a.plant.mass, a.plant.weight());
-    let (kp, kv, kr, kw) = (a.gains.kp, a.gains.kv, a.gains.kr, a.gains.kw);
-    let (gamma, jmax, wmax, c1) = (a.plant.gamma, a.plant.j_max, a.params.omega_max, setup.c1);
+    let constants = fuzz::claims::Constants::new(&setup);
     let mut k = 0usize;
     inequality_on_samples(ctx, "Sec 6.3.1 v1-bound-before-emax", PRINTED_D, |rng| {
         let x = printed_d_sample(&setup, rng, k);
         k += 1;
         let p = Point::new(&setup, &x);
-        let (ep, v, er, w) = (p.z1[0], p.z1[1], p.z2[0], p.z2[1]);
-        let lead = c1 / m * ep + v;
-        let x_term = if keep_x_term {
-            lead * (kp * ep + kv * v + mg) * er
-        } else {
-            0.0
-        };
-        let bound = -(kv - c1) * v * v - c1 * kp / m * ep * ep
-            + c1 * kv / m * ep * v
-            + lead * gamma * ((jmax * wmax + kw) * w + kr * er)
-            + x_term;
+        let mut bound = bound_before_628(&constants, &p);
+        if !keep_x_term {
+            bound -= x_term_bound(&constants, &p);
+        }
         (
             p.flow.v1_dot,
             bound,
-            json!({ "error_state": x, "V1dot_exact": p.flow.v1_dot, "bound": bound, "c1": c1 }),
+            json!({ "error_state": x, "V1dot_exact": p.flow.v1_dot, "bound": bound, "c1": setup.c1 }),
         )
     })
 }
