@@ -113,3 +113,75 @@ fn the_chart_loop_in_jets_encloses_hyper_dual_directional_derivatives() {
     }
     assert!(checked >= 200, "only {checked} points checked");
 }
+
+/// At a thin point (ξ, u) the three coefficients are enclosed *tightly* — a wide box would hide a wrong
+/// recurrence behind overestimation: x², √x, x/y, 1/x (seeds) and a², √b, a/b, 1/b (a = xy + x, b = y² + 1:
+/// nonzero second coefficients) at points against hyper-dual numbers (f64),
+/// each coefficient within 1e-12 (relative) of an enclosure no wider than that.
+#[test]
+fn thin_jets_enclose_the_hyper_dual_coefficients_tightly() {
+    // The hyper-dual value is itself rounded: it must lie within 1e-12 (relative) of the enclosure.
+    let tight = |i: Interval, v: f64, what: &str| {
+        let tol = 1e-12 * v.abs().max(1.0);
+        assert!(
+            i.inf() - tol <= v && v <= i.sup() + tol,
+            "{what}: {v} ∉ {i:?}"
+        );
+        assert!(i.wid() <= tol, "{what}: {i:?}");
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for _ in 0..200 {
+        let (t, u, s, w) = (
+            rng.random_range(0.2..3.0),
+            rng.random_range(-2.0..2.0),
+            rng.random_range(0.5..2.0),
+            rng.random_range(-1.0..1.0),
+        );
+        let x = Jet2::seed(point(t), point(u));
+        let y = Jet2::seed(point(s), point(w));
+        let (hx, hy) = (
+            HyperDual64::new(t, u, u, 0.0),
+            HyperDual64::new(s, w, w, 0.0),
+        );
+        // a, b have a nonzero second coefficient (a seed's is 0, which would hide the d2 terms).
+        let one = Jet2::from_f64(1.0);
+        let (a, b) = (x * y + x, y * y + one);
+        let (ha, hb) = (hx * hy + hx, hy * hy + HyperDual64::from(1.0));
+        let cases = [
+            (x.isqr(), hx * hx, "x²"),
+            (x.isqrt(), nalgebra::ComplexField::sqrt(hx), "√x"),
+            (x / y, hx / hy, "x/y"),
+            (x.irecip(), HyperDual64::from(1.0) / hx, "1/x"),
+            (a.isqr(), ha * ha, "a²"),
+            (b.isqrt(), nalgebra::ComplexField::sqrt(hb), "√b"),
+            (a / b, ha / hb, "a/b"),
+            (b.irecip(), HyperDual64::from(1.0) / hb, "1/b"),
+        ];
+        for (j, h, what) in cases {
+            tight(j.v, h.re, what);
+            tight(j.d1, h.eps1, what);
+            tight(j.d2, 0.5 * h.eps1eps2, what);
+        }
+    }
+}
+
+/// `is_bounded` holds only when all three coefficients are bounded: a jet whose derivatives are
+/// unknown (a kink voided them) is not.
+#[test]
+fn a_jet_with_an_unknown_part_is_not_bounded() {
+    let x = Jet2::seed(point(1.0), point(1.0));
+    assert!(x.is_bounded());
+    let kinked = certified(|| Jet2::seed(interval(-1.0, 1.0).unwrap(), point(1.0)).iabs());
+    assert!(kinked.is_err());
+    let v = Jet2::seed(interval(-1.0, 1.0).unwrap(), point(1.0)).iabs();
+    assert!(v.v.is_common_interval() && !v.is_bounded());
+    for part in 0..3 {
+        let mut j = x;
+        match part {
+            0 => j.v = Interval::ENTIRE,
+            1 => j.d1 = Interval::ENTIRE,
+            _ => j.d2 = Interval::ENTIRE,
+        }
+        assert!(!j.is_bounded(), "part {part}");
+    }
+}
