@@ -109,7 +109,11 @@ fn rb_maps_d_star_to_e3_but_the_printed_form_does_not_always() {
         assert_relative_eq!(rb * d, Vector3::z(), epsilon = 1e-12);
         // A rotation, not a reflection: orthonormal *and* det = +1 (diag(1, 1, −1) also maps −e3 to e3).
         assert!(orthonormality_defect(&rb) < 1e-12);
-        assert!((rb.determinant() - 1.0).abs() < 1e-12, "det R_b = {}", rb.determinant());
+        assert!(
+            (rb.determinant() - 1.0).abs() < 1e-12,
+            "det R_b = {}",
+            rb.determinant()
+        );
     }
     let d = Vector3::new(0.3, -0.2, 0.9).normalize();
     let printed = as_printed::rb(&d);

@@ -353,6 +353,74 @@ mod tests {
         assert!(!r.second(1, 1).contains(wrong));
     }
 
+    /// At a thin point the enclosures are tight and hold the hyper-dual partials (f64, so within 1e-12
+    /// relative): g(x, y) = (x − y) x / (1 + y²) − √(x + 3) / 2 — a difference, a division by a
+    /// non-constant and by a constant, a square root.
+    #[test]
+    fn thin_hessians_hold_the_hyper_dual_partials_tightly() {
+        use num_dual::HyperDual64;
+        let g_iv = |x: IvHess, y: IvHess| {
+            (x - y) * x / (IvHess::from_f64(1.0) + y.isqr())
+                - (x + IvHess::from_f64(3.0)).isqrt() / IvHess::from_f64(2.0)
+        };
+        let g_hd = |x: HyperDual64, y: HyperDual64| {
+            (x - y) * x / (HyperDual64::from(1.0) + y * y)
+                - nalgebra::ComplexField::sqrt(x + HyperDual64::from(3.0)) / HyperDual64::from(2.0)
+        };
+        let near = |i: Interval, v: f64, what: &str| {
+            let tol = 1e-12 * v.abs().max(1.0);
+            assert!(
+                i.inf() - tol <= v && v <= i.sup() + tol && i.wid() <= tol,
+                "{what}: {v} vs {i:?}"
+            );
+        };
+        for (x0, y0) in [(0.7, -0.4), (-1.5, 2.0), (3.0, 0.1)] {
+            let r = g_iv(
+                IvHess::variable(point(x0), 0),
+                IvHess::variable(point(y0), 1),
+            );
+            let hd = |ax: [f64; 2], ay: [f64; 2]| {
+                g_hd(
+                    HyperDual64::new(x0, ax[0], ax[1], 0.0),
+                    HyperDual64::new(y0, ay[0], ay[1], 0.0),
+                )
+            };
+            let (xx, xy, yy) = (
+                hd([1.0, 1.0], [0.0, 0.0]),
+                hd([1.0, 0.0], [0.0, 1.0]),
+                hd([0.0, 0.0], [1.0, 1.0]),
+            );
+            near(r.v, xx.re, "g");
+            near(r.g[0], xx.eps1, "∂x");
+            near(r.g[1], yy.eps1, "∂y");
+            near(r.second(0, 0), xx.eps1eps2, "∂x∂x");
+            near(r.second(0, 1), xy.eps1eps2, "∂x∂y");
+            near(r.second(1, 1), yy.eps1eps2, "∂y∂y");
+        }
+    }
+
+    /// `is_bounded` needs every part bounded; a kink keeps the value enclosure (|x| over the box) and
+    /// voids only the derivatives; |0| of the exact constant 0 is no kink (no event).
+    #[test]
+    fn kinks_keep_the_value_and_exact_zero_is_not_a_kink() {
+        let x = IvHess::variable(interval(0.5, 1.0).unwrap(), 0);
+        assert!(x.is_bounded());
+        for part in 0..3 {
+            let mut y = x;
+            match part {
+                0 => y.v = Interval::ENTIRE,
+                1 => y.g[3] = Interval::ENTIRE,
+                _ => y.h[5] = Interval::ENTIRE,
+            }
+            assert!(!y.is_bounded(), "part {part}");
+        }
+        let across = IvHess::variable(interval(-0.1, 0.2).unwrap(), 0).iabs();
+        assert!(!across.is_bounded());
+        assert_eq!((across.v.inf(), across.v.sup()), (0.0, 0.2));
+        let zero = crate::interval::certified(|| IvHess::from_f64(0.0).iabs()).unwrap();
+        assert!(zero.v.is_singleton() && zero.v.inf() == 0.0 && zero.is_bounded());
+    }
+
     #[test]
     fn a_kink_inside_the_box_voids_the_evaluation() {
         let x = IvHess::variable(interval(-0.1, 0.2).unwrap(), 0);
