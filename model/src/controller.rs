@@ -719,6 +719,39 @@ mod tests {
         assert!((force.dot(&axis) - f_r.dot(&axis)).abs() < 1e-10 * f_r.norm());
     }
 
+    /// (5.19), (5.21): on a platform where F1 F2† τ_r has a component along d* (one rotor with a 20 %
+    /// larger c_f — on the symmetric thesis platform that component is 0 and P*⊥ would be invisible),
+    /// the spurious force is the part of R F1 F2† τ_r orthogonal to R d*, and R F1 u_r = f_r + X + it.
+    #[test]
+    fn the_spurious_force_is_orthogonal_to_r_d_star_on_an_asymmetric_platform() {
+        let thesis = Platform::thesis_quadrotor();
+        let mut rotors = thesis.rotors.clone();
+        rotors[0].thrust_coefficient *= 1.2;
+        let p = Platform::new("asymmetric", 3.0, thesis.inertia, thesis.gravity, rotors).unwrap();
+        let alloc = Allocation::new(&p);
+        let hover = HoverDirection::default_for(&alloc).unwrap();
+        let c = HoverController::new(&p, &alloc, &hover, &Gains::THESIS);
+        let s = State {
+            p: Vector3::new(0.3, -1.0, 2.0),
+            v: Vector3::new(0.5, 0.2, -0.1),
+            r: exp_so3(&Vector3::new(0.2, 0.1, 0.3)),
+            omega: Vector3::new(0.4, -0.3, 0.2),
+        };
+        let t = c.evaluate(&s, &Reference::hover_at(Vector3::zeros()), None);
+        let axis = s.r * c.d_star;
+        let moment_force = s.r * (c.f1_f2_pinv * t.tau_r);
+        assert!(
+            moment_force.dot(&axis).abs() > 1e-6,
+            "the test needs a component along R d*"
+        );
+        assert!(t.spurious_force.dot(&axis).abs() < 1e-12 * moment_force.norm());
+        assert!(
+            (t.spurious_force - (moment_force - axis * axis.dot(&moment_force))).norm() < 1e-12
+        );
+        let sum = t.f_r + t.misalignment + t.spurious_force;
+        assert!((t.applied_force - sum).norm() < 1e-10 * t.f_r.norm());
+    }
+
     /// The default b̂ when the projection of 𝟙 onto ker F2 vanishes: six rotors on a hexagon, all
     /// spinning the same way and tilted 20° out and in by turns (a radial tilt adds no lever-arm yaw),
     /// so every rotor has the same yaw moment c⁺_τ cos 20° and 𝟙 ∈ Im F2ᵀ. (With one tilt for all, the
