@@ -746,6 +746,29 @@ thrust_max = 15.0
         Platform::from_toml(text).expect_err("must be rejected")
     }
 
+    /// An absent thrust_max means unlimited, in a layout and in explicit rotors alike; the input
+    /// limits are the thrust limits over c_f (u = w², thrust = c_f u).
+    #[test]
+    fn an_absent_thrust_max_is_unlimited_and_limits_scale_by_c_f() {
+        let layout = Platform::from_toml(&GOOD.replace("thrust_max = 15.0\n", "")).unwrap();
+        assert!(layout.rotors.iter().all(|r| r.thrust_max == f64::INFINITY));
+        let explicit: String = Platform::thesis_quadrotor()
+            .to_toml()
+            .lines()
+            .filter(|l| !l.starts_with("thrust_max"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let p = Platform::from_toml(&explicit).unwrap();
+        assert!(p.rotors.iter().all(|r| r.thrust_max == f64::INFINITY));
+        let mut r = p.rotors[0].clone();
+        (r.thrust_min, r.thrust_max, r.thrust_coefficient) = (1.0, 6.0, 0.3);
+        let (lo, hi) = r.input_limits();
+        assert!(
+            (lo - 1.0 / 0.3).abs() < 1e-12 && (hi - 20.0).abs() < 1e-12,
+            "{lo}, {hi}"
+        );
+    }
+
     #[test]
     fn toml_layout_reproduces_the_thesis_platform() {
         let p = Platform::from_toml(GOOD).unwrap();

@@ -254,3 +254,15 @@ fn try_sqrt_decides_on_the_sign_of_the_enclosure() {
     let neg = Iv::constant(interval(-2.0, -1.0).unwrap());
     assert_eq!(certified(|| ComplexField::try_sqrt(neg)).unwrap(), None);
 }
+
+/// An input variable k < N carries the derivative e_k; k ≥ N (no such direction) is a constant —
+/// the interval scalar without derivatives (N = 0) takes any k.
+#[test]
+fn a_variable_beyond_the_derivative_count_is_a_constant() {
+    let x = interval(1.0, 2.0).unwrap();
+    let v = IvDual::<2>::variable(x, 1);
+    assert!(v.d[0].is_singleton() && v.d[0].inf() == 0.0 && v.d[1].inf() == 1.0);
+    let c = IvDual::<2>::variable(x, 2);
+    assert!(c.d.iter().all(|d| d.is_singleton() && d.inf() == 0.0));
+    assert_eq!(Iv::variable(x, 0).re, x);
+}
