@@ -769,6 +769,30 @@ thrust_max = 15.0
         );
     }
 
+    /// `to_toml` writes an unlimited rotor portably (f64::MAX, not `inf`, which not every TOML reader
+    /// takes), and reads it back unlimited.
+    #[test]
+    fn an_unlimited_rotor_round_trips_without_inf() {
+        let mut p = Platform::thesis_quadrotor();
+        p.rotors[1].thrust_max = f64::INFINITY;
+        let text = p.to_toml();
+        assert!(!text.contains("inf"), "{text}");
+        let back = Platform::from_toml(&text).unwrap();
+        assert_eq!(back.rotors[1].thrust_max, f64::INFINITY);
+        assert_eq!(back.rotors[0].thrust_max, p.rotors[0].thrust_max);
+    }
+
+    /// An inertia entry beyond the supported scale is refused by its own rule (before the eigensolver).
+    #[test]
+    fn an_inertia_beyond_the_supported_scale_names_the_scale_rule() {
+        let (_, hi) = scales::INERTIA;
+        let j = Matrix3::from_diagonal(&Vector3::new(2.0 * hi, 2.0 * hi, 2.0 * hi));
+        let e = validate_inertia(&j).unwrap_err();
+        assert_eq!(e.field(), "inertia");
+        assert!(e.to_string().contains("at most"), "{e}");
+        validate_inertia(&Matrix3::from_diagonal(&Vector3::new(0.05, 0.05, 0.08))).unwrap();
+    }
+
     #[test]
     fn toml_layout_reproduces_the_thesis_platform() {
         let p = Platform::from_toml(GOOD).unwrap();
