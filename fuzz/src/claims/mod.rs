@@ -400,6 +400,30 @@ mod tests {
     use crate::sampler::{Mode, sample};
     use rand::SeedableRng;
 
+    /// What (C.4), (6.28) and (6.54) report beside their headline — Ψ; the nine steps of the (6.28)
+    /// chain with the exact V̇1 and z1ᵀW12 z2; the two sides of (6.54) with V2 — at the point's values.
+    #[test]
+    fn claims_report_their_terms_and_steps() {
+        let setup = Setup::thesis().unwrap();
+        let k = Constants::new(&setup);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(28);
+        for _ in 0..20 {
+            let x = sample(&setup, Domain::Region, Mode::Uniform, &mut rng);
+            let p = Point::new(&setup, &x);
+            let chain = Chain::new(&k, &p);
+            let value = |id: &str| claim(id).unwrap().evaluate_with(&k, &p, &chain, false);
+            let term = |v: &Value, name: &str| v.terms.iter().find(|t| t.0 == name).map(|t| t.1);
+            assert_eq!(term(&value("(C.4)"), "Psi"), Some(p.flow.terms.psi));
+            let v628 = value("(6.28)");
+            assert_eq!(v628.steps.len(), 9);
+            assert_eq!(term(&v628, "V1dot (exact)"), Some(p.flow.v1_dot));
+            assert!(term(&v628, "z1'W12 z2").is_some());
+            let v654 = value("(6.54)");
+            assert_eq!(v654.steps.len(), 2);
+            assert_eq!(term(&v654, "V2"), Some(p.flow.v2));
+        }
+    }
+
     /// A fixed-capacity list is empty until something is pushed.
     #[test]
     fn a_small_list_is_empty_until_pushed() {
