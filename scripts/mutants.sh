@@ -81,6 +81,19 @@ run() {
   # they are still run — seen 2026-12-16 night. Harmless: the tally counts what ran.)
 }
 
+# A file is finished when its outcomes cover every listed name: cargo-mutants writes outcomes.json as it
+# goes, so the file's existence alone would take an interrupted file for a finished one.
+finished() {
+  [ -f "$1/mutants.out/outcomes.json" ] && python3 - "$1" <<'PY'
+import json, sys
+d = sys.argv[1]
+names = sum(1 for line in open(f"{d}/names.txt") if line.strip())
+done = sum(1 for o in json.load(open(f"{d}/mutants.out/outcomes.json"))["outcomes"]
+           if isinstance(o.get("scenario"), dict) and "Mutant" in o["scenario"])
+sys.exit(0 if done >= names else 1)
+PY
+}
+
 # Two checkouts can share one sample (each its own in-place run, one output directory): give each a
 # MUTANTS_OUT pointing at the same directory, MUTANTS_FILES = a file listing the source files it takes
 # (e.g. the sample's files split in two, or the same list reversed), and MUTANTS_SHARED=1 so that a
@@ -90,7 +103,7 @@ files=$(cut -f1 "$out/sample.tsv" | sort -u)
 [ -n "${MUTANTS_FILES:-}" ] && files=$(grep -Fxf <(echo "$files") "$MUTANTS_FILES")
 for file in $files; do
   dir=$out/pass1/$(echo "$file" | tr / _)
-  [ -f "$dir/mutants.out/outcomes.json" ] && continue   # resumable: a finished file is kept
+  finished "$dir" && continue   # resumable: a finished file is kept
   [ "${MUTANTS_SHARED:-}" = 1 ] && [ -d "$dir" ] && continue
   mkdir -p "$dir"
   awk -F'\t' -v f="$file" '$1 == f { print $2 }' "$out/sample.tsv" > "$dir/names.txt"
