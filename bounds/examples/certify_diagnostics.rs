@@ -370,6 +370,18 @@ fn hessian_at_hover() {
         "Σ|H| = {total:.3}; per component {per_i:.2?}; mu0 {}",
         hf.mu0
     );
+    // zᵀH[z, z] = Σ_ijk z_i z_j z_k H^i_jk, the cubic coefficient of V̇ at hover along z.
+    let cubic = |z: &[f64; 12]| -> f64 {
+        let mut c = 0.0;
+        for i in 0..12 {
+            for j in 0..12 {
+                for k in 0..12 {
+                    c += z[i] * z[j] * z[k] * h[i][j][k];
+                }
+            }
+        }
+        c
+    };
     // The ball form: on ‖y‖ = r, V̇ ≈ −mu0 r² + yᵀH[y,y]; |yᵀH[y,y]| ≤ κ r³ with
     // κ = √(Σ_i ρ(|H^i|)²) (Cauchy–Schwarz over i, ρ of the entrywise |·| per slice).
     {
@@ -390,15 +402,7 @@ fn hessian_at_hover() {
             });
             let nrm = g.iter().map(|x| x * x).sum::<f64>().sqrt();
             let z = g.map(|x| x / nrm);
-            let mut c = 0.0;
-            for i in 0..12 {
-                for j in 0..12 {
-                    for k in 0..12 {
-                        c += z[i] * z[j] * z[k] * h[i][j][k];
-                    }
-                }
-            }
-            best = best.max(c.abs());
+            best = best.max(cubic(&z).abs());
         }
         let r_k = (hf.mu0 - lambda) / kappa;
         let r_s = (hf.mu0 - lambda) / best;
@@ -422,15 +426,7 @@ fn hessian_at_hover() {
                     rand::Rng::random_range(&mut rng, -1.0..1.0)
                 }
             });
-            let mut c = 0.0;
-            for i in 0..12 {
-                for j in 0..12 {
-                    for k in 0..12 {
-                        c += z[i] * z[j] * z[k] * h[i][j][k];
-                    }
-                }
-            }
-            best = best.max(c.abs());
+            best = best.max(cubic(&z).abs());
         }
         eprintln!("face {face}: sampled max |zᵀH[z,z]| = {best:.3}");
     }

@@ -56,24 +56,31 @@ fn per_point_path_does_not_allocate() {
     drop(v);
 }
 
-fn random_phase_allocates_per_chunk_not_per_sample() {
+/// A counter of the allocations of one random phase of claim `id` (seed `seed`) with `samples`
+/// samples, run on a one-thread pool so that the per-thread counter sees all of it.
+fn random_phase_allocations(id: &str, seed: u64) -> impl Fn(usize) -> usize {
     let setup = Setup::thesis().unwrap();
-    let c = claim("(6.40)").unwrap();
+    let c = claim(id).unwrap();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .unwrap();
-    let run = |samples: usize| {
+    move |samples: usize| {
         let budget = Budget {
             samples,
             ..Budget::default()
         };
         pool.install(|| {
             let before = count();
-            random_phase(c, &setup, &budget, 1, false, Shard::WHOLE).unwrap();
+            let phase = random_phase(c, &setup, &budget, seed, false, Shard::WHOLE).unwrap();
+            assert_eq!(phase.tried, samples);
             count() - before
         })
-    };
+    }
+}
+
+fn random_phase_allocates_per_chunk_not_per_sample() {
+    let run = random_phase_allocations("(6.40)", 1);
     run(128);
     let (small, large) = (run(128 * 4), run(128 * 40));
     // 36 more chunks of 128 samples (4,608 samples) cost a few allocations each, not one per sample.
@@ -89,25 +96,8 @@ fn random_phase_allocates_per_chunk_not_per_sample() {
 /// both lists receive every sample (a list with less room, or none, would grow mid-chunk).
 #[test]
 fn a_chunk_of_the_random_phase_allocates_the_same_for_1_and_128_samples() {
-    let setup = Setup::thesis().unwrap();
-    let c = claim("(6.23)").unwrap();
-    assert!(c.premises.is_empty());
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    let run = |samples: usize| {
-        let budget = Budget {
-            samples,
-            ..Budget::default()
-        };
-        pool.install(|| {
-            let before = count();
-            let phase = random_phase(c, &setup, &budget, 7, false, Shard::WHOLE).unwrap();
-            assert_eq!(phase.tried, samples);
-            count() - before
-        })
-    };
+    assert!(claim("(6.23)").unwrap().premises.is_empty());
+    let run = random_phase_allocations("(6.23)", 7);
     run(1);
     let (one, full) = (run(1), run(128));
     assert_eq!(

@@ -692,12 +692,9 @@ mod tests {
     use super::*;
     use crate::so3::exp_so3;
 
-    /// (5.11)–(5.17): u_r = F2† τ_r + b̂ c realises τ_r (F2 b̂ = 0) and gives the thrust of f_r along
-    /// R d*: ⟨R F1 u_r, R d*⟩ = ⟨f_r, R d*⟩, because F1 b̂ = ‖F1 b̂‖ d*. On the symmetric thesis
-    /// platform F1ᵀ d* ∝ 𝟙 ∈ ker F2, so F1 F2† τ_r ⊥ d* and the term F1 F2† τ_r of c vanishes; one
-    /// rotor with a 20 % larger c_f breaks the symmetry and makes that term count.
-    #[test]
-    fn wrench_mapper_realises_the_moment_and_the_thrust_along_r_d_star() {
+    /// The thesis quadrotor with rotor 1's c_f 20 % larger (3 kg): F1 F2† τ_r then has a component
+    /// along d*, which the symmetric platform hides.
+    fn asymmetric() -> (Allocation, HoverController<f64>) {
         let thesis = Platform::thesis_quadrotor();
         let mut rotors = thesis.rotors.clone();
         rotors[0].thrust_coefficient *= 1.2;
@@ -705,6 +702,16 @@ mod tests {
         let alloc = Allocation::new(&p);
         let hover = HoverDirection::default_for(&alloc).unwrap();
         let c = HoverController::new(&p, &alloc, &hover, &Gains::THESIS);
+        (alloc, c)
+    }
+
+    /// (5.11)–(5.17): u_r = F2† τ_r + b̂ c realises τ_r (F2 b̂ = 0) and gives the thrust of f_r along
+    /// R d*: ⟨R F1 u_r, R d*⟩ = ⟨f_r, R d*⟩, because F1 b̂ = ‖F1 b̂‖ d*. On the symmetric thesis
+    /// platform F1ᵀ d* ∝ 𝟙 ∈ ker F2, so F1 F2† τ_r ⊥ d* and the term F1 F2† τ_r of c vanishes; one
+    /// rotor with a 20 % larger c_f breaks the symmetry and makes that term count.
+    #[test]
+    fn wrench_mapper_realises_the_moment_and_the_thrust_along_r_d_star() {
+        let (alloc, c) = asymmetric();
         let r = exp_so3(&Vector3::new(0.3, -0.2, 0.5));
         let f_r = Vector3::new(1.0, -2.0, 30.0);
         let tau_r = Vector3::new(0.2, -0.1, 0.05);
@@ -724,13 +731,7 @@ mod tests {
     /// the spurious force is the part of R F1 F2† τ_r orthogonal to R d*, and R F1 u_r = f_r + X + it.
     #[test]
     fn the_spurious_force_is_orthogonal_to_r_d_star_on_an_asymmetric_platform() {
-        let thesis = Platform::thesis_quadrotor();
-        let mut rotors = thesis.rotors.clone();
-        rotors[0].thrust_coefficient *= 1.2;
-        let p = Platform::new("asymmetric", 3.0, thesis.inertia, thesis.gravity, rotors).unwrap();
-        let alloc = Allocation::new(&p);
-        let hover = HoverDirection::default_for(&alloc).unwrap();
-        let c = HoverController::new(&p, &alloc, &hover, &Gains::THESIS);
+        let (_, c) = asymmetric();
         let s = State {
             p: Vector3::new(0.3, -1.0, 2.0),
             v: Vector3::new(0.5, 0.2, -0.1),
