@@ -122,12 +122,18 @@ fn expansion_621(k: &Constants, p: &Point) -> f64 {
 /// free (B1). The one implementation: the fuzz chain below and the audit's printed-𝒟 check use it.
 pub fn bound_before_628(k: &Constants, p: &Point) -> f64 {
     let (ep, v) = (p.z1[0], p.z1[1]);
-    let (er, w) = (p.z2[0], p.z2[1]);
-    let a = k.c1 / k.m * ep + v;
     -(k.kv - k.c1) * v * v - k.c1 * k.kp / k.m * ep * ep
         + k.c1 * k.kv / k.m * ep * v
-        + a * k.gamma * ((k.jmax * k.wmax + k.kw) * w + k.kr * er)
+        + spurious_term_bound(k, p)
         + x_term_bound(k, p)
+}
+
+/// (6.24)–(6.26): the spurious term's bound in the display before (6.28),
+/// (c1/m ‖e_p‖ + ‖v‖) γ ((J_max ω^max + k_ω)‖ω‖ + k_R‖e_R‖).
+fn spurious_term_bound(k: &Constants, p: &Point) -> f64 {
+    (k.c1 / k.m * p.z1[0] + p.z1[1])
+        * k.gamma
+        * ((k.jmax * k.wmax + k.kw) * p.z2[1] + k.kr * p.z2[0])
 }
 
 /// (6.24), (6.27): the misalignment (X) term of the display before (6.28),
@@ -142,7 +148,6 @@ pub(crate) fn steps_628(k: &Constants, p: &Point, rhs_628: f64) -> [Step; 9] {
     let (e_p, vv, _, _) = p.vectors();
     let t = &p.flow.terms;
     let a = e_p * (k.c1 / k.m) + vv;
-    let a_norm = k.c1 / k.m * p.z1[0] + p.z1[1];
     let before = bound_before_628(k, p);
     [
         Step::eq("(6.21) = exact V1dot", expansion_621(k, p), p.flow.v1_dot),
@@ -153,12 +158,12 @@ pub(crate) fn steps_628(k: &Constants, p: &Point, rhs_628: f64) -> [Step; 9] {
         Step::le(
             "Sec 6.3.1 spurious term <= (6.24)(6.26)(6.25)",
             a.dot(&t.spurious_force),
-            a_norm * k.gamma * ((k.jmax * k.wmax + k.kw) * p.z2[1] + k.kr * p.z2[0]),
+            spurious_term_bound(k, p),
         ),
         Step::le(
             "Sec 6.3.1 X term <= (6.24)(6.27)",
             a.dot(&t.misalignment),
-            a_norm * force_triangle(k, p) * p.z2[0],
+            x_term_bound(k, p),
         ),
         Step::le(
             "Sec 6.3.1 V1dot <= bound before (6.28)",
