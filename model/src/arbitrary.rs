@@ -209,7 +209,7 @@ fn arbitrary_inertia(rng: &mut ChaCha8Rng) -> Matrix3<f64> {
 
 impl Arbitrary for Platform {
     /// n ∈ [4, `MAX_ROTORS`] rotors spread in azimuth (each jittered within its sector, so no two
-    /// coincide), arm 0.1–1 m, spin axes within 60° of body z, c_f ∈ [1e-3, 0.1], c⁺_τ ∈ [1e-4, 0.02],
+    /// coincide), arm 0.1–1 m, height ±0.1 m off the body plane, spin axes within 60° of body z, c_f ∈ [1e-3, 0.1], c⁺_τ ∈ [1e-4, 0.02],
     /// random k_i; m ∈ [0.2, 10] kg, g ∈ [5, 15] m/s², J SPD with eigenvalues in [0.01, 1] kg m².
     fn arbitrary(g: &mut Gen) -> Self {
         let mut rng = stream(g);
@@ -300,6 +300,19 @@ mod tests {
                 assert_eq!(changed.iter().filter(|&&c| c).count(), 1);
             }
         }
+    }
+
+    /// As documented: rotor heights within ±0.1 m of the body plane, on both sides of it (a
+    /// one-sided range would make every arbitrary platform's F2 lean one way).
+    #[test]
+    fn arbitrary_rotor_heights_lie_on_both_sides_of_the_body_plane() {
+        let mut g = Gen::from_size_and_seed(100, 6);
+        let heights: Vec<f64> = (0..20)
+            .flat_map(|_| Platform::arbitrary(&mut g).rotors)
+            .map(|r| r.position[2])
+            .collect();
+        assert!(heights.iter().all(|z| z.abs() <= 0.1), "{heights:?}");
+        assert!(heights.iter().any(|&z| z < -0.01) && heights.iter().any(|&z| z > 0.01));
     }
 
     /// As documented: spin axes within 60° of body z, and rotor i at an azimuth inside its sector

@@ -134,13 +134,18 @@ pub(crate) fn h653(k: &Constants, p: &Point, w: bool) -> Headline {
     Headline::le(p.z2[0], k.e * half_if(w))
 }
 
-/// (6.53): ‖e_R‖ = √(Ψ(2 − Ψ)) and the premise (6.50).
+/// (6.53): ‖e_R‖ = √(Ψ(2 − Ψ)) (C.6), checked squared, and the premise (6.50).
+///
+/// Squared because both sides are ≥ 0 and the squared form is the well-conditioned one: Ψ =
+/// (3 − tr R_dᵀR)/2 carries an absolute rounding floor of ≈ 1e-16, which √ turns into ≈ 1e-16/√Ψ —
+/// past the step tolerance 1e-10 at Ψ ≈ 1e-12, so the printed unsquared form would report a
+/// rounding artefact near hover as the chain's first failing step.
 pub(crate) fn d653(k: &Constants, p: &Point, _c: &Chain, _w: bool, v: &mut Value) {
     let psi = p.flow.terms.psi;
     v.step(Step::eq(
-        "(6.53) |e_R| = sqrt(Psi(2 - Psi))",
-        p.z2[0],
-        (psi * (2.0 - psi)).sqrt(),
+        "(6.53) |e_R|^2 = Psi(2 - Psi)",
+        p.z2[0].powi(2),
+        psi * (2.0 - psi),
     ))
     .step(Step::le("(6.50)", psi, k.psi));
 }
@@ -237,7 +242,7 @@ pub(crate) fn d_sec65_upper(k: &Constants, p: &Point, c: &Chain, _w: bool, v: &m
 mod tests {
     use super::*;
     use crate::claims::claim;
-    use crate::sampler::{Domain, Mode, sample};
+    use crate::sampler::{Domain, ErrorState, Mode, sample};
     use crate::setup::Setup;
     use rand::SeedableRng;
 
@@ -286,11 +291,10 @@ mod tests {
             let v = value("(6.53)", &p);
             let s: Vec<_> = v.steps.iter().copied().collect();
             assert_eq!(s.len(), 2);
-            // Squares, and the step's verdict only where Ψ ≥ 1e-8: √ amplifies the rounding floor
-            // of Ψ = (3 − tr R_dᵀR)/2 (≈ 1e-16) to ≈ 1e-16/√Ψ, past the step's 1e-10 at Ψ ≈ 1e-12.
+            // The step is ‖e_R‖² = Ψ(2 − Ψ), and Ψ(2 − Ψ) = sin²θ.
             let sin2 = theta.sin().powi(2);
-            assert!((s[0].rhs.powi(2) - sin2).abs() < 1e-14, "{s:?}");
-            assert!(p.flow.terms.psi < 1e-8 || !s[0].violated(), "{s:?}");
+            assert!((s[0].rhs - sin2).abs() < 1e-14, "{s:?}");
+            assert!(!s[0].violated(), "{s:?}");
 
             let v = value("Sec 6.5 v-upper-bound", &p);
             let s: Vec<_> = v.steps.iter().copied().collect();
@@ -301,6 +305,37 @@ mod tests {
                 "{s:?} vs {upper}"
             );
             assert_eq!(v.terms.len(), 3);
+        }
+    }
+
+    /// (6.53)'s identity step near hover: at rotation angles 1e-7 … 0.3 rad (Ψ from ≈ 5e-15; the
+    /// unsquared √ form fails at 1e-7 rad: ‖e_R‖ = 1e-7 against √(Ψ(2 − Ψ)) = 9.88e-8) the step holds; from 1e-3 rad on, where the squares
+    /// are above the absolute tolerance 1e-10, the same point with ‖e_R‖ off by one part in 10³
+    /// makes it fail (negative control).
+    #[test]
+    fn eq_6_53_identity_step_holds_near_hover_and_flags_a_wrong_norm() {
+        let setup = Setup::thesis().unwrap();
+        let k = Constants::new(&setup);
+        let c = claim("(6.53)").unwrap();
+        for angle in [1e-7, 1.03e-7, 1e-6, 1e-5, 1e-4, 1e-3, 0.3] {
+            let x = ErrorState {
+                attitude: [angle * 0.6, -angle * 0.8, 0.0],
+                ..ErrorState::ORIGIN
+            };
+            let mut p = Point::new(&setup, &x);
+            let v = c.evaluate_with(&k, &p, &Chain::new(&k, &p), false);
+            let step = v.steps.iter().next().copied().unwrap();
+            assert!(!step.violated(), "angle {angle}: {step:?}");
+            if angle < 1e-3 {
+                continue;
+            }
+            p.z2[0] *= 1.0 + 1e-3;
+            let v = c.evaluate_with(&k, &p, &Chain::new(&k, &p), false);
+            let step = v.steps.iter().next().copied().unwrap();
+            assert!(
+                step.violated(),
+                "angle {angle}: the control passed: {step:?}"
+            );
         }
     }
 }

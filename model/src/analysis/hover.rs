@@ -718,4 +718,21 @@ mod tests {
         let mean = points.iter().fold(DVector::zeros(3), |a, s| a + s) / count as f64;
         assert!(mean.norm() < 0.05, "{mean}");
     }
+
+    /// (4.2) needs both signs of every e_j: F2 = [e1 e2 e3 𝟙] has rank 3 and reaches e1, e2, e3 with
+    /// u ≥ 0, but its cone is the positive orthant, so no −e_j is F2 u with u ≥ 0. With [e1 e2 e3 −𝟙]
+    /// the cone is ℝ³ (−e1 = F2 (e2 + e3 + 𝟙-column)).
+    #[test]
+    fn any_moment_needs_both_signs_of_every_axis() {
+        let orthant = DMatrix::from_row_slice(
+            3,
+            4,
+            &[1.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0],
+        );
+        let v = any_moment(&orthant, true);
+        assert!(!v.holds && v.solver_failure.is_none(), "{v:?}");
+        let mut all = orthant.clone();
+        all.column_mut(3).neg_mut();
+        assert!(any_moment(&all, true).holds);
+    }
 }

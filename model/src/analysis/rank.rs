@@ -128,6 +128,16 @@ mod tests {
         assert!(d.near_degenerate, "a dropped 1e-10 is not a clean zero");
     }
 
+    /// The rule is strict: a singular value exactly at `RANK_RTOL × reference` is dropped (only values
+    /// above the tolerance count), one just above it is kept.
+    #[test]
+    fn a_singular_value_at_the_tolerance_is_dropped() {
+        let at = RankDecision::from_singular_values(vec![1.0, RANK_RTOL], 1.0);
+        assert_eq!(at.rank, 1);
+        let above = RankDecision::from_singular_values(vec![1.0, RANK_RTOL * (1.0 + 1e-12)], 1.0);
+        assert_eq!(above.rank, 2);
+    }
+
     #[test]
     fn relative_reference_decides_small_products() {
         let m = DMatrix::from_row_slice(1, 1, &[1e-12]);

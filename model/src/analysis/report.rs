@@ -479,6 +479,21 @@ mod tests {
         }
     }
 
+    /// Each LP-decided condition of Ch. 4 names its LP and its solver in the report (a referee must
+    /// be able to tell an LP verdict from a linear-algebra one).
+    #[test]
+    fn the_lp_conditions_name_their_lp_and_solver() {
+        let r = AnalysisReport::new(&Analysis::of(&Platform::thesis_quadrotor()));
+        for label in ["(4.3)", "(4.2) Def. 4.2", "(4.5) ⇔ (4.4) Def. 4.3"] {
+            let c = r.conditions.iter().find(|c| c.label == label).unwrap();
+            assert!(
+                c.method.contains("LP") && c.method.contains("clarabel"),
+                "{label}: {:?}",
+                c.method
+            );
+        }
+    }
+
     /// `round_only` rounds to the 10 significant digits of `clean` but never flushes to 0.
     #[test]
     fn round_only_rounds_without_flushing() {

@@ -470,6 +470,26 @@ fn decoupling_levels_are_the_dimension_thresholds() {
     }
 }
 
+/// The full platform's force F1 u and moment F2 u of a stuck-rotor hover: u* in the stuck places,
+/// the solution's hover input in the others (recomputed from the full F1, F2, not the problem's).
+fn full_wrench(
+    alloc: &Allocation,
+    stuck: &[(usize, f64)],
+    s: &HoverSolution,
+) -> (Vector3<f64>, DVector<f64>) {
+    let n = alloc.n();
+    let mut u = DVector::zeros(n);
+    let mut free = s.hover_input.iter();
+    for (i, ui) in u.iter_mut().enumerate() {
+        *ui = match stuck.iter().find(|&&(j, _)| j == i + 1) {
+            Some(&(_, v)) => v,
+            None => *free.next().unwrap(),
+        };
+    }
+    let f = &alloc.f1 * &u;
+    (Vector3::new(f[0], f[1], f[2]), &alloc.f2 * &u)
+}
+
 /// A rotor stuck at u* ≠ 0: the full input (u* in its place, the hover input elsewhere) balances the
 /// moment and gives mg along d*, recomputed from the full platform's F1, F2.
 #[test]
@@ -477,17 +497,10 @@ fn a_stuck_rotor_hover_balances_the_full_wrench() {
     let p = example("y_hexarotor");
     let alloc = Allocation::new(&p);
     let full = hover_direction(&p, &alloc).unwrap();
-    let u_star = 0.8 * full.hover_input[0];
-    let s = hover_with_stuck_rotors(&p, &alloc, &[(1, u_star)], &HoverOptions::default()).unwrap();
-    let mut u = DVector::zeros(6);
-    u[0] = u_star;
-    for i in 0..5 {
-        u[i + 1] = s.hover_input[i];
-    }
+    let stuck = [(1, 0.8 * full.hover_input[0])];
+    let s = hover_with_stuck_rotors(&p, &alloc, &stuck, &HoverOptions::default()).unwrap();
     let mg = p.mass * p.gravity;
-    let f = &alloc.f1 * &u;
-    let f = Vector3::new(f[0], f[1], f[2]);
-    let m = &alloc.f2 * &u;
+    let (f, m) = full_wrench(&alloc, &stuck, &s);
     assert!(m.norm() < 1e-9 * mg, "moment {m}");
     assert!(
         (f.norm() - mg).abs() < 1e-9 * mg,
@@ -499,6 +512,132 @@ fn a_stuck_rotor_hover_balances_the_full_wrench() {
         "{f} vs d* = {}",
         s.d_star
     );
+}
+
+/// (4.7) with stuck rotors, where no hover exists: a rotor stuck so high that the zero-moment force
+/// off 𝔉_B alone exceeds mg (ρ² < 0: the hexarotor's free rotors cannot cancel it), and two quadrotor
+/// rotors stuck at unequal inputs (the two free rotors have rank F2 < 3 and cannot cancel the stuck
+/// moment). Either the search reports no hover, or what it reports balances the full wrench.
+#[test]
+fn stuck_rotors_that_no_input_can_balance_give_no_hover() {
+    let hex = example("y_hexarotor");
+    let quad = Platform::thesis_quadrotor();
+    let hex_full = hover_direction(&hex, &Allocation::new(&hex)).unwrap();
+    let quad_full = hover_direction(&quad, &Allocation::new(&quad)).unwrap();
+    let cases: [(&Platform, Vec<(usize, f64)>); 2] = [
+        (&hex, vec![(1, 40.0 * hex_full.hover_input[0])]),
+        (
+            &quad,
+            vec![
+                (1, 0.5 * quad_full.hover_input[0]),
+                (2, 1.5 * quad_full.hover_input[1]),
+            ],
+        ),
+    ];
+    for (p, stuck) in cases {
+        let alloc = Allocation::new(p);
+        let mg = p.mass * p.gravity;
+        let s = hover_with_stuck_rotors(p, &alloc, &stuck, &HoverOptions::default());
+        if let Some(s) = s {
+            let (f, m) = full_wrench(&alloc, &stuck, &s);
+            assert!(
+                m.norm() < 1e-9 * mg && (f.norm() - mg).abs() < 1e-9 * mg,
+                "{}, stuck {stuck:?}: a 'hover' with F1 u = {f}, F2 u = {m}",
+                p.name
+            );
+        }
+    }
+}
+
+/// Def. 3.2 (thesis l. 446–456): the abbreviations of the decoupling levels.
+#[test]
+fn decoupling_abbreviations_are_the_thesis_s() {
+    use Decoupling::*;
+    let names = [
+        NoDecoupledDirection,
+        SingleDirection,
+        SinglePlane,
+        FullyActuated,
+    ]
+    .map(Decoupling::abbreviation);
+    assert_eq!(names, ["none", "SD1", "SD2", "D3"]);
+}
+
+/// Sec. 4.1: the thrust the verdict reports is the limiting rotor's c_f u_i. On the symmetric thesis
+/// quadrotor every rotor carries the same thrust T, so T Σ_i ⟨ẑ_i, d*⟩ = mg (ẑ_i the unit columns of
+/// F1); the verdict's T must satisfy it.
+#[test]
+fn the_thrust_limit_verdict_reports_the_rotor_thrust() {
+    let p = Platform::thesis_quadrotor();
+    let alloc = Allocation::new(&p);
+    let s = hover_direction(&p, &alloc).unwrap();
+    let u = &s.hover_input;
+    assert!(
+        u.max() - u.min() < 1e-9 * u.max(),
+        "symmetric hover input {u}"
+    );
+    let v = ThrustLimitsVerdict::of(&p, &s);
+    let along: f64 = alloc
+        .f1
+        .column_iter()
+        .map(|c| {
+            c.normalize()
+                .dot(&DVector::from_column_slice(s.d_star.as_slice()))
+        })
+        .sum();
+    let mg = p.mass * p.gravity;
+    assert!(
+        (v.thrust * along - mg).abs() < 1e-9 * mg,
+        "T = {} N, T Σ⟨ẑ_i, d*⟩ = {} ≠ mg = {mg}",
+        v.thrust,
+        v.thrust * along
+    );
+}
+
+/// Def. 4.2: four upright rotors all spinning the same way have rank F2 = 3, but every drag moment
+/// has the same sign, so one of ±e3 (yaw one way or the other) is not F2 u for any u ≥ 0: (4.2)
+/// fails, and so does (4.3), whichever way they all spin. The alternating quadrotor of the same
+/// layout satisfies both.
+#[test]
+fn def_4_2_rotors_spinning_one_way_cannot_yaw_both_ways() {
+    for k in [1, -1] {
+        let mut one_way = layout(4, 0.0, 0.0, 0.0);
+        one_way.directions = Some(vec![k; 4]);
+        let h = Analysis::of(&from_layout(&one_way)).hover;
+        assert!(h.rank_f2_full);
+        assert!(
+            !h.any_moment.holds && h.any_moment.solver_failure.is_none(),
+            "k = {k}"
+        );
+        assert!(!h.positive_kernel.holds);
+    }
+    let h = Analysis::of(&from_layout(&layout(4, 0.0, 0.0, 0.0))).hover;
+    assert!(h.any_moment.holds && h.positive_kernel.holds);
+}
+
+/// Prop 4.2.1: with rank F2 < 3 there is no hover point to report, even where a kernel direction
+/// produces thrust ((4.6) holds): four upright rotors on one line have no moment about that line.
+#[test]
+fn without_rank_f2_3_no_hover_point_is_reported() {
+    let rotors = (0..4)
+        .map(|i| Rotor {
+            position: [0.2 * i as f64 - 0.3, 0.0, 0.0],
+            axis: [0.0, 0.0, 1.0],
+            thrust_coefficient: 0.01,
+            drag_coefficient: 0.002,
+            direction: if i % 2 == 0 { 1 } else { -1 },
+            thrust_min: 0.0,
+            thrust_max: 15.0,
+        })
+        .collect();
+    let p = Platform::new("line", 1.0, Matrix3::identity() * 0.05, 9.81, rotors).unwrap();
+    let h = Analysis::of(&p).hover;
+    assert!(
+        !h.rank_f2_full && h.kernel_thrust,
+        "premises: rank F2 < 3, (4.6)"
+    );
+    assert!(h.solution.is_none() && h.thrust_limits.is_none() && !h.in_margin_set);
+    assert!(!h.statically_hoverable);
 }
 
 /// With thrust_max low enough that the upper limits bind (about 4.4 N of hover thrust per rotor
