@@ -310,6 +310,34 @@ mod tests {
     use super::*;
     use crate::interval::interval;
 
+    /// √ is a domain event wherever the value enclosure reaches 0 or below (the chain rule's
+    /// φ' = ½ x^{−½} is unbounded there), not only on an empty enclosure: [−1, 4] and [0, 4] record
+    /// one, [1, 4] does not.
+    #[test]
+    fn isqrt_is_a_domain_event_unless_the_box_is_positive() {
+        let sqrt_on = |a, b| {
+            crate::interval::certified(|| IvHess::variable(interval(a, b).unwrap(), 0).isqrt())
+        };
+        for (a, b) in [(-1.0, 4.0), (0.0, 4.0)] {
+            let e = sqrt_on(a, b).unwrap_err();
+            assert!(e.domain >= 1, "[{a}, {b}]: {e:?}");
+        }
+        assert!(sqrt_on(1.0, 4.0).is_ok());
+    }
+
+    /// A division by a constant encloses the value by the one quotient a/b (one outward rounding),
+    /// not by a × (1/b) (two): at a = 7, b = 3 the value is exactly inari's 7/3.
+    #[test]
+    fn a_division_by_a_constant_keeps_the_tight_quotient() {
+        let a = IvHess::variable(point(7.0), 0);
+        let q = a / IvHess::from_f64(3.0);
+        assert_eq!(q.v, point(7.0) / point(3.0));
+        assert!(
+            q.v.wid() > 0.0,
+            "7/3 is not a double: the enclosure has width"
+        );
+    }
+
     #[test]
     fn the_index_enumerates_the_upper_triangle_in_storage_order() {
         for (n, &(j, k)) in PAIRS.iter().enumerate() {
