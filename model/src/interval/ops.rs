@@ -425,3 +425,46 @@ mod constant_operand_tests {
         }
     }
 }
+
+#[cfg(test)]
+mod order_and_abs_tests {
+    use super::*;
+    use crate::interval::{certified, interval};
+
+    /// An empty operand on either side is a domain event and no order, even when the other operand
+    /// is a normal interval (an empty enclosure's inf = +∞, sup = −∞ would otherwise read as "less").
+    #[test]
+    fn decided_cmp_refuses_an_empty_operand_on_either_side() {
+        let b = interval(1.0, 2.0).unwrap();
+        for (x, y) in [(Interval::EMPTY, b), (b, Interval::EMPTY)] {
+            let e = certified(|| decided_cmp(x, y)).unwrap_err();
+            assert!(e.domain >= 1, "{e:?}");
+            assert_eq!(decided_cmp(x, y), None);
+        }
+    }
+
+    /// Equal needs both operands to be the same singleton: a singleton inside a wide interval is
+    /// undecided, not equal.
+    #[test]
+    fn decided_cmp_calls_equal_only_the_same_singleton() {
+        let wide = interval(0.0, 2.0).unwrap();
+        for (x, y) in [(point(1.0), wide), (wide, point(1.0))] {
+            let e = certified(|| decided_cmp(x, y)).unwrap_err();
+            assert!(
+                e.undecided >= 1 && decided_cmp(x, y).is_none(),
+                "{x:?} vs {y:?}"
+            );
+        }
+        assert_eq!(decided_cmp(point(1.0), point(1.0)), Some(Ordering::Equal));
+    }
+
+    /// |x| on a box straddling 0: the derivative enclosure is the hull of ±x' (the kink's two
+    /// one-sided slopes), so x' = 1 gives [−1, 1].
+    #[test]
+    fn iabs_across_zero_hulls_both_slopes() {
+        let x = Ival::<1>::variable(interval(-1.0, 2.0).unwrap(), 0);
+        let a = x.iabs();
+        assert_eq!((a.d[0].inf(), a.d[0].sup()), (-1.0, 1.0));
+        assert_eq!((a.re.inf(), a.re.sup()), (0.0, 2.0));
+    }
+}
