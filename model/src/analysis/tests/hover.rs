@@ -324,16 +324,9 @@ fn margin_search_beats_sampled_inputs_when_the_upper_limits_bind() {
 #[test]
 fn the_hover_residual_is_relative_at_any_scale() {
     let layout = Layout {
-        n: 4,
         arm_length: 5.25,
-        phi_deg: 0.0,
-        alpha_deg: 35.0,
-        beta_deg: 25.0,
-        thrust_coefficient: 0.01,
-        drag_coefficient: 0.002,
-        directions: None,
-        thrust_min: 0.0,
         thrust_max: f64::INFINITY,
+        ..layout(4, 35.0, 25.0, 0.0)
     };
     let j = Matrix3::from_diagonal(&Vector3::new(5e3, 5.2e3, 8e3));
     let p = Platform::from_layout("heavy", 1e5, j, 9.81, &layout).unwrap();
@@ -432,16 +425,11 @@ fn the_margin_search_beats_a_dense_grid_when_unequal_upper_limits_bind() {
 #[test]
 fn an_unlimited_platform_round_trips_through_toml_with_its_hover() {
     let layout = Layout {
-        n: 4,
         arm_length: 0.4,
-        phi_deg: 0.0,
-        alpha_deg: 10.0,
-        beta_deg: 0.0,
         thrust_coefficient: 1.0,
         drag_coefficient: 0.2,
-        directions: None,
-        thrust_min: 0.0,
         thrust_max: f64::INFINITY,
+        ..layout(4, 10.0, 0.0, 0.0)
     };
     let j = Matrix3::from_diagonal(&Vector3::new(0.03, 0.03, 0.05));
     let p = Platform::from_layout("c_f = 1", 2.5, j, 9.81, &layout).unwrap();
