@@ -135,6 +135,26 @@ fn out_of_scale_values_name_their_field() {
     assert_eq!(e.field(), "inertia", "{e}");
 }
 
+/// A duration of 0 breaks the duration's own rule (finite and > 0), named as such, not the control
+/// period's "must not exceed duration" that follows it.
+#[test]
+fn a_zero_duration_is_refused_by_its_own_rule() {
+    let e = scenario(|s| s.duration = 0.0).validate().unwrap_err();
+    assert_eq!(e.field(), "duration", "{e}");
+    assert!(e.to_string().contains("> 0"), "{e}");
+}
+
+/// A scenario file that leaves out `control_period` flies at the thesis's 500 Hz (Sec. 7.2: 2 ms).
+#[test]
+fn an_omitted_control_period_is_the_thesis_s() {
+    let s = Scenario::from_toml(
+        "name = \"short\"\nduration = 1.0\n[reference]\nposition = [1.0, 0.0, 0.0]\n",
+    )
+    .unwrap();
+    assert_eq!(s.control_period, 0.002);
+    assert_eq!(s.steps(), 500);
+}
+
 /// Bug 5 (failed before: a 19999 s logged run reserved 5.8 GB up front and aborted).
 #[test]
 fn a_log_that_would_not_fit_is_refused_naming_the_limit() {

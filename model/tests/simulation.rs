@@ -220,6 +220,15 @@ fn section_7_3_evidence_is_consistent_with_the_runs() {
         e.summaries[1].heading_projection_max.value
     );
     assert_eq!(e.inputs_within_limits_7_3_1.thrust_limits, [0.0, 15.0]);
+    // Sec. 7.3.2 (thesis l. 1584) prints the heading projection's peak "close to 0.6" and its
+    // minimum "approximately -0.2" (negative: braking); each beside the computed one of run 2.
+    let (peak, min) = (
+        &e.heading_projection_peak_7_3_2,
+        &e.heading_projection_min_7_3_2,
+    );
+    assert_eq!((peak.printed, min.printed), (0.6, -0.2));
+    assert_eq!(min.computed, e.summaries[1].heading_projection_min.value);
+    assert_eq!(e.initial_psi_7_3_3.printed, 0.985);
 }
 
 #[test]
@@ -243,4 +252,43 @@ fn example_scenario_files_are_the_builtins() {
             path.display()
         );
     }
+}
+
+/// The log's CSV carries each rotor's saturation flags as 0/1 columns `sat_low_i`, `sat_high_i`, the
+/// bits of the log row (Sec. 7.3.3's start has rotors 2 and 3 at their lower limit, so both values
+/// occur), and one line per control instant under the header.
+#[test]
+fn the_csv_saturation_columns_are_the_log_s_bits() {
+    let sim = run("7.3.3", |s| s.duration = 0.1);
+    let mut csv = Vec::new();
+    sim.write_csv(&mut csv).unwrap();
+    let csv = String::from_utf8(csv).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), sim.log.len());
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let mut seen = [false; 2];
+    for (row, r) in rows.iter().zip(&sim.log) {
+        for i in 0..4 {
+            let low = f64::from((r.saturated_low >> i) & 1);
+            let high = f64::from((r.saturated_high >> i) & 1);
+            assert_eq!(
+                row[column(&format!("sat_low_{}", i + 1))],
+                low,
+                "t = {}",
+                r.t
+            );
+            assert_eq!(
+                row[column(&format!("sat_high_{}", i + 1))],
+                high,
+                "t = {}",
+                r.t
+            );
+            seen[low as usize] = true;
+        }
+    }
+    assert_eq!(seen, [true, true], "both flag values occur");
 }

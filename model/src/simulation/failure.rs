@@ -608,7 +608,40 @@ mod tests {
         );
         assert!(plan.reconfigured.is_none() && plan.reconfigure_step.is_none());
         assert!(!plan.reduced.statically_hoverable);
-        assert!(plan.reconfiguration.reason.is_some());
+        // Three tilted rotors keep rank F2 = 3: the reason is the missing hover direction, not rank.
+        assert_eq!(plan.reduced.rank_f2, 3);
+        let reason = plan.reconfiguration.reason.as_deref().unwrap();
+        assert!(
+            !reason.starts_with("rank F2") && reason.contains("Prop 4.2.2.1"),
+            "{reason}"
+        );
+    }
+
+    /// A failure inside the final recovery window (9 s of a 10 s run, window 8–10 s) cannot be
+    /// called a recovery, however quiet the rest of the run: the window must lie after the failure.
+    #[test]
+    fn a_failure_inside_the_final_window_is_no_recovery() {
+        let spec = FailureSpec {
+            rotor: 3,
+            time: 9.0,
+            reconfigure_delay: Some(0.05),
+        };
+        let plan = FailurePlan::new(
+            &y_hexarotor(),
+            &Gains::THESIS,
+            AttitudeLaw::Thesis,
+            spec,
+            0.002,
+            5000,
+            10.0,
+        )
+        .unwrap();
+        let mut tracker = FailureTracker::new(&plan, 6, 5000);
+        for k in 0..=5000 {
+            tracker.push(&row(k as f64 * 0.002, 0.0, 0, 0));
+        }
+        assert!(tracker.samples > 0);
+        assert!(!tracker.finish(false).recovery.recovered);
     }
 
     /// Rotor 3 of the Y hexarotor fails at T = 2 s (control period 2 ms, 10 s).
