@@ -700,28 +700,10 @@ mod tests {
 
     fn row(t: f64, ep: f64, low: u16, high: u16) -> super::super::LogRow {
         super::super::LogRow {
-            t,
-            p: [0.0; 3],
-            v: [0.0; 3],
-            rotation_vector: [0.0; 3],
-            omega: [0.0; 3],
             e_p: [ep, 0.0, 0.0],
-            e_r: [0.0; 3],
-            psi: 0.0,
-            u_commanded: [0.0; MAX_ROTORS],
-            u: [0.0; MAX_ROTORS],
-            thrust: [0.0; MAX_ROTORS],
             saturated_low: low,
             saturated_high: high,
-            f_r: [0.0; 3],
-            spurious_force: [0.0; 3],
-            misalignment: [0.0; 3],
-            omega_d: [0.0; 3],
-            heading_projection: 0.0,
-            v1: 0.0,
-            v2: 0.0,
-            lyapunov: 0.0,
-            degenerate: false,
+            ..super::super::LogRow::at_rest(t)
         }
     }
 

@@ -65,6 +65,37 @@ pub struct LogRow {
     pub degenerate: bool,
 }
 
+#[cfg(test)]
+impl LogRow {
+    /// A row at time t with every other field zero: the base of the tests' synthetic logs.
+    pub(crate) fn at_rest(t: f64) -> Self {
+        LogRow {
+            t,
+            p: [0.0; 3],
+            v: [0.0; 3],
+            rotation_vector: [0.0; 3],
+            omega: [0.0; 3],
+            e_p: [0.0; 3],
+            e_r: [0.0; 3],
+            psi: 0.0,
+            u_commanded: [0.0; MAX_ROTORS],
+            u: [0.0; MAX_ROTORS],
+            thrust: [0.0; MAX_ROTORS],
+            saturated_low: 0,
+            saturated_high: 0,
+            f_r: [0.0; 3],
+            spurious_force: [0.0; 3],
+            misalignment: [0.0; 3],
+            omega_d: [0.0; 3],
+            heading_projection: 0.0,
+            v1: 0.0,
+            v2: 0.0,
+            lyapunov: 0.0,
+            degenerate: false,
+        }
+    }
+}
+
 /// A validated scenario, ready to run.
 #[derive(Clone, Debug)]
 pub struct Simulator {

@@ -427,3 +427,29 @@ impl SummaryBuilder {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulation::{LogRow, Scenario, Simulator};
+
+    /// A step counts as an increase of V only above its relative rounding floor 1e-12 (1 + |V|): at
+    /// V = 100 a rise of 1e-11 (1e-13 V) is rounding, a rise of 1e-9 is an increase.
+    #[test]
+    fn a_rise_of_v_counts_only_above_its_relative_rounding_floor() {
+        let sim = Simulator::new(&Scenario::builtin("7.3.1").unwrap()).unwrap();
+        let mut b = SummaryBuilder::new(&sim, 3);
+        let u = RotorVector::zeros();
+        for (k, v) in [100.0, 100.0 + 1e-11, 100.0 + 1e-11 + 1e-9]
+            .into_iter()
+            .enumerate()
+        {
+            let row = LogRow {
+                lyapunov: v,
+                ..LogRow::at_rest(k as f64 * 0.002)
+            };
+            b.push(&row, &u);
+        }
+        assert_eq!(b.finish().lyapunov.increasing_steps, 1);
+    }
+}
