@@ -235,6 +235,21 @@ mod tests {
     #[test]
     fn log_inverts_exp_to_relative_accuracy_at_tiny_angles() {
         let xi = Vector3::new(3e-14, -4e-14, 1.2e-13);
-        assert_relative_eq!(log_so3(&exp_so3(&xi)), xi, max_relative = 1e-9);
+        // epsilon = 0: approx's default absolute epsilon (2.2e-16) would pass any entry of this size.
+        assert_relative_eq!(
+            log_so3(&exp_so3(&xi)),
+            xi,
+            epsilon = 0.0,
+            max_relative = 1e-9
+        );
+        // Just below the series' switch (θ ≈ 8.8e-13 < 1e-12): θ/sin θ = 1 + θ²/6 to rounding, so
+        // the round trip holds to 1e-14 (a series off by a term of order θ would miss it by 3e-13).
+        let xi = Vector3::new(3e-13, -4e-13, 7.2e-13);
+        assert_relative_eq!(
+            log_so3(&exp_so3(&xi)),
+            xi,
+            epsilon = 0.0,
+            max_relative = 1e-14
+        );
     }
 }
