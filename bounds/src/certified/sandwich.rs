@@ -522,6 +522,30 @@ mod tests {
         assert_eq!(mids(&realize_v1(&c, &x)), x.to_vec());
     }
 
+    /// (6.57)'s realize map: the four norms (‖e_p‖, ‖v‖, ‖e_R‖, ‖ω‖) scaled by one factor until the
+    /// binding limit of 𝒟 is at 0.99, the other coordinates kept, and t set to its true value
+    /// (φ − ½)/q at the scaled ‖e_R‖ (φ = 1/(1 + √(1 − ‖e_R‖²)), q = ψ/(2(2 − ψ))).
+    #[test]
+    fn the_657_counterexample_is_scaled_into_the_domain() {
+        let c = Consts::from_analysis(&thesis_analysis());
+        let lims = [c.ep_max, f64::INFINITY, er_max_f64(&c), c.omega_max];
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
+        let q = c.psi / (2.0 * (2.0 - c.psi));
+        for (k, big) in [(0usize, 7.0), (2, 3.0), (3, 50.0)] {
+            let mut x = vec![0.0, 0.5, 0.0, 0.0, 0.3, 0.2, 0.1, -0.4, 0.6, 0.9];
+            for i in [0, 2, 3] {
+                x[i] = if i == k { big } else { 0.01 } * lims[i];
+            }
+            let y = mids(&realize_v(&c, &x));
+            let s = y[0] / x[0];
+            assert!(s < 1.0 && close(y[k], 0.99 * lims[k]), "{k}: {y:?}");
+            assert!((0..4).all(|i| close(y[i], s * x[i])), "{k}: {y:?}");
+            assert_eq!(y[4..9], x[4..9]);
+            let phi = 1.0 / (1.0 + (1.0 - y[2] * y[2]).sqrt());
+            assert!((y[9] - (phi - 0.5) / q).abs() < 1e-12, "{k}: {y:?}");
+        }
+    }
+
     /// The Cauchy–Schwarz forms state the printed inequalities: their margins (proved forms) and
     /// their sides (weakened controls) against an independent f64 transcription, at random points.
     #[test]

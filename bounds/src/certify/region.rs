@@ -407,6 +407,42 @@ mod tests {
         assert!((min_norm_sq(&off) - 48.0).abs() <= 1e-12);
     }
 
+    /// ‖h(0)‖ bounded above: at least the f64 residual, and at rounding level (the chart is centred
+    /// at the f64 equilibrium, so h(0) is 0 up to rounding — the ρ of the certificate rests on it).
+    #[test]
+    fn the_residual_bound_is_above_the_f64_residual_and_at_rounding_level() {
+        let (chart, lt, _) = crate::certify::test_support::thesis_setup([1.0; 4]);
+        let w = Whitened { chart: &chart, lt };
+        let bound = residual_norm(&w).expect("h(0) enclosed");
+        let f64_norm = w.h(&nalgebra::SVector::zeros()).norm();
+        assert!(bound >= f64_norm && bound < 1e-9, "{bound} vs {f64_norm}");
+    }
+
+    /// `max_boxes` is "at most this many boxes are examined": a level closes with exactly the
+    /// budget its partition examined, and not with one box less.
+    #[test]
+    fn a_level_closes_with_exactly_the_boxes_it_examines() {
+        let (chart, lt, lambda) = crate::certify::test_support::thesis_setup([1.0; 4]);
+        let w = Whitened { chart: &chart, lt };
+        let mut opts = RegionOptions {
+            lambda,
+            t_splits: vec![0.0, 1.0],
+            max_boxes: 200,
+            max_depth: 40,
+            bisection_steps: 0,
+            split: SplitRule::Widest,
+            second_order: false,
+        };
+        // Near hover the root cube closes on its own (one box): the budget boundary is 1.
+        let c = 1e-8;
+        let r = certify_level(&w, c, &opts, &|_| {}).expect("closes near hover");
+        opts.max_boxes = r.boxes_examined;
+        let again = certify_level(&w, c, &opts, &|_| {}).expect("closes within its own count");
+        assert_eq!(again.leaves, r.leaves);
+        opts.max_boxes -= 1;
+        assert!(certify_level(&w, c, &opts, &|_| {}).is_none());
+    }
+
     #[test]
     fn split_side_maximises_width_times_weight() {
         // Side 0 is twice as wide as side 5, but side 5's weight is four times larger.

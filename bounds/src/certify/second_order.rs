@@ -179,6 +179,41 @@ mod tests {
         );
     }
 
+    /// On Y ∩ {‖y‖ ≤ r} the mean-value matrix is within O(r) of A (Taylor: |M_ij − A_ij| ≤
+    /// ½ r max‖D²h_i‖), so the Cauchy–Schwarz clip must shrink the enclosure to A as r → 0 even on a
+    /// box that reaches far beyond the ball.
+    #[test]
+    fn the_centred_enclosure_shrinks_to_a_with_the_ball_radius() {
+        let (chart, lt, _) = thesis_setup([1.0; 4]);
+        let w = Whitened { chart: &chart, lt };
+        let hl = HessLoop::new(&w).unwrap();
+        let y = cube(0.02);
+        let t = [0.0, 0.5, 1.0];
+        let spread = |m: &IntervalMatrix| {
+            let mut s = 0.0f64;
+            for i in 0..12 {
+                for j in 0..12 {
+                    let (e, a) = (m[i][j], hl.a[i][j]);
+                    s = s.max((e.sup() - a.inf()).max(a.sup() - e.inf()));
+                }
+            }
+            s
+        };
+        let full = centred_mean_value_jacobian(&hl, &y, &t, ball_radius(&y, 1.0)).unwrap();
+        let tiny = centred_mean_value_jacobian(&hl, &y, &t, 1e-9).unwrap();
+        assert!(
+            spread(&tiny) <= 1e-6 * spread(&full),
+            "{} vs {}",
+            spread(&tiny),
+            spread(&full)
+        );
+        for i in 0..12 {
+            for j in 0..12 {
+                assert!(hl.a[i][j].subset(tiny[i][j]), "({i}, {j})");
+            }
+        }
+    }
+
     /// Negative control: λ far beyond the decay the loop has gives no margin on any box.
     #[test]
     fn no_margin_is_proved_for_an_excessive_decay_rate() {

@@ -236,3 +236,20 @@ fn the_certificate_does_not_depend_on_the_thread_count() {
         "the certificate differs between 1 and 3 threads"
     );
 }
+
+/// `CertifyOptions::audit` is [`CertifyOptions::small`] with Q searched, nothing else (its doc, and
+/// what keeps the audit's certify step at about a second: the default budget is 60× larger and
+/// samples a level besides).
+#[test]
+fn the_audit_options_are_the_small_budget_with_q_searched() {
+    let (audit, small) = (CertifyOptions::audit(), CertifyOptions::small());
+    assert!(audit.search_q && !small.search_q);
+    assert_eq!(audit.region, small.region);
+    assert_eq!(audit.region.max_boxes, 64);
+    assert!(audit.sampling.is_none());
+    assert_eq!(audit.q_diagonal, small.q_diagonal);
+    assert_eq!(
+        (audit.lambda_fraction, audit.shift_fraction),
+        (small.lambda_fraction, small.shift_fraction)
+    );
+}

@@ -142,6 +142,19 @@ mod tests {
         assert!((flat - s1).abs() > 0.1, "{flat} vs {s1}");
     }
 
+    /// The proxy's λ is the decay V must show: demanding a faster one (a larger λ fraction) shrinks
+    /// the predicted region, never enlarges it — with and without the shift α.
+    #[test]
+    fn a_faster_demanded_decay_lowers_the_score() {
+        let (chart, a) = thesis_loop();
+        let q = q_of_blocks([1.0, 7.499, 1000.0, 133.35]);
+        for shift in [0.0, 0.5] {
+            let at = |lf: f64| score(&chart, &a, &q, shift, lf).expect("a score");
+            let (none, half) = (at(0.0), at(0.5));
+            assert!(half < none, "shift {shift}: {half} ≥ {none}");
+        }
+    }
+
     #[test]
     fn search_q_is_at_least_as_good_as_every_grid_point() {
         let (chart, a) = thesis_loop();

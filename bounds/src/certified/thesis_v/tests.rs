@@ -95,6 +95,17 @@ fn thesis_v_decreases_near_hover_only_with_a_weight() {
     // containing the f64 admissible box.
     assert_eq!(v.witness_admissible, Some(true));
     let (_, f64_box) = thesis();
+    // Both boxes are the outer box of the enclosure itself (not the f64 box, which it contains
+    // strictly: the f64 ends carry no rounding guarantee).
+    let e = v
+        .admissible_enclosure
+        .as_ref()
+        .expect("(6.8)–(6.10) enclosed");
+    let (c1, c2) = e.outer();
+    assert!(c1.1 > f64_box.c1.1 && c2.0 < f64_box.c2.0 && c2.1 > f64_box.c2.1);
+    for b in [v.kappa_one_box, v.admissible] {
+        assert_eq!((b.c1, b.c2), (c1, c2));
+    }
     for b in [v.kappa_one_box, v.admissible] {
         assert!(b.c1.0 == 0.0 && b.c1.1 >= f64_box.c1.1);
         assert!(b.c2.0 <= f64_box.c2.0 && b.c2.1 >= f64_box.c2.1);
@@ -236,4 +247,56 @@ fn the_search_examines_every_corner_of_the_box() {
             }
         }
     }
+}
+
+/// The verdict's predicates name its variant (each true for exactly one of the three), so the
+/// callers that branch on them (the audit's κ verdicts, the negative controls) read what was decided.
+#[test]
+fn the_verdict_predicates_name_the_variant() {
+    let feasible = LmiVerdict::Feasible(FeasiblePoint {
+        c1: 0.1,
+        c2: 0.2,
+        kappa: 3.0,
+        lambda_min_p: 1.0,
+        lambda_max_vdot_form: -1.0,
+        p_pivot: 0.5,
+        vdot_pivot: 0.5,
+    });
+    let infeasible = LmiVerdict::Infeasible(Infeasibility {
+        directions: Vec::new(),
+        certified_sup: -1.0,
+        best_margin: -0.5,
+        best: (0.1, 0.2, 1.0),
+    });
+    let neither = LmiVerdict::Inconclusive {
+        best: (0.1, 0.2, 1.0),
+        best_margin: 0.0,
+        why: String::new(),
+    };
+    assert!(feasible.is_feasible() && !feasible.is_infeasible());
+    assert!(!infeasible.is_feasible() && infeasible.is_infeasible());
+    assert!(!neither.is_feasible() && !neither.is_infeasible());
+}
+
+/// A Farkas sum that is only ≤ 0 certifies nothing: for the zero LMI (P_V = 0 and A = 0, so
+/// Σ w_i u_iᵀM_i(y)u_i is exactly 0 at every vertex) `decide` must answer Inconclusive — the same
+/// rule the negative controls apply to a tampered certificate (sup ≥ 0 rejects), and the
+/// certificate's own statement (certified_sup < 0).
+#[test]
+fn a_farkas_sum_of_exactly_zero_is_no_certificate() {
+    let zero = || IMat::from_fn(12, |_, _| point(0.0));
+    let lmi = HoverLmi {
+        h: [M12::zeros(); 4],
+        a: M12::zeros(),
+        h_enc: [zero(), zero(), zero(), zero()],
+        a_enc: zero(),
+    };
+    let b = AdmissibleBox {
+        c1: (0.0, 1.0),
+        c2: (0.0, 1.0),
+        kappa: (1.0, 1.0),
+        c2_source: "test",
+    };
+    let v = decide(&lmi, &b);
+    assert!(matches!(v, LmiVerdict::Inconclusive { .. }), "{:?}", v);
 }

@@ -72,6 +72,22 @@ fn ray_boxes_tile_each_face_root() {
     assert_eq!((s.inf(), s.sup()), (0.5, 1.0));
 }
 
+/// The 24 face roots are the 24 faces of the cube: face 2d + 1 is z_d = +1, face 2d is z_d = −1
+/// (the other sides [−1, 1], s ∈ [0, R]); with a sign lost, the faces z_d = −1 would be missing and
+/// half of the directions never examined.
+#[test]
+fn each_face_root_is_its_own_face_of_the_cube() {
+    for face in 0..24u8 {
+        let (z, s) = ray_box(2.0, face, &[]);
+        let (d, sign) = ((face / 2) as usize, if face % 2 == 1 { 1.0 } else { -1.0 });
+        for (i, zi) in z.iter().enumerate() {
+            let want = if i == d { (sign, sign) } else { (-1.0, 1.0) };
+            assert_eq!((zi.inf(), zi.sup()), want, "face {face}, side {i}");
+        }
+        assert_eq!((s.inf(), s.sup()), (0.0, 2.0));
+    }
+}
+
 /// A [`HoverForm`] that makes the second-order bound useless (S = 10⁹ I, μ₀ = −10⁹: every term of
 /// [`quadratic_upper`] is ≥ 10⁹ on a face box, where ‖z‖ ≥ 1), so that [`ray_margin`] is decided by
 /// the first-order (mean-value) bound alone.
@@ -159,4 +175,37 @@ fn the_ray_search_closes_near_hover_within_its_budget_and_stops_beyond() {
     // The level search brackets up from 1e-8 by ×4 and keeps the largest level that closed.
     let best = largest_ray_level(&rs, 1e-8, &opts, &ray, &|_| {}).expect("a level closes");
     assert!(best.c >= 1e-8 && best.c < 1e-4, "c {}", best.c);
+}
+
+/// `max_depth` is "at most this many halvings from the root": at c = 1.6e-6 (above the level at
+/// which every face root closes unsplit, ≈ 1.3e-6) the partition needs a few splits; the search
+/// closes with the cap at its deepest leaf and not with one halving less.
+#[test]
+fn a_ray_level_closes_within_its_depth_cap_and_not_below() {
+    let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
+    let w = Whitened { chart: &chart, lt };
+    let rs = RaySetup::new(&w, lambda).unwrap();
+    let mut opts = RegionOptions {
+        lambda,
+        t_splits: vec![0.0, 0.5, 1.0],
+        max_boxes: 200,
+        max_depth: 60,
+        bisection_steps: 0,
+        split: Default::default(),
+        second_order: false,
+    };
+    let ray = RayOptions::default();
+    let c = 1.6e-6;
+    let r = certify_rays(&rs, c, &opts, &ray, &|_| {}).expect("closes with splits");
+    let deepest = r.leaves.iter().map(|l| l.path.len()).max().unwrap();
+    assert!(
+        deepest > 0 && r.leaves.len() > 24,
+        "{deepest}, {}",
+        r.leaves.len()
+    );
+    opts.max_depth = deepest;
+    let capped = certify_rays(&rs, c, &opts, &ray, &|_| {}).expect("closes at its own depth");
+    assert_eq!(capped.leaves, r.leaves);
+    opts.max_depth = deepest - 1;
+    assert!(certify_rays(&rs, c, &opts, &ray, &|_| {}).is_none());
 }
