@@ -679,73 +679,84 @@ mod tests {
     /// taken off the unit square, where a wrong power of ‖z‖ cannot hide behind ‖z‖ = 1.
     #[test]
     fn the_difference_form_fallbacks_enclose_the_gaps() {
-        let c = Consts::from_analysis(&thesis_analysis());
-        // A zero of f in [lo, hi] by bisection, if f changes sign on a grid of 2000 steps.
-        let zero = |f: &dyn Fn(f64) -> f64, lo: f64, hi: f64| -> Option<f64> {
-            let n = 2000;
-            let at = |k: usize| lo + (hi - lo) * k as f64 / n as f64;
-            let k = (0..n).find(|&k| f(at(k)).signum() != f(at(k + 1)).signum())?;
-            let (mut a, mut b) = (at(k), at(k + 1));
-            for _ in 0..80 {
-                let m = 0.5 * (a + b);
-                if f(m).signum() == f(a).signum() {
-                    a = m
-                } else {
-                    b = m
-                }
-            }
-            Some(0.5 * (a + b))
-        };
-        let w2_12 = |c2: f64| w_matrices::<f64>(&c, 0.1, c2).2[1];
-        let q_of = |c1: f64, c2: f64| {
-            let wt = w_matrices::<f64>(&c, c1, c2).1;
-            wt[0] * wt[2] + wt[1] * wt[3]
-        };
-        // (c1, c2, the one widened into a box across the zero: 4 = c1, 5 = c2).
-        let mut centres = vec![(0.0, 0.2, 4usize)];
-        centres.extend(zero(&w2_12, -100.0, 100.0).map(|c2| (0.1, c2, 5)));
-        for c2 in [0.0, 0.2, -1.0] {
-            centres.extend(zero(&|c1| q_of(c1, c2), -100.0, 100.0).map(|c1| (c1, c2, 4)));
-        }
-        let zs = [
-            [2.0, 3.0, 0.5, 4.0],
-            [0.3, 0.2, 3.0, 0.1],
-            [5.0, 0.5, 0.2, 6.0],
-            [1.0, 0.5, 0.5, 1.0],
-        ];
-        let mut rng = ChaCha8Rng::seed_from_u64(310);
+        let thesis = Consts::from_analysis(&thesis_analysis());
+        // And a light vehicle (m = 0.5 kg), where W1's off-diagonal is large against its diagonal:
+        // with the thesis's m = 3 kg no interval of the W1 gap can tell a misplaced ‖z‖ factor.
+        let light = Consts { m: 0.5, ..thesis };
         let mut exercised = [false; 3];
-        for &(c1, c2, widen) in &centres {
-            for (eps, below) in [(1e-2, 1e-2), (1e-2, 1.0), (1e-4, 1e-2), (1e-4, 100.0)] {
-                let mut ends = [(c1, c1), (c2, c2)];
-                let m = ends[widen - 4].0;
-                let r = eps * m.abs().max(1.0);
-                ends[widen - 4] = (m - below * r, m + r);
-                let [r1, r2] = ends;
-                let (w1, wt, w2) = w_matrices(&c, span(r1.0, r1.1), span(r2.0, r2.1));
-                let q = wt[0] * wt[2] + wt[1] * wt[3];
-                let undecided = [w1[1], q, w2[1]].map(|v| v.sign_of().is_none());
-                for (e, u) in exercised.iter_mut().zip(undecided) {
-                    *e |= u;
+        for c in [thesis, light] {
+            // A zero of f in [lo, hi] by bisection, if f changes sign on a grid of 2000 steps.
+            let zero = |f: &dyn Fn(f64) -> f64, lo: f64, hi: f64| -> Option<f64> {
+                let n = 2000;
+                let at = |k: usize| lo + (hi - lo) * k as f64 / n as f64;
+                let k = (0..n).find(|&k| f(at(k)).signum() != f(at(k + 1)).signum())?;
+                let (mut a, mut b) = (at(k), at(k + 1));
+                for _ in 0..80 {
+                    let m = 0.5 * (a + b);
+                    if f(m).signum() == f(a).signum() {
+                        a = m
+                    } else {
+                        b = m
+                    }
                 }
-                for z in zs {
-                    let iv: Vec<inari::Interval> = z
-                        .iter()
-                        .map(|&v| span(v, v))
-                        .chain([span(r1.0, r1.1), span(r2.0, r2.1)])
-                        .collect();
-                    let gi = vdot_gaps(&c, &iv);
-                    for k in 0..12 {
-                        let t = if k < 2 { k as f64 } else { rng.random::<f64>() };
-                        let (p1, p2) = (r1.0 + (r1.1 - r1.0) * t, r2.0 + (r2.1 - r2.0) * t);
-                        let gf = vdot_gaps::<f64>(&c, &[z[0], z[1], z[2], z[3], p1, p2]);
-                        for g in 0..3 {
-                            assert!(
-                                gi[g].contains(gf[g]),
-                                "gap {g} at c1 {p1}, c2 {p2}, z {z:?}: {} ∉ {:?} (undecided {undecided:?})",
-                                gf[g],
-                                gi[g]
-                            );
+                Some(0.5 * (a + b))
+            };
+            let w2_12 = |c2: f64| w_matrices::<f64>(&c, 0.1, c2).2[1];
+            let q_of = |c1: f64, c2: f64| {
+                let wt = w_matrices::<f64>(&c, c1, c2).1;
+                wt[0] * wt[2] + wt[1] * wt[3]
+            };
+            // (c1, c2, the one widened into a box across the zero: 4 = c1, 5 = c2).
+            let mut centres = vec![(0.0, 0.2, 4usize)];
+            centres.extend(zero(&w2_12, -100.0, 100.0).map(|c2| (0.1, c2, 5)));
+            for c2 in [0.0, 0.2, -1.0] {
+                centres.extend(zero(&|c1| q_of(c1, c2), -100.0, 100.0).map(|c1| (c1, c2, 4)));
+            }
+            let zs = [
+                [2.0, 3.0, 0.5, 4.0],
+                [0.3, 0.2, 3.0, 0.1],
+                [5.0, 0.5, 0.2, 6.0],
+                [1.0, 0.5, 0.5, 1.0],
+            ];
+            let mut rng = ChaCha8Rng::seed_from_u64(310);
+            for &(c1, c2, widen) in &centres {
+                for (eps, below) in [
+                    (1.0, 1.0),
+                    (1e-2, 1e-2),
+                    (1e-2, 1.0),
+                    (1e-4, 1e-2),
+                    (1e-4, 100.0),
+                ] {
+                    let mut ends = [(c1, c1), (c2, c2)];
+                    let m = ends[widen - 4].0;
+                    let r = eps * m.abs().max(1.0);
+                    ends[widen - 4] = (m - below * r, m + r);
+                    let [r1, r2] = ends;
+                    let (w1, wt, w2) = w_matrices(&c, span(r1.0, r1.1), span(r2.0, r2.1));
+                    let q = wt[0] * wt[2] + wt[1] * wt[3];
+                    let undecided = [w1[1], q, w2[1]].map(|v| v.sign_of().is_none());
+                    for (e, u) in exercised.iter_mut().zip(undecided) {
+                        *e |= u;
+                    }
+                    for z in zs {
+                        let iv: Vec<inari::Interval> = z
+                            .iter()
+                            .map(|&v| span(v, v))
+                            .chain([span(r1.0, r1.1), span(r2.0, r2.1)])
+                            .collect();
+                        let gi = vdot_gaps(&c, &iv);
+                        for k in 0..12 {
+                            let t = if k < 2 { k as f64 } else { rng.random::<f64>() };
+                            let (p1, p2) = (r1.0 + (r1.1 - r1.0) * t, r2.0 + (r2.1 - r2.0) * t);
+                            let gf = vdot_gaps::<f64>(&c, &[z[0], z[1], z[2], z[3], p1, p2]);
+                            for g in 0..3 {
+                                assert!(
+                                    gi[g].contains(gf[g]),
+                                    "gap {g} at c1 {p1}, c2 {p2}, z {z:?}: {} ∉ {:?} (undecided {undecided:?})",
+                                    gf[g],
+                                    gi[g]
+                                );
+                            }
                         }
                     }
                 }
