@@ -221,6 +221,23 @@ mod tests {
     use super::*;
     use crate::test_support::thesis_analysis;
 
+    /// `is_admissible` is true for `Admissible` only: a failed search (`NotFound`) or a
+    /// certificate against (`CertifiedNot`, `NoC1`, `NoC2`) is never reported as admissible, and an
+    /// admissible verdict is never hidden (the JSON report's `admissible` field reads it).
+    #[test]
+    fn only_admissible_is_admissible() {
+        use Admissibility::*;
+        for (a, want) in [
+            (Admissible, true),
+            (NoC1, false),
+            (NoC2, false),
+            (CertifiedNot, false),
+            (NotFound, false),
+        ] {
+            assert_eq!(a.is_admissible(), want, "{a:?}");
+        }
+    }
+
     #[test]
     fn thesis_report_has_the_expected_verdicts() {
         let an = thesis_analysis();

@@ -130,6 +130,56 @@ mod tests {
         assert!(a == 0.0 && b >= c1 && c <= c2.lower && d >= c2.upper);
     }
 
+    /// Over random plants, gains and parameters (seeded), wherever both are decided the enclosures
+    /// contain the f64 ends of `Analysis::{c1_interval, c2_interval}` and are thin: every term of
+    /// the min in (6.8), (6.9)–(6.10) is transcribed right, not only the ones active at the thesis
+    /// numbers (there the det W1 bound of c1 and c_{2,+} decide).
+    #[test]
+    fn the_enclosures_contain_the_f64_intervals_over_random_analyses() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(52);
+        let mut decided = 0;
+        for _ in 0..400 {
+            let mut an = thesis();
+            let mut log_uniform = |lo: f64, hi: f64| 10f64.powf(rng.random_range(lo..hi));
+            an.plant.mass = log_uniform(-1.0, 2.0);
+            an.plant.j_min = log_uniform(-3.0, -1.0);
+            an.plant.j_max = an.plant.j_min * log_uniform(0.0, 1.0);
+            an.plant.gamma = log_uniform(-2.0, 1.0);
+            an.gains.kp = log_uniform(-2.0, 2.5);
+            an.gains.kv = log_uniform(-2.0, 2.5);
+            an.gains.kr = log_uniform(-2.0, 2.0);
+            an.gains.kw = log_uniform(-2.0, 2.0);
+            an.params.psi = log_uniform(-3.0, -0.05);
+            an.params.omega_max = log_uniform(-3.0, 0.0);
+            an.params.delta = 0.5 * log_uniform(-3.0, 0.0);
+            let (Some(e), Ok(c1), Ok(c2)) = (
+                AdmissibleEnclosure::of(&an),
+                an.c1_interval(),
+                an.c2_interval(W2Variant::Printed),
+            ) else {
+                continue;
+            };
+            decided += 1;
+            let ends = [
+                (e.c1_max, c1.upper),
+                (e.c2_min, c2.lower),
+                (e.c2_max, c2.upper),
+            ];
+            for ((lo, hi), x) in ends {
+                let tol = 1e-12 * (1.0 + x.abs());
+                assert!(
+                    lo <= x && x <= hi && hi - lo < tol,
+                    "{x} vs [{lo}, {hi}]: {an:?}"
+                );
+            }
+        }
+        assert!(
+            decided > 40,
+            "the sweep must reach decided enclosures ({decided})"
+        );
+    }
+
     /// Negative controls: points on or past the ends are not certainly inside.
     #[test]
     fn points_at_or_past_the_ends_are_refused() {

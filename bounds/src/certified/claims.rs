@@ -583,6 +583,57 @@ mod tests {
         }
     }
 
+    /// (6.15)–(6.17) reduced: V = V1 + V2 at a full state (vectors e_p, v, e_R, ω ∈ ℝ³, J diagonal,
+    /// Ψ = φ‖e_R‖²) equals `v_reduced` at its norms, the cosines s1 = cos∠(e_p, v), s2 = cos∠(e_R, ω),
+    /// the Rayleigh quotient j of J at ω and φ; and the V region spans every such cosine and
+    /// quotient (s1, s2 ∈ [−1, 1], j ∈ [λ_min(J), λ_max(J)]), so the relaxed claims cover the state.
+    #[test]
+    fn the_reduced_v_is_v_at_a_full_state_and_its_region_spans_the_cosines() {
+        let c = Consts::from_analysis(&thesis_analysis());
+        let mut rng = ChaCha8Rng::seed_from_u64(101);
+        let mut vec3 = || nalgebra::Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let jd = nalgebra::Vector3::new(c.j_min, 0.5 * (c.j_min + c.j_max), c.j_max);
+        let region = v_region(&c);
+        for k in 0..50 {
+            let (ep, v, er, w) = (vec3(), vec3(), 0.3 * vec3(), vec3());
+            // Parallel and antiparallel pairs too: the cosines ±1.
+            let v = match k {
+                0 => ep * 2.0,
+                1 => -ep,
+                _ => v,
+            };
+            let (c1, c2, phi) = (0.2, 0.15, 0.6);
+            let jw = nalgebra::Vector3::from_fn(|i, _| jd[i] * w[i]);
+            let v1 =
+                0.5 * c.kp * ep.norm_squared() + 0.5 * c.m * v.norm_squared() + c1 * ep.dot(&v);
+            let v2 = 0.5 * w.dot(&jw) + c.kr * phi * er.norm_squared() + c2 * er.dot(&w);
+            let s1 = ep.dot(&v) / (ep.norm() * v.norm());
+            let s2 = er.dot(&w) / (er.norm() * w.norm());
+            let j = w.dot(&jw) / w.norm_squared();
+            let x = [
+                ep.norm(),
+                v.norm(),
+                er.norm(),
+                w.norm(),
+                c1,
+                c2,
+                s1,
+                s2,
+                j,
+                phi,
+            ];
+            let reduced = v_reduced::<f64>(&c, &x);
+            assert!(
+                (reduced - (v1 + v2)).abs() <= 1e-12 * (v1 + v2).abs().max(1.0),
+                "{k}"
+            );
+            for b in &region {
+                let within = |i: usize, t: f64| b[i].0 - 1e-12 <= t && t <= b[i].1 + 1e-12;
+                assert!(within(6, s1) && within(7, s2) && within(8, j), "{k}: {b:?}");
+            }
+        }
+    }
+
     /// A counterexample of a relaxed V form is scaled into 𝒟 (‖e_p‖ ≤ e_p^max, ‖e_R‖ ≤ e_R^max,
     /// ‖ω‖ ≤ ω^max) with the binding limit at 0.99, and φ is its true value at the scaled ‖e_R‖.
     #[test]

@@ -549,6 +549,21 @@ fn extras(s: &mut String, r: &GainsReport) {
 mod tests {
     use super::*;
 
+    /// Each (6.8) bound is named in symbols with its App. E label (the report's "active bound" and
+    /// the JSON `formula` print these words); the three are distinct.
+    #[test]
+    fn each_c1_bound_is_named_with_its_label() {
+        let words = [
+            (C1Bound::SqrtMassKp, "√(m k_p)", "(E.1)"),
+            (C1Bound::VelocityDiagonal, "k_v (1 − e_R^max)", "(E.2)"),
+            (C1Bound::DetW1, "det W1 > 0", "(E.2)"),
+        ];
+        for (b, symbols, label) in words {
+            let w = c1_bound_words(b);
+            assert!(w.starts_with(symbols) && w.ends_with(label), "{b:?}: {w:?}");
+        }
+    }
+
     #[test]
     fn significant_digits() {
         assert_eq!(sig(0.10000001185500021, 6), "0.1");
