@@ -383,4 +383,50 @@ mod tests {
         assert_eq!(r.reproducing().count(), 0);
         assert!(r.nearest.is_some());
     }
+
+    /// Round trip: the (δ, ω^max) that give an interval are among the solutions `solve_c2` finds
+    /// for it — δ of either sign (the grid spans δ ∈ (−1, 1)), the printed and the re-derived W2,
+    /// and, on gains where the interval exists there (k_v = 10⁻⁴), the grid's last corner
+    /// (δ, ω^max) = (0.99, 10³), where the local-minimum test meets the grid's edges.
+    #[test]
+    fn solve_c2_recovers_the_parameters_that_give_a_target() {
+        let slow_kv = Gains {
+            kv: 1e-4,
+            kw: 1.0,
+            ..Gains::THESIS
+        };
+        let cases = [
+            (Gains::THESIS, 0.01, 0.1),
+            (Gains::THESIS, 0.05, 0.5),
+            (Gains::THESIS, 0.2, 0.2),
+            (Gains::THESIS, 0.1, 1.0),
+            (Gains::THESIS, -0.5, 0.3),
+            (slow_kv, 0.99, 1e3),
+            (slow_kv, 0.5, 10.0),
+        ];
+        let mut recovered = 0;
+        for variant in [W2Variant::Printed, W2Variant::Rederived] {
+            for (gains, delta, omega_max) in cases {
+                let params = AnalysisParams {
+                    psi: 0.5,
+                    delta,
+                    omega_max,
+                    ep_max: 1.0,
+                };
+                let an = Analysis::new(thesis_plant(), gains, params);
+                let Ok(iv) = an.c2_interval(variant) else {
+                    continue;
+                };
+                let r = solve_c2(thesis_plant(), gains, variant, (iv.lower, iv.upper));
+                assert!(
+                    r.solutions.iter().any(|s| (s.delta - delta).abs() < 1e-6
+                        && (s.omega_max / omega_max - 1.0).abs() < 1e-6),
+                    "{variant:?} ({delta}, {omega_max}): {:?}",
+                    r.solutions
+                );
+                recovered += 1;
+            }
+        }
+        assert!(recovered >= 8, "{recovered}");
+    }
 }

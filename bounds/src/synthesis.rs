@@ -362,4 +362,55 @@ mod tests {
             }
         }
     }
+
+    /// The search starts from the best seed-grid point, so it ends no worse than any of them —
+    /// also on gains where a Nelder–Mead run from the centre of the box (u = 0) ends lower than
+    /// the grid's best (two found by a seeded sweep over random gains; the re-derived W2, block
+    /// criterion, κ fixed and free).
+    #[test]
+    fn best_multipliers_beat_the_seed_grid_where_the_centre_start_does_not() {
+        let an = thesis_analysis();
+        let cases = [
+            (
+                Gains {
+                    kp: 0.0339,
+                    kv: 0.818,
+                    kr: 12.52,
+                    kw: 72.45,
+                },
+                false,
+            ),
+            (
+                Gains {
+                    kp: 0.3565,
+                    kv: 25.08,
+                    kr: 12.66,
+                    kw: 37.85,
+                },
+                true,
+            ),
+        ];
+        let v = W2Variant::Rederived;
+        for (gains, free_kappa) in cases {
+            let mut a = an;
+            a.gains = gains;
+            let m = best_multipliers(&a, v, Criterion::Block, free_kappa);
+            let kappas: &[f64] = if free_kappa {
+                &[-0.75, -0.375, 0.0, 0.375, 0.75]
+            } else {
+                &[0.0]
+            };
+            for (c1, c2) in seed_grid(&a) {
+                for &k in kappas {
+                    let kappa = (k * 4.0 * std::f64::consts::LN_10).exp();
+                    let s = admissibility_score(&a, c1, c2, kappa, v, Criterion::Block);
+                    assert!(
+                        s <= m.score + 1e-12,
+                        "{gains:?} ({c1}, {c2}, {kappa}): {s} > {}",
+                        m.score
+                    );
+                }
+            }
+        }
+    }
 }
