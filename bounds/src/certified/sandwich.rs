@@ -546,6 +546,104 @@ mod tests {
         }
     }
 
+    /// The scale factor is ≤ 1 and set by the positive coordinates only: a zero norm (+0 or −0)
+    /// never binds, and one limit exceeded puts that coordinate at 0.99 of its limit.
+    #[test]
+    fn scale_into_is_set_by_the_positive_coordinates_only() {
+        let lim = [(0, 2.0), (1, 3.0), (2, 5.0)];
+        assert_eq!(scale_into(&[0.0, -0.0, 1.0], &lim), 1.0);
+        assert_eq!(scale_into(&[-0.0, 0.0, 0.0], &lim), 1.0);
+        let s = scale_into(&[0.0, -0.0, 10.0], &lim);
+        assert!((s * 10.0 - 0.99 * 5.0).abs() < 1e-15, "{s}");
+    }
+
+    /// (6.57)'s V region: at any state the reduced variables lie in it — s1 = cos∠(e_p, v) and
+    /// s2 = cos∠(e_R, ω) anywhere in [−1, 1] (antiparallel pairs included), u = (j − λ_min(J))/Δ
+    /// and t = (φ − ½)/q in [0, 1] — and `v_reduced` there is V1 + V2 of the full state.
+    #[test]
+    fn the_657_region_holds_every_state_and_v_reduced_is_its_v() {
+        let c = Consts::from_analysis(&thesis_analysis());
+        let mut rng = ChaCha8Rng::seed_from_u64(70);
+        let mut vec3 = || nalgebra::Vector3::<f64>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let jd = nalgebra::Vector3::new(c.j_min, 0.5 * (c.j_min + c.j_max), c.j_max);
+        let q = q_phi::<f64>(&c);
+        let region = v_region(&c);
+        for k in 0..50 {
+            let (ep, v, er, w) = (vec3(), vec3(), 0.3 * vec3(), vec3());
+            let (v, w) = match k {
+                0 => (-ep, -er),
+                1 => (2.0 * ep, 3.0 * er),
+                _ => (v, w),
+            };
+            let (c1, c2) = (0.2, 0.15);
+            let jw = nalgebra::Vector3::from_fn(|i, _| jd[i] * w[i]);
+            let er2 = er.norm_squared();
+            let phi = 1.0 / (1.0 + (1.0 - er2).sqrt());
+            let v1 =
+                0.5 * c.kp * ep.norm_squared() + 0.5 * c.m * v.norm_squared() + c1 * ep.dot(&v);
+            let v2 = 0.5 * w.dot(&jw) + c.kr * phi * er2 + c2 * er.dot(&w);
+            let s1 = ep.dot(&v) / (ep.norm() * v.norm());
+            let s2 = er.dot(&w) / (er.norm() * w.norm());
+            let u = (w.dot(&jw) / w.norm_squared() - c.j_min) / (c.j_max - c.j_min);
+            let t = (phi - 0.5) / q;
+            let x = [
+                ep.norm(),
+                v.norm(),
+                er.norm(),
+                w.norm(),
+                c1,
+                c2,
+                s1,
+                s2,
+                u,
+                t,
+            ];
+            let reduced = v_reduced::<f64>(&c, &x);
+            assert!(
+                (reduced - (v1 + v2)).abs() <= 1e-12 * (v1 + v2).abs().max(1.0),
+                "{k}"
+            );
+            let tol = 1e-12;
+            for b in &region {
+                for (i, y) in [(6, s1), (7, s2), (8, u)] {
+                    assert!(
+                        b[i].0 - tol <= y && y <= b[i].1 + tol,
+                        "{k}: {i} {y} ∉ {:?}",
+                        b[i]
+                    );
+                }
+                // t ≤ 1 needs Ψ ≤ ψ (6.50); these states have ‖e_R‖ ≤ 0.3·√3.
+                assert!(b[9].0 - tol <= t, "{k}: t {t} ∉ {:?}", b[9]);
+            }
+        }
+    }
+
+    /// The 36 (6.44) boxes cover {a on the surface of [−1, 1]³} × {b on it}: each random such pair
+    /// lies in one of them, with one coordinate of a and one of b fixed at ±1 per box.
+    #[test]
+    fn the_cube_face_boxes_cover_both_surfaces() {
+        let boxes = cube_faces_squared(&[(0.0, 1.0)]);
+        assert_eq!(boxes.len(), 36);
+        let mut rng = ChaCha8Rng::seed_from_u64(202);
+        let surface = |rng: &mut ChaCha8Rng| {
+            let mut p: Vec<f64> = (0..3).map(|_| rng.random_range(-1.0..1.0)).collect();
+            p[rng.random_range(0..3)] = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+            p
+        };
+        for _ in 0..200 {
+            let mut x = surface(&mut rng);
+            x.extend(surface(&mut rng));
+            x.push(0.5);
+            let inside =
+                |b: &Vec<(f64, f64)>| x.iter().zip(b).all(|(v, (lo, hi))| lo <= v && v <= hi);
+            assert!(boxes.iter().any(inside), "{x:?}");
+        }
+        for b in &boxes {
+            let fixed = |r: std::ops::Range<usize>| r.filter(|&i| b[i].0 == b[i].1).count();
+            assert_eq!((fixed(0..3), fixed(3..6)), (1, 1), "{b:?}");
+        }
+    }
+
     /// The Cauchy–Schwarz forms state the printed inequalities: their margins (proved forms) and
     /// their sides (weakened controls) against an independent f64 transcription, at random points.
     #[test]
