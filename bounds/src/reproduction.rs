@@ -387,7 +387,8 @@ mod tests {
     /// Round trip: the (δ, ω^max) that give an interval are among the solutions `solve_c2` finds
     /// for it — δ of either sign (the grid spans δ ∈ (−1, 1)), the printed and the re-derived W2,
     /// and, on gains where the interval exists there (k_v = 10⁻⁴), the grid's last corner
-    /// (δ, ω^max) = (0.99, 10³), where the local-minimum test meets the grid's edges.
+    /// (δ, ω^max) = (0.99, 10³), where the local-minimum test meets the grid's edges; and the
+    /// nearest grid point lies next to the solution in δ.
     #[test]
     fn solve_c2_recovers_the_parameters_that_give_a_target() {
         let slow_kv = Gains {
@@ -425,6 +426,14 @@ mod tests {
                     r.solutions
                 );
                 recovered += 1;
+                // The grid's best point is within two δ-steps (2 · 1.98/119) of the solution (its
+                // ω^max is not: the interval is nearly flat along ω^max there).
+                let n = r.nearest.as_ref().expect("a nearest grid point");
+                assert!(
+                    (n.delta - delta).abs() <= 2.0 * 1.98 / 119.0,
+                    "{variant:?} ({delta}, {omega_max}): nearest δ {}",
+                    n.delta
+                );
             }
         }
         assert!(recovered >= 8, "{recovered}");
