@@ -300,3 +300,25 @@ fn a_farkas_sum_of_exactly_zero_is_no_certificate() {
     let v = decide(&lmi, &b);
     assert!(matches!(v, LmiVerdict::Inconclusive { .. }), "{:?}", v);
 }
+
+/// The pending enclosure is each entry ± PENDING_RELATIVE_RADIUS × the largest entry (not of the
+/// entry itself, and not divided by it): with entries up to 10³ the radius is 10⁻⁶ everywhere.
+#[test]
+fn the_pending_enclosure_has_the_relative_radius_of_the_largest_entry() {
+    let m = M12::from_fn(|i, j| {
+        if i == j {
+            1000.0
+        } else {
+            0.5 - (i + j) as f64 * 1e-2
+        }
+    });
+    let e = enclose_pending(&m);
+    let r = PENDING_RELATIVE_RADIUS * 1000.0;
+    for i in 0..12 {
+        for j in 0..12 {
+            let v = e.at(i, j);
+            assert!(v.contains(m[(i, j)] - 0.99 * r) && v.contains(m[(i, j)] + 0.99 * r));
+            assert!(v.wid() <= 2.0 * r * (1.0 + 1e-6), "({i}, {j}): {v:?}");
+        }
+    }
+}
