@@ -114,3 +114,33 @@ impl Certificate {
         serde_json::to_string_pretty(self).expect("serialisable")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `exact` is what the module doc promises the checker: a decimal string that parses back to
+    /// exactly the f64 (bit for bit, the sign of zero and subnormals included), and the shortest
+    /// such ("0.1", not "0.1000000000000000055511151231257827").
+    #[test]
+    fn exact_strings_parse_back_to_the_same_f64() {
+        let xs = [
+            0.0,
+            -0.0,
+            0.1,
+            1.0 / 3.0,
+            -2.5e-300,
+            f64::MIN_POSITIVE / 8.0,
+            1e300,
+            f64::MAX,
+            123456.789,
+        ];
+        for x in xs {
+            let s = exact(x);
+            let back: f64 = s.parse().unwrap_or_else(|e| panic!("{x:e} → {s:?}: {e}"));
+            assert_eq!(back.to_bits(), x.to_bits(), "{x:e} → {s:?}");
+        }
+        assert_eq!(exact(0.1), "0.1");
+        assert_eq!(exact(-0.0), "-0.0");
+    }
+}

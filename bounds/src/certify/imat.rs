@@ -160,4 +160,47 @@ mod tests {
         s2[1][0] = interval(2.0, 2.0).unwrap();
         assert!(negative_definite_margin(&s2).is_none());
     }
+
+    /// Margins at rounding level: the margin returned is one the interval Cholesky of
+    /// −S_c − diag(d) − μI proves (the proof the doc states), not the f64 eigenvalue estimate's
+    /// fraction alone. The 2 × 2 block [[−1, 1 − δ ± ρ], [·, −1]] (the rest −I) has the true margin
+    /// δ − ρ = gap; at gap ≲ 10⁻¹⁵ the first fraction (0.9) of the estimate does not prove and a
+    /// smaller one is returned.
+    #[test]
+    fn a_margin_at_rounding_level_is_one_the_interval_cholesky_proves() {
+        for (rho, gap) in [
+            (0.1, 1e-13),
+            (0.1, 1e-15),
+            (0.1, 3e-16),
+            (0.4, 1e-15),
+            (0.4, 3e-16),
+        ] {
+            let delta: f64 = rho + gap;
+            let s: IntervalMatrix = std::array::from_fn(|i| {
+                std::array::from_fn(|j| match (i, j) {
+                    (0, 1) | (1, 0) => interval(1.0 - delta - rho, 1.0 - delta + rho).unwrap(),
+                    _ if i == j => point(-1.0),
+                    _ => point(0.0),
+                })
+            });
+            let mu = negative_definite_margin(&s).expect("a margin");
+            assert!(mu > 0.0 && mu <= 1.01 * gap, "ρ {rho}, gap {gap}: μ {mu}");
+            let (mid, r) = midpoint_and_radius(&s);
+            let d = radius_diagonal(&r, &perron_vector(&r));
+            let proof: IntervalMatrix = std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    let v = -point(mid[(i, j)]);
+                    if i == j {
+                        v - point(d[i]) - point(mu)
+                    } else {
+                        v
+                    }
+                })
+            });
+            assert!(
+                interval_cholesky_pd(&proof),
+                "ρ {rho}, gap {gap}: μ {mu} not proved"
+            );
+        }
+    }
 }
