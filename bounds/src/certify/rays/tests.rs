@@ -209,3 +209,44 @@ fn a_ray_level_closes_within_its_depth_cap_and_not_below() {
     opts.max_depth = deepest - 1;
     assert!(certify_rays(&rs, c, &opts, &ray, &|_| {}).is_none());
 }
+
+/// `quadratic_upper`'s third bound, −μ₀ min‖z‖² (S ≼ −μ₀I), is what decides on a face box away
+/// from 0 when the off-diagonal of S makes the interval forms loose: S = −I + 0.01 (off the
+/// diagonal), μ₀ = 1 − 0.11, z_d = 1 and the other sides in [0.5, 1], so min‖z‖² = 3.75. The bound
+/// is sound (above zᵀSz at points of the box) and no larger than −μ₀ · 3.75.
+#[test]
+fn the_eigenvalue_bound_decides_on_a_face_box_away_from_zero() {
+    let hf = HoverForm {
+        s: std::array::from_fn(|i| {
+            std::array::from_fn(|j| point(if i == j { -1.0 } else { 0.01 }))
+        }),
+        mu0: 0.89,
+    };
+    let z: [Interval; 12] = std::array::from_fn(|i| {
+        if i == 0 {
+            point(1.0)
+        } else {
+            interval(0.5, 1.0).unwrap()
+        }
+    });
+    let bound = quadratic_upper(&hf, &z);
+    assert!(bound <= -0.89 * 3.75 * (1.0 - 1e-12), "{bound}");
+    for k in 0..64u32 {
+        let x: Vec<f64> = (0..12)
+            .map(|i| {
+                if i == 0 {
+                    1.0
+                } else if (k >> (i % 6)) & 1 == 1 {
+                    1.0
+                } else {
+                    0.5
+                }
+            })
+            .collect();
+        let form: f64 = (0..12)
+            .flat_map(|i| (0..12).map(move |j| (i, j)))
+            .map(|(i, j)| x[i] * x[j] * if i == j { -1.0 } else { 0.01 })
+            .sum();
+        assert!(form <= bound, "{form} > {bound}");
+    }
+}
