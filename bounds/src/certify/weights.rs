@@ -168,6 +168,24 @@ mod tests {
             o.lambda_fraction,
         );
         assert!(again.is_some_and(|s| (s - best).abs() <= 1e-9 * best.abs().max(1.0)));
+        // The pattern search ends where no step of its finest size (⅛ in log₁₀ of q_v, q_η, q_ω)
+        // improves the score: a local maximum on its lattice, not wherever its steps ran out.
+        let lg = [q[1].log10(), q[2].log10(), q[3].log10()];
+        for dim in 0..3 {
+            for sign in [-1.0, 1.0] {
+                let mut t = lg;
+                t[dim] += sign * 0.125;
+                let g = [1.0, 10f64.powf(t[0]), 10f64.powf(t[1]), 10f64.powf(t[2])];
+                let s = score(
+                    &chart,
+                    &a,
+                    &q_of_blocks(g),
+                    o.shift_fraction,
+                    o.lambda_fraction,
+                );
+                assert!(s.is_none_or(|s| s <= best), "{g:?}: {s:?} > {best}");
+            }
+        }
         for i in -2..=2 {
             for j in -2..=2 {
                 for k in -2..=2 {

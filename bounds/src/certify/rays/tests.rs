@@ -250,3 +250,32 @@ fn the_eigenvalue_bound_decides_on_a_face_box_away_from_zero() {
         assert!(form <= bound, "{form} > {bound}");
     }
 }
+
+/// The first-order bound's λ term is λ‖z‖² (G contains +λ‖z‖²): on a thin direction with
+/// ‖z‖² = 1.25 (z_9 = 1, z_10 = ½, the rest 0: a thin box of face 19), asking for decay λ + δ costs
+/// δ · 1.25 of margin, not δ (a direction of norm 1 cannot tell λ‖z‖² from λ/‖z‖²).
+#[test]
+fn the_first_order_bound_pays_lambda_times_the_squared_norm() {
+    let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
+    let w = Whitened { chart: &chart, lt };
+    let jl = JetLoop::new(&w);
+    let hf = first_order_only();
+    let t = [0.0, 0.25, 0.5, 0.75, 1.0];
+    let z: [Interval; 12] = std::array::from_fn(|i| {
+        point(match i {
+            9 => 1.0,
+            10 => 0.5,
+            _ => 0.0,
+        })
+    });
+    let s = interval(0.0, 0.05).unwrap();
+    let mu = ray_margin(&jl, &hf, lambda, &z, s, &t).expect("the first-order bound closes here");
+    let delta = 0.25 * mu / 1.25;
+    let mu_faster = ray_margin(&jl, &hf, lambda + delta, &z, s, &t).expect("still closes");
+    let paid = mu - mu_faster;
+    assert!(
+        (paid - delta * 1.25).abs() <= 1e-9 * mu,
+        "margin {mu} → {mu_faster}: paid {paid}, expected {}",
+        delta * 1.25
+    );
+}
