@@ -234,9 +234,7 @@ fn the_eigenvalue_bound_decides_on_a_face_box_away_from_zero() {
     for k in 0..64u32 {
         let x: Vec<f64> = (0..12)
             .map(|i| {
-                if i == 0 {
-                    1.0
-                } else if (k >> (i % 6)) & 1 == 1 {
+                if i == 0 || (k >> (i % 6)) & 1 == 1 {
                     1.0
                 } else {
                     0.5
