@@ -121,6 +121,21 @@ mod tests {
         assert_eq!(r2.certified, f.holds);
     }
 
+    /// ‖z‖² ≤ V/λ_lo and V decays like e^{−v_rate t}, so the state decays at half V's rate (the
+    /// doc of `state_rate`), whatever the rate's sign (at (0.2, 0.2) the proof fails: λ_q < 0).
+    #[test]
+    fn the_state_rate_is_half_the_v_rate() {
+        let an = thesis_analysis();
+        for crit in [Criterion::Block, Criterion::Final] {
+            let r = an.exponential_rate(0.2, 0.2, W2Variant::Printed, crit);
+            assert!(r.v_rate != 0.0 && r.v_rate.is_finite(), "{r:?}");
+            assert!(
+                (2.0 * r.state_rate - r.v_rate).abs() <= 1e-15 * r.v_rate.abs(),
+                "{r:?}"
+            );
+        }
+    }
+
     #[test]
     fn ep_threshold_and_regions() {
         let an = thesis_analysis();
