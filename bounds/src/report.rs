@@ -250,6 +250,12 @@ mod tests {
         );
         let text = r.render_text();
         assert!(text.contains("(0, 0.346885)"), "{text}");
+        // The App. E identities were checked (exact_points > 0), and the text says so.
+        assert!(!r.appendix_e.is_empty());
+        assert!(
+            text.contains("App. E in exact rational arithmetic"),
+            "{text}"
+        );
         assert!(text.contains("(0.181705, 0.219184)"), "{text}");
         // (6.11) fails for (7.6) under every statement and is certified impossible.
         for v in &r.variants {

@@ -193,6 +193,9 @@ mod tests {
     #[test]
     fn synthesis_is_at_least_as_good_as_its_start() {
         let an = thesis_analysis();
+        // And the search moves: the score is what it climbs (a constant cost would leave every
+        // start where it is).
+        let mut improved = 0;
         for seed in 0..4 {
             let cfg = SynthesisConfig {
                 restarts: 1,
@@ -223,6 +226,7 @@ mod tests {
                 "seed {seed}: {} < start {start}",
                 r.best.score
             );
+            improved += usize::from(r.best.score > start + 1e-6 * start.abs().max(1.0));
             for (g, (lo, hi)) in [
                 r.best_gains.kp,
                 r.best_gains.kv,
@@ -235,6 +239,7 @@ mod tests {
                 assert!(lo * (1.0 - 1e-12) <= g && g <= hi * (1.0 + 1e-12));
             }
         }
+        assert!(improved >= 3, "{improved} of 4 starts improved");
     }
 
     /// With κ free the seed grid spans κ ∈ 10^[−3, 3], and the answer is at least as good.
