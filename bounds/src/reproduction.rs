@@ -438,4 +438,36 @@ mod tests {
         }
         assert!(recovered >= 8, "{recovered}");
     }
+
+    /// The rounding half-widths of a solution are how far (δ, ω^max) move when the target moves
+    /// within its 6-decimal rounding (±5e-7 per end): checked against re-solving at the four
+    /// corner targets (first order, so to within a factor 2), δ and ω^max.
+    #[test]
+    fn rounding_half_widths_are_the_moves_of_the_solution_under_the_targets_rounding() {
+        let t = PRINTED_C2_INTERVAL;
+        let r = solve_c2(thesis_plant(), Gains::THESIS, W2Variant::Printed, t);
+        let s = r.reproducing().next().expect("the printed solution");
+        let (hd, hw) = s.rounding_half_width;
+        let (mut md, mut mw) = (0.0f64, 0.0f64);
+        for (a, b) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
+            let moved = (t.0 + a * 5e-7, t.1 + b * 5e-7);
+            let rm = solve_c2(thesis_plant(), Gains::THESIS, W2Variant::Printed, moved);
+            let near = rm
+                .solutions
+                .iter()
+                .min_by(|x, y| {
+                    (x.delta - s.delta)
+                        .abs()
+                        .total_cmp(&(y.delta - s.delta).abs())
+                })
+                .expect("a solution at the moved target");
+            md = md.max((near.delta - s.delta).abs());
+            mw = mw.max((near.omega_max - s.omega_max).abs());
+        }
+        assert!(hd > 0.5 * md && hd < 2.0 * md, "δ: half {hd} vs moves {md}");
+        assert!(
+            hw > 0.5 * mw && hw < 2.0 * mw,
+            "ω^max: half {hw} vs moves {mw}"
+        );
+    }
 }
