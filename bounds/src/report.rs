@@ -221,6 +221,23 @@ mod tests {
     use super::*;
     use crate::test_support::thesis_analysis;
 
+    /// `is_admissible` is true for `Admissible` only: a failed search (`NotFound`) or a
+    /// certificate against (`CertifiedNot`, `NoC1`, `NoC2`) is never reported as admissible, and an
+    /// admissible verdict is never hidden (the JSON report's `admissible` field reads it).
+    #[test]
+    fn only_admissible_is_admissible() {
+        use Admissibility::*;
+        for (a, want) in [
+            (Admissible, true),
+            (NoC1, false),
+            (NoC2, false),
+            (CertifiedNot, false),
+            (NotFound, false),
+        ] {
+            assert_eq!(a.is_admissible(), want, "{a:?}");
+        }
+    }
+
     #[test]
     fn thesis_report_has_the_expected_verdicts() {
         let an = thesis_analysis();
@@ -233,6 +250,12 @@ mod tests {
         );
         let text = r.render_text();
         assert!(text.contains("(0, 0.346885)"), "{text}");
+        // The App. E identities were checked (exact_points > 0), and the text says so.
+        assert!(!r.appendix_e.is_empty());
+        assert!(
+            text.contains("App. E in exact rational arithmetic"),
+            "{text}"
+        );
         assert!(text.contains("(0.181705, 0.219184)"), "{text}");
         // (6.11) fails for (7.6) under every statement and is certified impossible.
         for v in &r.variants {

@@ -383,4 +383,91 @@ mod tests {
         assert_eq!(r.reproducing().count(), 0);
         assert!(r.nearest.is_some());
     }
+
+    /// Round trip: the (δ, ω^max) that give an interval are among the solutions `solve_c2` finds
+    /// for it — δ of either sign (the grid spans δ ∈ (−1, 1)), the printed and the re-derived W2,
+    /// and, on gains where the interval exists there (k_v = 10⁻⁴), the grid's last corner
+    /// (δ, ω^max) = (0.99, 10³), where the local-minimum test meets the grid's edges; and the
+    /// nearest grid point lies next to the solution in δ.
+    #[test]
+    fn solve_c2_recovers_the_parameters_that_give_a_target() {
+        let slow_kv = Gains {
+            kv: 1e-4,
+            kw: 1.0,
+            ..Gains::THESIS
+        };
+        let cases = [
+            (Gains::THESIS, 0.01, 0.1),
+            (Gains::THESIS, 0.05, 0.5),
+            (Gains::THESIS, 0.2, 0.2),
+            (Gains::THESIS, 0.1, 1.0),
+            (Gains::THESIS, -0.5, 0.3),
+            (slow_kv, 0.99, 1e3),
+            (slow_kv, 0.5, 10.0),
+        ];
+        let mut recovered = 0;
+        for variant in [W2Variant::Printed, W2Variant::Rederived] {
+            for (gains, delta, omega_max) in cases {
+                let params = AnalysisParams {
+                    psi: 0.5,
+                    delta,
+                    omega_max,
+                    ep_max: 1.0,
+                };
+                let an = Analysis::new(thesis_plant(), gains, params);
+                let Ok(iv) = an.c2_interval(variant) else {
+                    continue;
+                };
+                let r = solve_c2(thesis_plant(), gains, variant, (iv.lower, iv.upper));
+                assert!(
+                    r.solutions.iter().any(|s| (s.delta - delta).abs() < 1e-6
+                        && (s.omega_max / omega_max - 1.0).abs() < 1e-6),
+                    "{variant:?} ({delta}, {omega_max}): {:?}",
+                    r.solutions
+                );
+                recovered += 1;
+                // The grid's best point is within two δ-steps (2 · 1.98/119) of the solution (its
+                // ω^max is not: the interval is nearly flat along ω^max there).
+                let n = r.nearest.as_ref().expect("a nearest grid point");
+                assert!(
+                    (n.delta - delta).abs() <= 2.0 * 1.98 / 119.0,
+                    "{variant:?} ({delta}, {omega_max}): nearest δ {}",
+                    n.delta
+                );
+            }
+        }
+        assert!(recovered >= 8, "{recovered}");
+    }
+
+    /// The rounding half-widths of a solution are how far (δ, ω^max) move when the target moves
+    /// within its 6-decimal rounding (±5e-7 per end): checked against re-solving at the four
+    /// corner targets (first order, so to within a factor 2), δ and ω^max.
+    #[test]
+    fn rounding_half_widths_are_the_moves_of_the_solution_under_the_targets_rounding() {
+        let t = PRINTED_C2_INTERVAL;
+        let r = solve_c2(thesis_plant(), Gains::THESIS, W2Variant::Printed, t);
+        let s = r.reproducing().next().expect("the printed solution");
+        let (hd, hw) = s.rounding_half_width;
+        let (mut md, mut mw) = (0.0f64, 0.0f64);
+        for (a, b) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
+            let moved = (t.0 + a * 5e-7, t.1 + b * 5e-7);
+            let rm = solve_c2(thesis_plant(), Gains::THESIS, W2Variant::Printed, moved);
+            let near = rm
+                .solutions
+                .iter()
+                .min_by(|x, y| {
+                    (x.delta - s.delta)
+                        .abs()
+                        .total_cmp(&(y.delta - s.delta).abs())
+                })
+                .expect("a solution at the moved target");
+            md = md.max((near.delta - s.delta).abs());
+            mw = mw.max((near.omega_max - s.omega_max).abs());
+        }
+        assert!(hd > 0.5 * md && hd < 2.0 * md, "δ: half {hd} vs moves {md}");
+        assert!(
+            hw > 0.5 * mw && hw < 2.0 * mw,
+            "ω^max: half {hw} vs moves {mw}"
+        );
+    }
 }

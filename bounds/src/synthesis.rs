@@ -193,6 +193,9 @@ mod tests {
     #[test]
     fn synthesis_is_at_least_as_good_as_its_start() {
         let an = thesis_analysis();
+        // And the search moves: the score is what it climbs (a constant cost would leave every
+        // start where it is).
+        let mut improved = 0;
         for seed in 0..4 {
             let cfg = SynthesisConfig {
                 restarts: 1,
@@ -223,6 +226,7 @@ mod tests {
                 "seed {seed}: {} < start {start}",
                 r.best.score
             );
+            improved += usize::from(r.best.score > start + 1e-6 * start.abs().max(1.0));
             for (g, (lo, hi)) in [
                 r.best_gains.kp,
                 r.best_gains.kv,
@@ -235,6 +239,7 @@ mod tests {
                 assert!(lo * (1.0 - 1e-12) <= g && g <= hi * (1.0 + 1e-12));
             }
         }
+        assert!(improved >= 3, "{improved} of 4 starts improved");
     }
 
     /// With κ free the seed grid spans κ ∈ 10^[−3, 3], and the answer is at least as good.
@@ -358,6 +363,57 @@ mod tests {
                             );
                         }
                     }
+                }
+            }
+        }
+    }
+
+    /// The search starts from the best seed-grid point, so it ends no worse than any of them —
+    /// also on gains where a Nelder–Mead run from the centre of the box (u = 0) ends lower than
+    /// the grid's best (two found by a seeded sweep over random gains; the re-derived W2, block
+    /// criterion, κ fixed and free).
+    #[test]
+    fn best_multipliers_beat_the_seed_grid_where_the_centre_start_does_not() {
+        let an = thesis_analysis();
+        let cases = [
+            (
+                Gains {
+                    kp: 0.0339,
+                    kv: 0.818,
+                    kr: 12.52,
+                    kw: 72.45,
+                },
+                false,
+            ),
+            (
+                Gains {
+                    kp: 0.3565,
+                    kv: 25.08,
+                    kr: 12.66,
+                    kw: 37.85,
+                },
+                true,
+            ),
+        ];
+        let v = W2Variant::Rederived;
+        for (gains, free_kappa) in cases {
+            let mut a = an;
+            a.gains = gains;
+            let m = best_multipliers(&a, v, Criterion::Block, free_kappa);
+            let kappas: &[f64] = if free_kappa {
+                &[-0.75, -0.375, 0.0, 0.375, 0.75]
+            } else {
+                &[0.0]
+            };
+            for (c1, c2) in seed_grid(&a) {
+                for &k in kappas {
+                    let kappa = (k * 4.0 * std::f64::consts::LN_10).exp();
+                    let s = admissibility_score(&a, c1, c2, kappa, v, Criterion::Block);
+                    assert!(
+                        s <= m.score + 1e-12,
+                        "{gains:?} ({c1}, {c2}, {kappa}): {s} > {}",
+                        m.score
+                    );
                 }
             }
         }

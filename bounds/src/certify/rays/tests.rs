@@ -72,6 +72,22 @@ fn ray_boxes_tile_each_face_root() {
     assert_eq!((s.inf(), s.sup()), (0.5, 1.0));
 }
 
+/// The 24 face roots are the 24 faces of the cube: face 2d + 1 is z_d = +1, face 2d is z_d = −1
+/// (the other sides [−1, 1], s ∈ [0, R]); with a sign lost, the faces z_d = −1 would be missing and
+/// half of the directions never examined.
+#[test]
+fn each_face_root_is_its_own_face_of_the_cube() {
+    for face in 0..24u8 {
+        let (z, s) = ray_box(2.0, face, &[]);
+        let (d, sign) = ((face / 2) as usize, if face % 2 == 1 { 1.0 } else { -1.0 });
+        for (i, zi) in z.iter().enumerate() {
+            let want = if i == d { (sign, sign) } else { (-1.0, 1.0) };
+            assert_eq!((zi.inf(), zi.sup()), want, "face {face}, side {i}");
+        }
+        assert_eq!((s.inf(), s.sup()), (0.0, 2.0));
+    }
+}
+
 /// A [`HoverForm`] that makes the second-order bound useless (S = 10⁹ I, μ₀ = −10⁹: every term of
 /// [`quadratic_upper`] is ≥ 10⁹ on a face box, where ‖z‖ ≥ 1), so that [`ray_margin`] is decided by
 /// the first-order (mean-value) bound alone.
@@ -159,4 +175,105 @@ fn the_ray_search_closes_near_hover_within_its_budget_and_stops_beyond() {
     // The level search brackets up from 1e-8 by ×4 and keeps the largest level that closed.
     let best = largest_ray_level(&rs, 1e-8, &opts, &ray, &|_| {}).expect("a level closes");
     assert!(best.c >= 1e-8 && best.c < 1e-4, "c {}", best.c);
+}
+
+/// `max_depth` is "at most this many halvings from the root": at c = 1.6e-6 (above the level at
+/// which every face root closes unsplit, ≈ 1.3e-6) the partition needs a few splits; the search
+/// closes with the cap at its deepest leaf and not with one halving less.
+#[test]
+fn a_ray_level_closes_within_its_depth_cap_and_not_below() {
+    let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
+    let w = Whitened { chart: &chart, lt };
+    let rs = RaySetup::new(&w, lambda).unwrap();
+    let mut opts = RegionOptions {
+        lambda,
+        t_splits: vec![0.0, 0.5, 1.0],
+        max_boxes: 200,
+        max_depth: 60,
+        bisection_steps: 0,
+        split: Default::default(),
+        second_order: false,
+    };
+    let ray = RayOptions::default();
+    let c = 1.6e-6;
+    let r = certify_rays(&rs, c, &opts, &ray, &|_| {}).expect("closes with splits");
+    let deepest = r.leaves.iter().map(|l| l.path.len()).max().unwrap();
+    assert!(
+        deepest > 0 && r.leaves.len() > 24,
+        "{deepest}, {}",
+        r.leaves.len()
+    );
+    opts.max_depth = deepest;
+    let capped = certify_rays(&rs, c, &opts, &ray, &|_| {}).expect("closes at its own depth");
+    assert_eq!(capped.leaves, r.leaves);
+    opts.max_depth = deepest - 1;
+    assert!(certify_rays(&rs, c, &opts, &ray, &|_| {}).is_none());
+}
+
+/// `quadratic_upper`'s third bound, −μ₀ min‖z‖² (S ≼ −μ₀I), is what decides on a face box away
+/// from 0 when the off-diagonal of S makes the interval forms loose: S = −I + 0.01 (off the
+/// diagonal), μ₀ = 1 − 0.11, z_d = 1 and the other sides in [0.5, 1], so min‖z‖² = 3.75. The bound
+/// is sound (above zᵀSz at points of the box) and no larger than −μ₀ · 3.75.
+#[test]
+fn the_eigenvalue_bound_decides_on_a_face_box_away_from_zero() {
+    let hf = HoverForm {
+        s: std::array::from_fn(|i| {
+            std::array::from_fn(|j| point(if i == j { -1.0 } else { 0.01 }))
+        }),
+        mu0: 0.89,
+    };
+    let z: [Interval; 12] = std::array::from_fn(|i| {
+        if i == 0 {
+            point(1.0)
+        } else {
+            interval(0.5, 1.0).unwrap()
+        }
+    });
+    let bound = quadratic_upper(&hf, &z);
+    assert!(bound <= -0.89 * 3.75 * (1.0 - 1e-12), "{bound}");
+    for k in 0..64u32 {
+        let x: Vec<f64> = (0..12)
+            .map(|i| {
+                if i == 0 || (k >> (i % 6)) & 1 == 1 {
+                    1.0
+                } else {
+                    0.5
+                }
+            })
+            .collect();
+        let form: f64 = (0..12)
+            .flat_map(|i| (0..12).map(move |j| (i, j)))
+            .map(|(i, j)| x[i] * x[j] * if i == j { -1.0 } else { 0.01 })
+            .sum();
+        assert!(form <= bound, "{form} > {bound}");
+    }
+}
+
+/// The first-order bound's λ term is λ‖z‖² (G contains +λ‖z‖²): on a thin direction with
+/// ‖z‖² = 1.25 (z_9 = 1, z_10 = ½, the rest 0: a thin box of face 19), asking for decay λ + δ costs
+/// δ · 1.25 of margin, not δ (a direction of norm 1 cannot tell λ‖z‖² from λ/‖z‖²).
+#[test]
+fn the_first_order_bound_pays_lambda_times_the_squared_norm() {
+    let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
+    let w = Whitened { chart: &chart, lt };
+    let jl = JetLoop::new(&w);
+    let hf = first_order_only();
+    let t = [0.0, 0.25, 0.5, 0.75, 1.0];
+    let z: [Interval; 12] = std::array::from_fn(|i| {
+        point(match i {
+            9 => 1.0,
+            10 => 0.5,
+            _ => 0.0,
+        })
+    });
+    let s = interval(0.0, 0.05).unwrap();
+    let mu = ray_margin(&jl, &hf, lambda, &z, s, &t).expect("the first-order bound closes here");
+    let delta = 0.25 * mu / 1.25;
+    let mu_faster = ray_margin(&jl, &hf, lambda + delta, &z, s, &t).expect("still closes");
+    let paid = mu - mu_faster;
+    assert!(
+        (paid - delta * 1.25).abs() <= 1e-9 * mu,
+        "margin {mu} → {mu_faster}: paid {paid}, expected {}",
+        delta * 1.25
+    );
 }
