@@ -38,6 +38,26 @@ fn the_certifiers_file_passes() {
     assert!(v.c > 0.0 && v.boxes >= 1);
 }
 
+/// The checker's first-order path (the mean-value matrix Σ_k Δt_k Dh(t_k-piece) of each box, summed
+/// over the t pieces): a certificate made without the second-order test lists only first-order
+/// boxes, and the checker re-proves each of them.
+#[test]
+fn a_first_order_certificate_passes() {
+    let mut opts = CertifyOptions::small();
+    opts.region.second_order = false;
+    let c = certify(&Platform::thesis_quadrotor(), &Gains::THESIS, &opts, &|_| {})
+        .expect("certified")
+        .certificate;
+    assert!(c.boxes.iter().any(|b| b.verdict == LeafVerdict::Decreasing));
+    assert!(
+        c.boxes
+            .iter()
+            .all(|b| b.verdict != LeafVerdict::DecreasingSecondOrder)
+    );
+    let v = check(&c).expect("the first-order certificate holds");
+    assert!(v.c > 0.0);
+}
+
 #[test]
 fn an_edit_without_a_new_hash_is_caught_by_the_hash() {
     let mut c = cert();
