@@ -45,9 +45,14 @@ fn the_certifiers_file_passes() {
 fn a_first_order_certificate_passes() {
     let mut opts = CertifyOptions::small();
     opts.region.second_order = false;
-    let c = certify(&Platform::thesis_quadrotor(), &Gains::THESIS, &opts, &|_| {})
-        .expect("certified")
-        .certificate;
+    let c = certify(
+        &Platform::thesis_quadrotor(),
+        &Gains::THESIS,
+        &opts,
+        &|_| {},
+    )
+    .expect("certified")
+    .certificate;
     assert!(c.boxes.iter().any(|b| b.verdict == LeafVerdict::Decreasing));
     assert!(
         c.boxes
