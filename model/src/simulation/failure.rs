@@ -551,22 +551,7 @@ mod tests {
 
     #[test]
     fn the_embedded_controller_has_a_zero_column_and_row_for_the_failed_rotor() {
-        let p = y_hexarotor();
-        let spec = FailureSpec {
-            rotor: 3,
-            time: 2.0,
-            reconfigure_delay: Some(0.05),
-        };
-        let plan = FailurePlan::new(
-            &p,
-            &Gains::THESIS,
-            AttitudeLaw::Thesis,
-            spec,
-            0.002,
-            5000,
-            10.0,
-        )
-        .unwrap();
+        let plan = rotor_3_at_2_s();
         assert_eq!(plan.fail_step, 1000);
         assert_eq!(plan.reconfigure_step, Some(1025));
         assert_eq!(plan.reconfiguration.status, ReconfigurationStatus::Applied);
@@ -621,21 +606,7 @@ mod tests {
     /// called a recovery, however quiet the rest of the run: the window must lie after the failure.
     #[test]
     fn a_failure_inside_the_final_window_is_no_recovery() {
-        let spec = FailureSpec {
-            rotor: 3,
-            time: 9.0,
-            reconfigure_delay: Some(0.05),
-        };
-        let plan = FailurePlan::new(
-            &y_hexarotor(),
-            &Gains::THESIS,
-            AttitudeLaw::Thesis,
-            spec,
-            0.002,
-            5000,
-            10.0,
-        )
-        .unwrap();
+        let plan = rotor_3_at(9.0);
         let mut tracker = FailureTracker::new(&plan, 6, 5000);
         for k in 0..=5000 {
             tracker.push(&row(k as f64 * 0.002, 0.0, 0, 0));
@@ -646,9 +617,14 @@ mod tests {
 
     /// Rotor 3 of the Y hexarotor fails at T = 2 s (control period 2 ms, 10 s).
     fn rotor_3_at_2_s() -> FailurePlan {
+        rotor_3_at(2.0)
+    }
+
+    /// Rotor 3 of the Y hexarotor fails at `time`, reconfigured 50 ms later (2 ms, 10 s).
+    fn rotor_3_at(time: f64) -> FailurePlan {
         let spec = FailureSpec {
             rotor: 3,
-            time: 2.0,
+            time,
             reconfigure_delay: Some(0.05),
         };
         FailurePlan::new(
