@@ -869,6 +869,21 @@ mod tests {
         }
     }
 
+    /// The floating-point grid of (c1, c2) is interior to the region it names: its best point lies
+    /// strictly inside both ranges, and the count of decreasing points is at most the n² scanned.
+    #[test]
+    fn the_near_hover_grid_stays_inside_its_region() {
+        let ctx = AuditContext::thesis_default();
+        let l = LocalFacts::of(&ctx).unwrap();
+        let e = v_decrease_near_hover(&ctx, &l).evidence;
+        for (c, range) in [("c1", "c1_range"), ("c2", "c2_range")] {
+            let x = e["best"][c].as_f64().unwrap();
+            let (lo, hi) = (e[range][0].as_f64().unwrap(), e[range][1].as_f64().unwrap());
+            assert!(lo < x && x < hi, "{c} = {x} outside ({lo}, {hi})");
+        }
+        assert!(e["points_where_v_decreases"].as_u64().unwrap() <= 24 * 24);
+    }
+
     /// The Hessian of V at hover is P ≻ 0 for small positive c1, c2, and its (e_p, v) block is the
     /// one of (6.16) exactly: [[k_p I, c1 I], [c1 I, m I]].
     #[test]

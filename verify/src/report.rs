@@ -333,20 +333,12 @@ impl AuditReport {
             let _ = writeln!(out, "{line}");
         }
         let _ = writeln!(out);
-        // id 44 + kind 18 + verdict 17 + three spaces.
-        let summary_width = width.saturating_sub(44 + 18 + 17 + 3).max(20);
         let rule = "-".repeat(width.clamp(80, 400));
         let _ = writeln!(out, "{:<44} {:<18} {:<17} summary", "id", "kind", "verdict");
         let _ = writeln!(out, "{rule}");
         for c in &self.claims {
-            let _ = writeln!(
-                out,
-                "{:<44} {:<18} {:<17} {}",
-                c.id,
-                c.kind,
-                c.verdict.as_str(),
-                one_line(&c.summary, summary_width)
-            );
+            let row = claim_row(&c.id, &c.kind, c.verdict.as_str(), &c.summary, width);
+            let _ = writeln!(out, "{row}");
         }
         let _ = writeln!(out, "{rule}");
         let _ = writeln!(out, "{}", self.counts_line());
@@ -545,6 +537,16 @@ fn md(s: &str) -> String {
     s.replace('|', "\\|").replace('\n', " ")
 }
 
+/// One row of the terminal table: id 44, kind 18, verdict 17 columns and three spaces, then the
+/// summary cut so that the row fits `width` (the summary keeps at least 20 columns).
+fn claim_row(id: &str, kind: &str, verdict: &str, summary: &str, width: usize) -> String {
+    let summary_width = width.saturating_sub(44 + 18 + 17 + 3).max(20);
+    format!(
+        "{id:<44} {kind:<18} {verdict:<17} {}",
+        one_line(summary, summary_width)
+    )
+}
+
 fn one_line(s: &str, max: usize) -> String {
     let s = s.replace('\n', " ");
     if max == 0 || s.chars().count() <= max {
@@ -556,7 +558,28 @@ fn one_line(s: &str, max: usize) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::one_line;
+    use super::{claim_row, one_line};
+
+    /// A table row with a long summary fills `width` columns exactly, and one with a short
+    /// summary stays within it; below 102 columns the summary keeps its 20.
+    #[test]
+    fn a_claim_row_fits_the_terminal_width() {
+        let long = "x".repeat(500);
+        for width in [102, 120, 200] {
+            let row = claim_row("(6.11)", "inequality", "violated", &long, width);
+            assert_eq!(row.chars().count(), width, "{row}");
+            assert!(
+                claim_row("(6.11)", "k", "v", "short", width)
+                    .chars()
+                    .count()
+                    <= width
+            );
+        }
+        assert_eq!(
+            claim_row("id", "k", "v", &long, 40).chars().count(),
+            44 + 18 + 17 + 3 + 20
+        );
+    }
 
     /// A summary longer than the column is cut to it with an ellipsis; a short one, or width 0
     /// (no limit), is kept whole; newlines become spaces.

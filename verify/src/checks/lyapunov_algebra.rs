@@ -291,6 +291,25 @@ mod tests {
         AuditContext::thesis_default().with_budget(400)
     }
 
+    /// The sampler draws where the module says it does: c1 ∈ [0, √(m k_p)), c2 ∈ [0, √(λ_min(J) k_R))
+    /// (M11, M21 ≻ 0 by (E.1), (E.3)) and Ψ(R, R_d) ≤ ψ, and it covers both ranges.
+    #[test]
+    fn points_are_drawn_inside_the_stated_region() {
+        let c = ctx();
+        let (m, kp, kr) = (c.platform.mass, c.gains.kp, c.gains.kr);
+        let (c1_max, c2_max) = ((m * kp).sqrt(), (c.inertia_extremes().0 * kr).sqrt());
+        let mut rng = c.rng("draw");
+        let (mut top1, mut top2) = (0.0f64, 0.0f64);
+        for _ in 0..500 {
+            let p = Point::draw(&c, &mut rng, c.params.psi);
+            assert!((0.0..c1_max).contains(&p.c1), "c1 = {} ≥ {c1_max}", p.c1);
+            assert!((0.0..c2_max).contains(&p.c2), "c2 = {} ≥ {c2_max}", p.c2);
+            assert!(psi(&p.r, &p.rd) <= c.params.psi + 1e-12);
+            (top1, top2) = (top1.max(p.c1 / c1_max), top2.max(p.c2 / c2_max));
+        }
+        assert!(top1 > 0.9 && top2 > 0.9, "{top1} {top2}");
+    }
+
     #[test]
     fn printed_lower_bound_is_violated_and_the_halved_one_holds() {
         let c = ctx();

@@ -158,6 +158,20 @@ mod tests {
     use super::*;
     use crate::judge::Verdict;
 
+    /// The exact discretisation of the OU process at 2 ms has the continuous stationary std:
+    /// q/(1 − a²) = σ²/(2s) exactly, so the two evidence numbers agree to rounding.
+    #[test]
+    fn sec_7_2_noise_discretisation_keeps_the_stationary_std() {
+        let o = sec_7_2_noise_std_0_89(&AuditContext::thesis_default());
+        let e = &o.evidence;
+        let (std, discrete) = (
+            e["stationary_std"].as_f64().unwrap(),
+            e["discrete_stationary_std_dt_0.002"].as_f64().unwrap(),
+        );
+        assert!((std - 0.4 / 0.2f64.sqrt()).abs() < 1e-15, "{std}");
+        assert!((std - discrete).abs() <= 1e-9 * std, "{std} vs {discrete}");
+    }
+
     /// Off the thesis platform, or on one that is not Table 7.1 (the verdicts on the thesis platform
     /// are pinned by tests/reviewed_verdicts.tsv and the audit snapshots).
     #[test]

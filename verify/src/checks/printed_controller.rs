@@ -652,6 +652,22 @@ mod tests {
         AuditContext::thesis_default().with_budget(300)
     }
 
+    /// App. D's heading premise: the probe speed is twice the speed at which |r̂1ᵀf̂_r| reaches δ
+    /// (k_v V = mg δ/√(1 − δ²)), so at half the probe's speed the projection is δ exactly, for any δ.
+    #[test]
+    fn app_d_heading_probe_is_twice_the_threshold_speed() {
+        for delta in [0.3, 0.5, 0.9] {
+            let mut c = ctx();
+            c.params.delta = delta;
+            let o = app_d_heading_delta_premise(&c);
+            assert_eq!(o.verdict, Verdict::Undischarged, "{}", o.summary);
+            let vx = o.counterexample.as_ref().unwrap()["v"][0].as_f64().unwrap();
+            let f = f_r(&c, &Vector3::zeros(), &Vector3::new(vx / 2.0, 0.0, 0.0));
+            let proj = f.normalize().x.abs();
+            assert!((proj - delta).abs() < 1e-12, "δ = {delta}: {proj}");
+        }
+    }
+
     /// The step substitutes ‖e_R‖ ≤ e_R^max and ‖e_p‖ ≤ e_p^max and nothing else, so at the tight end the two
     /// hand-expanded sides agree for every ‖v‖, ‖ω‖, c1, γ: this pins every term of both expansions, including
     /// the ones whose error would only make the sampled inequality easier.

@@ -234,14 +234,20 @@ pub fn eq_4_4_on(ctx: &AuditContext, p: &Platform) -> Outcome {
             json!({ "rotors": platform_json(p) }),
         );
     };
-    let f0 = (&a.f1 * &u0).norm();
+    eq_4_4_by_scaling(ctx, &a, &u0)
+}
+
+/// (4.4) at random force intensities f_c, each realised by scaling the one ū: ‖F1 u‖ = f_c, F2 u = 0
+/// and u ≥ 0 (the negative control passes a ū outside ker F2).
+fn eq_4_4_by_scaling(ctx: &AuditContext, a: &Allocation, u0: &DVector<f64>) -> Outcome {
+    let f0 = (&a.f1 * u0).norm();
     identity_on_samples(
         ctx,
         "(4.4)",
         "f_c ~ 10^U(−3, 3) N; u = f_c/‖F1 ū‖ ū for a certified ū of (4.5)",
         |rng| {
             let fc = 10f64.powf(6.0 * rng.random::<f64>() - 3.0);
-            let u = &u0 * (fc / f0);
+            let u = u0 * (fc / f0);
             let res = ((&a.f1 * &u).norm() - fc).abs() / fc
                 + (&a.f2 * &u).norm() / (a.f2.norm() * u.norm()) * 1e-3
                 + if u.min() < 0.0 { 1.0 } else { 0.0 };
@@ -621,6 +627,16 @@ pub fn prop_4_3(ctx: &AuditContext) -> Outcome {
     )
 }
 
+/// (4.9) at one hover input: None when d⋆ = F1 ũ/‖F1 ũ‖ (to 1e-12), else the (4.9) direction.
+fn eq_4_9_mismatch(
+    f1: &DMatrix<f64>,
+    hover_input: &DVector<f64>,
+    d_star: &Vector3<f64>,
+) -> Option<Vector3<f64>> {
+    let d = v3(&(f1 * hover_input)).normalize();
+    ((d - d_star).norm() > 1e-12).then_some(d)
+}
+
 /// (4.9): d⋆ = F1 ũ/‖F1 ũ‖ — the model's d⋆ is (4.9) at its hover input. The sentence after (4.9) says
 /// d⋆ is "independent of the specific hovering configuration": true when dim 𝔉_B = 1 (d⋆ unique up to
 /// sign), not when dim 𝔉_B ≥ 2, where other admissible ũ give other d⋆ (evidence: the Y hexarotor).
@@ -630,13 +646,12 @@ pub fn eq_4_9(ctx: &AuditContext) -> Outcome {
     let mut evidence = serde_json::Map::new();
     if let Some(s) = &an.hover.solution {
         let a = &an.allocation;
-        let d = v3(&(&a.f1 * &s.hover_input)).normalize();
         evidence.insert("audited_platform_d_star".into(), vec_json(&s.d_star));
         evidence.insert(
             "audited_platform_dim_F_B".into(),
             json!(an.structure.free_force_space.dim()),
         );
-        if (d - s.d_star).norm() > 1e-12 {
+        if let Some(d) = eq_4_9_mismatch(&a.f1, &s.hover_input, &s.d_star) {
             return Outcome::violated(
                 "the model's d⋆ is not F1ũ/‖F1ũ‖ at its hover input",
                 Value::Object(evidence),
@@ -742,6 +757,24 @@ mod tests {
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(120)
+    }
+
+    /// Negative controls of (4.4) and (4.9): a ū moved out of ker F2 by 1e-3 of its size fails
+    /// (4.4)'s F2 u = 0 even where every ‖F1 u‖ = f_c; a d⋆ turned by ~1e-9 rad is not (4.9)'s.
+    #[test]
+    fn eq_4_4_and_eq_4_9_flag_a_wrong_input_or_direction() {
+        let c = ctx();
+        let a = Allocation::new(&c.platform);
+        let u0 = kernel_thrust_certificate(&a.f1, &a.f2).unwrap();
+        assert_eq!(eq_4_4_by_scaling(&c, &a, &u0).verdict, Verdict::Verified);
+        let mut off = u0.clone();
+        off[0] += 1e-3 * u0.norm();
+        assert_eq!(eq_4_4_by_scaling(&c, &a, &off).verdict, Verdict::Violated);
+        let an = Analysis::of(&c.platform);
+        let s = an.hover.solution.as_ref().unwrap();
+        assert!(eq_4_9_mismatch(&a.f1, &s.hover_input, &s.d_star).is_none());
+        let turned = (s.d_star + Vector3::new(1e-9, -2e-9, 1e-9)).normalize();
+        assert!(eq_4_9_mismatch(&a.f1, &s.hover_input, &turned).is_some());
     }
 
     /// (4.8)'s evidence names the largest margin fraction of ℋ that holds δ b̂, and δ (the verdicts of

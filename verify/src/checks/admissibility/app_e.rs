@@ -118,10 +118,18 @@ pub(crate) fn check_e5(ctx: &AuditContext, cond: fn(&Sym) -> bool) -> Outcome {
 }
 
 pub(super) fn e5_condition(s: &Sym) -> bool {
+    e5_conjuncts(s).iter().all(|&c| c)
+}
+
+/// (E.5)'s three conditions in print order: the lower bound on c2 (Sylvester's W2[0,0] > 0), the
+/// upper bound (W2[1,1] > 0, implied by the other two, so only testable one by one) and det W2 > 0.
+fn e5_conjuncts(s: &Sym) -> [bool; 3] {
     let al = s.alpha();
-    s.c2 > s.kv * s.jmax * al * (s.m * s.g + s.kr * s.gamma)
-        && s.c2 < s.kw / (1.0 + s.kv * s.gamma * al * (s.beta() + s.kw))
-        && w2_printed(s).determinant() > 0.0
+    [
+        s.c2 > s.kv * s.jmax * al * (s.m * s.g + s.kr * s.gamma),
+        s.c2 < s.kw / (1.0 + s.kv * s.gamma * al * (s.beta() + s.kw)),
+        w2_printed(s).determinant() > 0.0,
+    ]
 }
 
 /// (E.5): W2 positive definite iff c2 > k_vλ_max(J)α(mg + k_Rγ), c2 < k_ω/(1 + k_vγα(β + k_ω)) and det W2 > 0.
@@ -333,6 +341,33 @@ mod tests {
 
     fn ctx() -> AuditContext {
         AuditContext::thesis_default().with_budget(200)
+    }
+
+    /// (E.5) condition by condition: the first is W2[0,0] > 0 and the second W2[1,1] > 0 of the
+    /// printed W2 (6.41), at broad points where the entry is not within rounding of 0. The (E.5)
+    /// check itself cannot see the second: with the other two it is implied.
+    #[test]
+    fn eq_e_5_conditions_are_the_diagonal_minors_of_the_printed_w2() {
+        let mut rng = ctx().rng("E.5 conjuncts");
+        let (mut seen, mut upper_binding) = (0, 0);
+        for _ in 0..2000 {
+            let s = Sym::random(&mut rng);
+            let w = w2_printed(&s);
+            let [lower, upper, _] = e5_conjuncts(&s);
+            for (k, cond) in [(0, lower), (1, upper)] {
+                if w[(k, k)].abs() > 1e-9 * (s.kw + s.c2) {
+                    assert_eq!(
+                        cond,
+                        w[(k, k)] > 0.0,
+                        "W2[{k},{k}] = {} at {s:?}",
+                        w[(k, k)]
+                    );
+                    seen += 1;
+                }
+            }
+            upper_binding += usize::from(!upper);
+        }
+        assert!(seen > 3000 && upper_binding > 100, "{seen} {upper_binding}");
     }
 
     #[test]

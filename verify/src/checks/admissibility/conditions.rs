@@ -382,6 +382,19 @@ mod tests {
             check_c2_conditions(&c, "neg+", no_plus).verdict,
             Verdict::Violated
         );
+        // Each endpoint is compared on its own: a text interval off by 1e-6 (relative) at one end
+        // only, too thin a sliver for the sampled equivalence, still differs from the code's.
+        let nudge_lower = |s: &Sym| c2_interval_text(s).map(|(lo, hi)| (lo * (1.0 + 1e-6), hi));
+        let nudge_upper = |s: &Sym| c2_interval_text(s).map(|(lo, hi)| (lo, hi * (1.0 - 1e-6)));
+        for (salt, nudged) in [
+            ("nudge-", nudge_lower as fn(&Sym) -> Option<(f64, f64)>),
+            ("nudge+", nudge_upper),
+        ] {
+            let o = check_c2_conditions(&c, salt, nudged);
+            assert_eq!(o.verdict, Verdict::Violated, "{salt}: {}", o.summary);
+            let cx = o.counterexample.as_ref().unwrap();
+            assert!(cx["point"].get("code").is_some(), "{salt}: {cx}");
+        }
     }
 
     #[test]
