@@ -13,14 +13,18 @@
 # Pass 1, per file: model, bounds, fuzz: the crate's whole suite (≈ 15 s for model; the build dominates);
 # verify: the lib unit tests of the file's unit (`checks::flow` for checks/flow/app_d.rs, `checker` for
 # checker/steps.rs: tests sit beside the code of their unit) plus the verdict snapshot of only the claims
-# whose check the unit defines (verify/tests/mutants_snapshot.rs with MUTANTS_MODULE), instead of every
+# whose check the unit defines (the lib test module verify/src/mutants_snapshot.rs with MUTANTS_MODULE;
+# one build of verify, the lib's test harness), instead of every
 # lib test and the full audit. Pass 2: every mutant pass 1 missed, with the
 # crate's whole test suite (`cargo nextest run -p CRATE`: every unit and integration test, in verify the
 # full audit snapshots and the CLI tests), so a mutant counts as missed only if the full suite misses it.
 #
 # Builds with the `mutants` profile of Cargo.toml (the test profile without debug info: a cheaper
 # rebuild and re-link per mutant; the first run builds the dependencies once into target/mutants/).
-# Runs --in-place in this checkout (no tree copy) under nice -n 19, one cargo job. An interrupted run can leave a mutated source file: check `git diff` afterwards.
+# Runs --in-place in this checkout (no tree copy) under nice -n 19 (MUTANTS_NICE=0 to measure a mutant's cost on a
+# free core), one cargo job, a 300 s test timeout (MUTANTS_TIMEOUT; a passing model or bounds suite took at most
+# 58 s and 112 s niced under load, 2026-12-17, so 150 s would do for them: exp_so3 mutants that loop cost 300 s each).
+# An interrupted run can leave a mutated source file: check `git diff` afterwards.
 set -euo pipefail
 crate=${1:?crate: model, bounds, fuzz or verify}
 shard=${2:?shard K/N, e.g. 0/50}
@@ -30,7 +34,7 @@ cd "$root"
 export CARGO_BUILD_JOBS=${CARGO_BUILD_JOBS:-1}
 out=${MUTANTS_OUT:-$root/target/mutants-runs}/$crate-${shard/\//-of-}
 mkdir -p "$out"
-mutants=(nice -n 19 cargo mutants --in-place --no-shuffle --test-tool nextest --profile mutants)
+mutants=(nice -n "${MUTANTS_NICE:-19}" cargo mutants --in-place --no-shuffle --test-tool nextest --profile mutants)
 excludes=()
 [ "$crate" = verify ] && excludes=(-e 'verify/src/cmd/**' -e verify/src/main.rs)
 
@@ -74,7 +78,7 @@ run() {
   local dir=$1 files=$2 targets=() t; shift 2
   for t in $1; do targets+=(--cargo-arg="$t"); done; shift
   local res=(); while IFS= read -r r; do res+=(-F "$r"); done < <(regex_of < "$dir/names.txt")
-  "${mutants[@]}" -p "$crate" "${excludes[@]}" --baseline=skip --timeout 300 --build-timeout 900 \
+  "${mutants[@]}" -p "$crate" "${excludes[@]}" --baseline=skip --timeout "${MUTANTS_TIMEOUT:-300}" --build-timeout 900 \
       --output "$dir" $files "${targets[@]}" "${res[@]}" \
       -E 'delete field' -- "$@" > "$dir/log.txt" 2>&1 || true
   # (-E 'delete field' was meant to drop unlisted delete-field mutants that -F pulls in; it does not:
@@ -109,9 +113,9 @@ for file in $files; do
   awk -F'\t' -v f="$file" '$1 == f { print $2 }' "$out/sample.tsv" > "$dir/names.txt"
   unit=$(unit_of "$file")
   if [ "$crate" = verify ]; then
-    lib=${unit:+"kind(lib) & test(/^${unit}::/)"}
-    MUTANTS_MODULE=$unit run "$dir" "-f $file" "--lib --test=mutants_snapshot" \
-        -E "(${lib:-kind(lib)}) | binary(mutants_snapshot)"
+    # Only the lib's test harness is built (the snapshot is the lib test module mutants_snapshot).
+    lib=${unit:+"test(/^${unit}::/) | test(/^mutants_snapshot::/)"}
+    MUTANTS_MODULE=$unit run "$dir" "-f $file" "--lib" -E "kind(lib) & (${lib:-all()})"
   else
     run "$dir" "-f $file" ""
   fi

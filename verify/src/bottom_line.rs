@@ -869,6 +869,43 @@ mod tests {
         }
     }
 
+    /// The static-hover line names the failing claims with their verdicts: with Prop 4.3 violated it
+    /// is not established and says "Prop 4.3 [violated]"; with all four verified it is established.
+    #[test]
+    fn the_static_hover_line_names_its_failing_claims() {
+        let ctx = AuditContext::thesis_default();
+        let graph = ProofGraph::build(&STATIC_HOVER, &Default::default());
+        let with = |bad: Verdict| -> MainResult {
+            let v: Vec<(String, Verdict)> = STATIC_HOVER
+                .iter()
+                .map(|id| {
+                    (
+                        id.to_string(),
+                        if *id == "Prop 4.3" {
+                            bad
+                        } else {
+                            Verdict::Verified
+                        },
+                    )
+                })
+                .collect();
+            let verdicts: Vec<Verdict> = v.iter().map(|(_, x)| *x).collect();
+            let a = graph.analyse(&verdicts);
+            static_hover(&view_with(&ctx, &v, &graph, &a))
+        };
+        let ok = with(Verdict::Verified);
+        assert_eq!(ok.status, "established", "{}", ok.because);
+        assert!(!ok.because.contains("findings"), "{}", ok.because);
+        let bad = with(Verdict::Violated);
+        assert_eq!(bad.status, "not_established");
+        assert!(
+            bad.because
+                .ends_with("; but Prop 4.3 [violated] are findings"),
+            "{}",
+            bad.because
+        );
+    }
+
     /// The floating-point grid of (c1, c2) is interior to the region it names: its best point lies
     /// strictly inside both ranges, and the count of decreasing points is at most the n² scanned.
     #[test]

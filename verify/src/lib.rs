@@ -11,6 +11,8 @@ pub mod checks;
 pub mod cmd;
 pub mod judge;
 pub mod labels;
+#[cfg(test)]
+mod mutants_snapshot;
 pub mod proof_graph;
 pub mod registry;
 pub mod report;

@@ -10,6 +10,10 @@
 //! claim. The cross-module case is covered by re-running every survivor with the full audit
 //! (`scripts/mutants.sh` does), so a mutant counts as missed only if the whole audit misses it.
 //!
+//! It is a unit test of the lib (not an integration test) so that a verify mutant's pass 1 builds
+//! verify once, as the lib's test harness, instead of twice (the harness and the plain lib that an
+//! integration test links): 2026-12-17, the build of a pass-1 mutant is most of its cost.
+//!
 //! Without `MUTANTS_MODULE` (plain `cargo test`) it runs no claim: it checks what the filter relies on —
 //! every registry claim is found in the entries' source with a check module that exists, and the snapshot
 //! has one line per claim, in registry order.
@@ -17,8 +21,8 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use verify::registry::{AuditContext, registry};
-use verify::report::run_claims;
+use crate::registry::{AuditContext, registry};
+use crate::report::run_claims;
 
 const SNAPSHOT: &str = "tests/snapshots/audit__default_audit_summaries.snap";
 
