@@ -75,3 +75,31 @@ fn force_matrix_matches_printed_7_3_to_four_decimals() {
         }
     }
 }
+
+/// (6.16)–(6.17) at a full state, for the reduced-V tests: V1 + V2 with J = diag(`jd`) and
+/// Ψ = φ‖e_R‖², and the reduced variables s1 = cos∠(e_p, v), s2 = cos∠(e_R, ω) and the Rayleigh
+/// quotient j = ωᵀJω/‖ω‖².
+pub struct FullStateV {
+    pub v: f64,
+    pub s1: f64,
+    pub s2: f64,
+    pub j: f64,
+}
+
+/// [`FullStateV`] at e_p, v, e_R, ω with multipliers c1, c2 and Ψ/‖e_R‖² = φ.
+pub fn full_state_v(
+    c: &crate::certified::prover::Consts,
+    [ep, v, er, w]: [Vector3<f64>; 4],
+    jd: Vector3<f64>,
+    (c1, c2, phi): (f64, f64, f64),
+) -> FullStateV {
+    let jw = Vector3::from_fn(|i, _| jd[i] * w[i]);
+    let v1 = 0.5 * c.kp * ep.norm_squared() + 0.5 * c.m * v.norm_squared() + c1 * ep.dot(&v);
+    let v2 = 0.5 * w.dot(&jw) + c.kr * phi * er.norm_squared() + c2 * er.dot(&w);
+    FullStateV {
+        v: v1 + v2,
+        s1: ep.dot(&v) / (ep.norm() * v.norm()),
+        s2: er.dot(&w) / (er.norm() * w.norm()),
+        j: w.dot(&jw) / w.norm_squared(),
+    }
+}

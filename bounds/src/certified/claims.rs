@@ -523,7 +523,7 @@ mod tests {
     use super::super::prover::{Budget, ProofOutcome, prove};
     use super::super::scalar::span;
     use super::*;
-    use crate::test_support::thesis_analysis;
+    use crate::test_support::{full_state_v, thesis_analysis};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -603,13 +603,8 @@ mod tests {
                 _ => v,
             };
             let (c1, c2, phi) = (0.2, 0.15, 0.6);
-            let jw = nalgebra::Vector3::from_fn(|i, _| jd[i] * w[i]);
-            let v1 =
-                0.5 * c.kp * ep.norm_squared() + 0.5 * c.m * v.norm_squared() + c1 * ep.dot(&v);
-            let v2 = 0.5 * w.dot(&jw) + c.kr * phi * er.norm_squared() + c2 * er.dot(&w);
-            let s1 = ep.dot(&v) / (ep.norm() * v.norm());
-            let s2 = er.dot(&w) / (er.norm() * w.norm());
-            let j = w.dot(&jw) / w.norm_squared();
+            let full = full_state_v(&c, [ep, v, er, w], jd, (c1, c2, phi));
+            let (s1, s2, j) = (full.s1, full.s2, full.j);
             let x = [
                 ep.norm(),
                 v.norm(),
@@ -624,7 +619,7 @@ mod tests {
             ];
             let reduced = v_reduced::<f64>(&c, &x);
             assert!(
-                (reduced - (v1 + v2)).abs() <= 1e-12 * (v1 + v2).abs().max(1.0),
+                (reduced - full.v).abs() <= 1e-12 * full.v.abs().max(1.0),
                 "{k}"
             );
             for b in &region {

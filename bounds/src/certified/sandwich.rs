@@ -456,7 +456,7 @@ mod tests {
     use super::super::prover::{Budget, prove};
     use super::super::scalar::span;
     use super::*;
-    use crate::test_support::thesis_analysis;
+    use crate::test_support::{full_state_v, thesis_analysis};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -576,15 +576,10 @@ mod tests {
                 _ => (v, w),
             };
             let (c1, c2) = (0.2, 0.15);
-            let jw = nalgebra::Vector3::from_fn(|i, _| jd[i] * w[i]);
-            let er2 = er.norm_squared();
-            let phi = 1.0 / (1.0 + (1.0 - er2).sqrt());
-            let v1 =
-                0.5 * c.kp * ep.norm_squared() + 0.5 * c.m * v.norm_squared() + c1 * ep.dot(&v);
-            let v2 = 0.5 * w.dot(&jw) + c.kr * phi * er2 + c2 * er.dot(&w);
-            let s1 = ep.dot(&v) / (ep.norm() * v.norm());
-            let s2 = er.dot(&w) / (er.norm() * w.norm());
-            let u = (w.dot(&jw) / w.norm_squared() - c.j_min) / (c.j_max - c.j_min);
+            let phi = 1.0 / (1.0 + (1.0 - er.norm_squared()).sqrt());
+            let full = full_state_v(&c, [ep, v, er, w], jd, (c1, c2, phi));
+            let (s1, s2) = (full.s1, full.s2);
+            let u = (full.j - c.j_min) / (c.j_max - c.j_min);
             let t = (phi - 0.5) / q;
             let x = [
                 ep.norm(),
@@ -600,7 +595,7 @@ mod tests {
             ];
             let reduced = v_reduced::<f64>(&c, &x);
             assert!(
-                (reduced - (v1 + v2)).abs() <= 1e-12 * (v1 + v2).abs().max(1.0),
+                (reduced - full.v).abs() <= 1e-12 * full.v.abs().max(1.0),
                 "{k}"
             );
             let tol = 1e-12;
