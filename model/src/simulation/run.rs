@@ -225,10 +225,7 @@ impl Simulator {
                         &f_r_dot,
                         &self.reference.heading,
                     ));
-                    let w_d_dot = match (sc.lee_feedforward, omega_d_prev) {
-                        (LeeFeedforward::BackwardDifference, Some(p)) => (w_d - p) / period,
-                        _ => Vector3::zeros(),
-                    };
+                    let w_d_dot = omega_d_rate(sc.lee_feedforward, &w_d, omega_d_prev, period);
                     omega_d_prev = Some(w_d);
                     Some((w_d, w_d_dot))
                 }
@@ -349,6 +346,20 @@ const DIVERGENCE_SPEED: f64 = 1e7;
 /// Beyond this angular speed \[rad/s\] a run counts as diverged and stops (ωᵀ J ω stays finite).
 const DIVERGENCE_ANGULAR_SPEED: f64 = 1e9;
 
+/// (5.24)'s ω̇_d as [`LeeFeedforward`] realises it: the backward difference (ω_d(t_k) − ω_d(t_{k−1}))/T of
+/// ω_d over one control period T (zero at the first step), or zero.
+fn omega_d_rate(
+    feedforward: LeeFeedforward,
+    omega_d: &Vector3<f64>,
+    previous: Option<Vector3<f64>>,
+    period: f64,
+) -> Vector3<f64> {
+    match (feedforward, previous) {
+        (LeeFeedforward::BackwardDifference, Some(p)) => (omega_d - p) / period,
+        _ => Vector3::zeros(),
+    }
+}
+
 fn finite_or_zero(v: Vector3<f64>) -> Vector3<f64> {
     if v.iter().all(|x| x.is_finite()) {
         v
@@ -415,5 +426,32 @@ impl Simulation {
             writeln!(w, "{line}")?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The backward difference has the sign of the derivative: ω_d(t) = a t sampled at T gives
+    /// ω̇_d = a, not −a (the flights diverge either way, so no flight pins it); zero at the first
+    /// step and without the feed-forward.
+    #[test]
+    fn omega_d_rate_is_the_backward_difference() {
+        let (a, period) = (Vector3::new(0.3, -2.0, 5.0), 0.002);
+        let (prev, now) = (a * (7.0 * period), a * (8.0 * period));
+        let rate = omega_d_rate(LeeFeedforward::BackwardDifference, &now, Some(prev), period);
+        assert!((rate - a).norm() < 1e-12 * a.norm(), "{rate}");
+        assert_eq!(
+            omega_d_rate(LeeFeedforward::BackwardDifference, &now, None, period),
+            Vector3::zeros()
+        );
+        let off = omega_d_rate(
+            LeeFeedforward::AngularVelocityOnly,
+            &now,
+            Some(prev),
+            period,
+        );
+        assert_eq!(off, Vector3::zeros());
     }
 }
