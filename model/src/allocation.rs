@@ -456,6 +456,19 @@ mod tests {
         }
     }
 
+    /// The fallback path at a tiny scale: a 1e-120 matrix with a non-finite entry (the SVD refused;
+    /// the Gram matrix's 1e-240 entries are still normal numbers) has singular values 3e-120 and
+    /// 2e-120. (Its entry scale is 1: the largest |entry| of a matrix with a NaN is not finite.)
+    #[test]
+    fn fallback_singular_values_are_at_the_matrix_scale() {
+        let m = DMatrix::from_row_slice(2, 3, &[3e-120, 0.0, f64::NAN, 0.0, 2e-120, 0.0]);
+        let s = singular_values(&m);
+        assert!(
+            (s[0] / 3e-120 - 1.0).abs() < 1e-12 && (s[1] / 2e-120 - 1.0).abs() < 1e-12,
+            "{s:?}"
+        );
+    }
+
     /// The pseudo-inverse of nothing (an empty or non-finite matrix) is the zero matrix of the
     /// transposed shape, as documented.
     #[test]

@@ -276,6 +276,31 @@ mod tests {
         }
     }
 
+    /// A platform with n > 4 shrinks to its n platforms with one rotor fewer; at n = 4 it does not
+    /// shrink (a 3-rotor platform is outside the class the generator promises).
+    #[test]
+    fn platforms_shrink_by_one_rotor_down_to_four() {
+        let mut g = Gen::from_size_and_seed(100, 3);
+        let big = (0..50)
+            .map(|_| Platform::arbitrary(&mut g))
+            .find(|p| p.n() > MIN_ARBITRARY_ROTORS)
+            .unwrap();
+        assert_eq!(big.shrink().count(), big.n());
+        let mut four = big.clone();
+        four.rotors.truncate(MIN_ARBITRARY_ROTORS);
+        assert_eq!(four.shrink().count(), 0);
+    }
+
+    /// A vector shrinks to 0 and to half itself, both shorter; one already below 1e-6 does not shrink.
+    #[test]
+    fn vectors_shrink_towards_zero_and_stop_there() {
+        let v = Vector(Vector3::new(3.0, -4.0, 0.0));
+        let shrunk: Vec<Vector> = v.shrink().collect();
+        assert_eq!(shrunk.len(), 2);
+        assert!(shrunk.iter().all(|s| s.0.norm() < 5.0));
+        assert_eq!(Vector(Vector3::new(1e-7, 0.0, 0.0)).shrink().count(), 0);
+    }
+
     /// A size for shrinking: ‖p‖ + ‖v‖ + ‖ω‖ + the rotation angle.
     fn size(s: &State<f64>) -> f64 {
         s.p.norm() + s.v.norm() + s.omega.norm() + log_so3(&s.r).norm()

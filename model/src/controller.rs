@@ -705,6 +705,38 @@ mod tests {
         (alloc, c)
     }
 
+    /// A b̂ gives a hover direction unless ‖F1 b̂‖ ≤ 1e-9 ‖F1‖, a threshold relative to F1: on four
+    /// upright rotors (F1 = c_f e3 𝟙ᵀ) a b̂ with Σ b̂ = 2e-7 has ‖F1 b̂‖ = 1e-7 ‖F1‖, a direction at
+    /// c_f = 0.01 as at c_f = 10⁴ (d⋆ = e3); one in ker F1 (Σ b̂ = 0) is none.
+    #[test]
+    fn from_b_hat_decides_on_the_force_relative_to_f1() {
+        let rotor = |x: f64, y: f64, cf: f64, direction: i8| crate::platform::Rotor {
+            position: [x, y, 0.0],
+            axis: [0.0, 0.0, 1.0],
+            thrust_coefficient: cf,
+            drag_coefficient: 0.002,
+            direction,
+            thrust_min: 0.0,
+            thrust_max: 15.0,
+        };
+        for cf in [0.01, 1e4] {
+            let rotors = vec![
+                rotor(0.3, 0.0, cf, 1),
+                rotor(0.0, 0.3, cf, -1),
+                rotor(-0.3, 0.0, cf, 1),
+                rotor(0.0, -0.3, cf, -1),
+            ];
+            let p =
+                Platform::new("upright", 1.0, Matrix3::identity() * 0.05, 9.81, rotors).unwrap();
+            let alloc = Allocation::new(&p);
+            let zero_force = DVector::from_vec(vec![0.5, -0.5, 0.5, -0.5]);
+            assert!(HoverDirection::from_b_hat(&alloc, zero_force.clone()).is_none());
+            let tiny = zero_force.add_scalar(0.5e-7);
+            let h = HoverDirection::from_b_hat(&alloc, tiny).expect("1e-7 ‖F1‖ is a force");
+            assert!((h.d_star - Vector3::z()).norm() < 1e-9, "c_f = {cf}");
+        }
+    }
+
     /// (5.11)–(5.17): u_r = F2† τ_r + b̂ c realises τ_r (F2 b̂ = 0) and gives the thrust of f_r along
     /// R d*: ⟨R F1 u_r, R d*⟩ = ⟨f_r, R d*⟩, because F1 b̂ = ‖F1 b̂‖ d*. On the symmetric thesis
     /// platform F1ᵀ d* ∝ 𝟙 ∈ ker F2, so F1 F2† τ_r ⊥ d* and the term F1 F2† τ_r of c vanishes; one

@@ -476,6 +476,14 @@ mod tests {
             );
             assert!(close(&h.d_star, s.d_star.as_slice()), "{}", p.name);
             assert!(close(&h.b_hat, s.b_hat.as_slice()), "{}", p.name);
+            // (2.3): rotor i's thrust is c_f,i u_i.
+            let thrust: Vec<f64> = s
+                .hover_input
+                .iter()
+                .zip(&p.rotors)
+                .map(|(u, r)| r.thrust_coefficient * u)
+                .collect();
+            assert!(close(&h.hover_thrust, &thrust), "{}", p.name);
         }
     }
 

@@ -86,6 +86,10 @@ fn bad_fields_are_named() {
         let err = s.validate().unwrap_err();
         assert_eq!(err.field(), field, "{err}");
     }
+    // "Must not exceed": a duration of exactly one control period is allowed (one step).
+    let mut one_step = base.clone();
+    (one_step.duration, one_step.control_period) = (0.005, 0.005);
+    one_step.validate().unwrap();
     // Unknown and mistyped fields in TOML name the key.
     let text = base
         .to_toml()

@@ -579,3 +579,68 @@ fn a_stuck_rotor_hover_reports_a_round_off_residual() {
     .unwrap();
     assert!(s.residual < 1e-9, "{}", s.residual);
 }
+
+/// Def 4.4 needs both (4.2) and (4.5): a platform whose only u ≥ 0 in ker F2 leaves a rotor off has a
+/// nonnegative kernel thrust but no u > 0 in ker F2, so (4.2) fails and so does Def 4.4. Three upright
+/// rotors at 120° whose drag moments cancel (drag 1, 1, 2 × 10⁻³ spinning +, +, −) and a fourth at the
+/// centre, whose drag moment no other input can cancel: ker F2 = span{(1, 1, 1, 0)}.
+#[test]
+fn def_4_4_needs_any_moment_as_well_as_a_nonnegative_kernel_thrust() {
+    let rotor = |azimuth: f64, radius: f64, drag: f64, direction: i8| Rotor {
+        position: [radius * azimuth.cos(), radius * azimuth.sin(), 0.0],
+        axis: [0.0, 0.0, 1.0],
+        thrust_coefficient: 0.01,
+        drag_coefficient: drag,
+        direction,
+        thrust_min: 0.0,
+        thrust_max: 15.0,
+    };
+    let third = std::f64::consts::TAU / 3.0;
+    let rotors = vec![
+        rotor(0.0, 0.3, 0.001, 1),
+        rotor(third, 0.3, 0.001, 1),
+        rotor(2.0 * third, 0.3, 0.002, -1),
+        rotor(0.0, 0.0, 0.001, 1),
+    ];
+    let p = Platform::new("kernel 1110", 1.0, Matrix3::identity() * 0.05, 9.81, rotors).unwrap();
+    let h = Analysis::of(&p).hover;
+    assert!(h.rank_f2_full && h.nonnegative_kernel_thrust.holds);
+    assert!(!h.positive_kernel.holds && !h.any_moment.holds);
+    assert!(!h.definition_4_4);
+}
+
+/// (4.5)'s value is max e_jᵀF1u/σ_max(F1) over u ≥ 0 in ker F2 with Σu = 1: on four upright rotors
+/// (F1 = c_f e3 𝟙ᵀ, σ_max = 2c_f, ker F2 = span 𝟙) it is c_f/(2c_f) = ½, whatever c_f.
+#[test]
+fn eq_4_5_value_is_relative_to_the_largest_singular_value() {
+    for cf in [0.01, 3.0] {
+        let mut p = from_layout(&layout(4, 0.0, 0.0, 0.0));
+        for r in &mut p.rotors {
+            r.thrust_coefficient = cf;
+        }
+        let v = Analysis::of(&p).hover.nonnegative_kernel_thrust;
+        assert!(
+            v.holds && (v.value.unwrap() - 0.5).abs() < 1e-9,
+            "c_f = {cf}: {v:?}"
+        );
+    }
+}
+
+/// (4.7) with dim 𝔉_B = 0: the thesis quadrotor with rotor 1 stuck at its own hover input leaves
+/// three free rotors with ker F2 = {0}, so the zero-moment force is one point, mg d⋆ — a hover, with
+/// the free rotors at the rest of the full hover input.
+#[test]
+fn a_stuck_rotor_hover_with_no_free_force_direction() {
+    let q = Platform::thesis_quadrotor();
+    let qa = Allocation::new(&q);
+    let full = hover_direction(&q, &qa).unwrap();
+    let stuck = [(1, full.hover_input[0])];
+    let s = hover_with_stuck_rotors(&q, &qa, &stuck, &HoverOptions::default()).unwrap();
+    assert_eq!((s.kernel_dim, s.free_dim), (0, 0));
+    for i in 0..3 {
+        assert!(
+            (s.hover_input[i] - full.hover_input[i + 1]).abs() < 1e-9 * full.hover_input.norm()
+        );
+    }
+    assert!((s.d_star - full.d_star).norm() < 1e-9);
+}

@@ -313,6 +313,35 @@ fn tilted_quadrotor_statements_after_3_13() {
     let s = structure((1.0 / r).atan() + 1e-9);
     assert_eq!(s.f2.rank, 3);
     assert!(s.f2.near_degenerate && s.near_degenerate());
+    let hair = from_layout(&layout(
+        4,
+        -((1.0 / r).atan() + 1e-9).to_degrees(),
+        0.0,
+        0.0,
+    ));
+    assert!(Analysis::of(&hair).near_degenerate());
+}
+
+/// Def. 3.1.3's measure ‖(I − Q_B Q_Bᵀ) F1 A2‖/σ_max(F1) is a ratio of forces: scaling every thrust
+/// and drag coefficient by 10 (F1, F2 ×10, the same kernels) leaves it unchanged, and it is of order
+/// one on the partially coupled thesis quadrotor.
+#[test]
+fn spurious_outside_free_is_scale_free() {
+    let p = Platform::thesis_quadrotor();
+    let mut q = p.clone();
+    for r in &mut q.rotors {
+        r.thrust_coefficient *= 10.0;
+        r.drag_coefficient *= 10.0;
+    }
+    let (a, b) = (Analysis::of(&p).structure, Analysis::of(&q).structure);
+    assert!(
+        a.spurious_outside_free > 0.05,
+        "{}",
+        a.spurious_outside_free
+    );
+    assert!(
+        (a.spurious_outside_free - b.spurious_outside_free).abs() < 1e-9 * a.spurious_outside_free
+    );
 }
 
 /// D1–D3 (Sec. 3.2): dim 𝔉_B ≥ 1, ≥ 2 and = 3.
