@@ -615,6 +615,24 @@ mod tests {
         assert!(!tracker.finish(false).recovery.recovered);
     }
 
+    /// The recovery window is closed at its start: one instant outside the tolerances at the window's
+    /// first sample (t = 8 s of a 10 s run, window 2 s) is no recovery; the same instant one control
+    /// period earlier is one.
+    #[test]
+    fn the_recovery_window_includes_its_first_instant() {
+        let plan = rotor_3_at_2_s();
+        let recovered_with_bad_at = |bad: usize| {
+            let mut tracker = FailureTracker::new(&plan, 6, 5000);
+            for k in 0..=5000 {
+                let ep = if k == bad { 1.0 } else { 0.0 };
+                tracker.push(&row(k as f64 * 0.002, ep, 0, 0));
+            }
+            tracker.finish(false).recovery.recovered
+        };
+        assert!(!recovered_with_bad_at(4000));
+        assert!(recovered_with_bad_at(3999));
+    }
+
     /// Rotor 3 of the Y hexarotor fails at T = 2 s (control period 2 ms, 10 s).
     fn rotor_3_at_2_s() -> FailurePlan {
         rotor_3_at(2.0)
