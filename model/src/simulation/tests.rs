@@ -228,3 +228,29 @@ fn peaks_keep_the_first_instant_of_a_repeated_extreme() {
     assert_eq!((high.value, high.t), (2.0, 0.5));
     assert_eq!((low.value, low.t), (0.5, 1.5));
 }
+
+/// Sec. 7.2's noise is added to the command: with saturation off, the applied input of every logged
+/// instant is u_r plus the Ornstein–Uhlenbeck sample of that instant, replayed from the same seed.
+#[test]
+fn the_noise_is_added_to_the_commanded_input() {
+    let mut sc = Scenario::builtin("7.3.1").unwrap();
+    (sc.duration, sc.saturation, sc.noise.enabled) = (0.1, false, true);
+    let sim = Simulator::new(&sc).unwrap();
+    let run = sim.run();
+    let n = run.n;
+    let mut replay = OrnsteinUhlenbeck::new(&sc.noise, sc.control_period, n);
+    let mut nonzero = 0;
+    for row in &run.log {
+        let x = replay.sample();
+        for i in 0..n {
+            let applied = row.u_commanded[i] + x[i];
+            assert!(
+                (row.u[i] - applied).abs() <= 1e-12 * applied.abs().max(1.0),
+                "t = {}",
+                row.t
+            );
+            nonzero += usize::from(x[i] != 0.0);
+        }
+    }
+    assert!(nonzero > 100, "{nonzero}");
+}
