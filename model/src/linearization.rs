@@ -110,6 +110,7 @@ mod tests {
     fn thesis_gains_linearise_to_a_hurwitz_matrix_and_the_origin_is_an_equilibrium() {
         let c = HoverController::thesis();
         let l = linearize(&c, &Reference::hover_at(Vector3::new(1.0, 2.0, 3.0)));
+        assert!(l.slowest_rate() > 0.0 && l.slowest_rate() == -l.spectral_abscissa());
         assert!(l.residual_at_origin < 1e-12, "{}", l.residual_at_origin);
         assert!(l.is_hurwitz(), "{:?}", l.eigenvalues);
     }

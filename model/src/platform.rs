@@ -791,6 +791,8 @@ thrust_max = 15.0
         assert_eq!(e.field(), "inertia");
         assert!(e.to_string().contains("at most"), "{e}");
         validate_inertia(&Matrix3::from_diagonal(&Vector3::new(0.05, 0.05, 0.08))).unwrap();
+        // "At most": the bound itself is supported (the eigenvalue range [lo, hi] is closed too).
+        validate_inertia(&(Matrix3::identity() * hi)).unwrap();
     }
 
     #[test]

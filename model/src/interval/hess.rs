@@ -338,6 +338,25 @@ mod tests {
         );
     }
 
+    /// A constant factor scales the value, the gradient and the Hessian alike, on either side and as
+    /// a divisor: with f = x0² at x0 = 2, (3f)' = 12, (3f)'' = 6, (f/4)' = 1, (f/4)'' = ½.
+    #[test]
+    fn a_constant_factor_scales_every_part() {
+        let x = IvHess::variable(point(2.0), 0);
+        let f = x * x;
+        for g in [f * IvHess::from_f64(3.0), IvHess::from_f64(3.0) * f] {
+            assert!(
+                g.g[0].contains(12.0) && g.g[0].wid() < 1e-12,
+                "{:?}",
+                g.g[0]
+            );
+            assert!(g.second(0, 0).contains(6.0) && g.second(0, 0).wid() < 1e-12);
+        }
+        let q = f / IvHess::from_f64(4.0);
+        assert!(q.g[0].contains(1.0) && q.g[0].wid() < 1e-12, "{:?}", q.g[0]);
+        assert!(q.second(0, 0).contains(0.5) && q.second(0, 0).wid() < 1e-12);
+    }
+
     #[test]
     fn the_index_enumerates_the_upper_triangle_in_storage_order() {
         for (n, &(j, k)) in PAIRS.iter().enumerate() {

@@ -443,6 +443,17 @@ mod order_and_abs_tests {
         }
     }
 
+    /// `decide` with one empty enclosure is a domain event (and false), not an undecided comparison.
+    #[test]
+    fn decide_with_one_empty_enclosure_is_a_domain_event() {
+        let b = interval(1.0, 2.0).unwrap();
+        for (x, y) in [(Interval::EMPTY, b), (b, Interval::EMPTY)] {
+            let e = certified(|| decide(false, false, x, y)).unwrap_err();
+            assert!(e.domain >= 1 && e.undecided == 0, "{e:?}");
+            assert!(!decide(true, false, x, y));
+        }
+    }
+
     /// Equal needs both operands to be the same singleton: a singleton inside a wide interval is
     /// undecided, not equal.
     #[test]

@@ -484,8 +484,17 @@ fn input_limits_scale_margins_by_the_range_or_the_nominal_input() {
     }
     let mut rotors = y.rotors.clone();
     rotors[2].thrust_max = f64::INFINITY;
+    // A lower limit above 0: the scale is the range hi − lo, not hi.
+    rotors[1].thrust_min = 2.0;
     let p = Platform::new("unlimited 3", y.mass, y.inertia, y.gravity, rotors).unwrap();
-    assert_eq!(InputLimits::of(&p).scale[2], nominal);
+    let l = InputLimits::of(&p);
+    assert_eq!(l.scale[2], nominal);
+    let (lo, hi) = p.rotors[1].input_limits();
+    assert!(
+        lo > 0.0 && l.scale[1] == hi - lo,
+        "{lo} {hi} {}",
+        l.scale[1]
+    );
 }
 
 /// (4.8): the margin of u is its smallest scaled distance to either limit, and the limiting rotor is
