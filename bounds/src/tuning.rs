@@ -62,6 +62,12 @@ fn logit(t: f64) -> f64 {
     (t / (1.0 - t)).ln()
 }
 
+/// The k-th of `grid` seeds along one axis of the search box: the logit of the centre (k + ½)/grid
+/// of the k-th of `grid` equal cells, so the seeds map (by [`logistic`]) onto the cell centres.
+fn grid_seed(k: usize, grid: usize) -> f64 {
+    logit((k as f64 + 0.5) / grid as f64)
+}
+
 /// A tuned choice of multipliers.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Tuning {
@@ -173,8 +179,7 @@ pub fn tune(
     for i in 0..grid {
         for j in 0..grid {
             for &uk in &kappas {
-                let t = |k: usize| logit((k as f64 + 0.5) / grid as f64);
-                let mut u = vec![t(i), t(j)];
+                let mut u = vec![grid_seed(i, grid), grid_seed(j, grid)];
                 if free_kappa {
                     u.push(uk);
                 }
@@ -267,6 +272,50 @@ mod tests {
             500,
         );
         assert!((x[0] - 1.0).abs() < 1e-5 && (x[1] + 2.0).abs() < 1e-5 && f < 1e-9);
+    }
+
+    /// The seeds map onto the centres of `grid` equal cells: finite, increasing, symmetric about 0.
+    #[test]
+    fn grid_seeds_are_the_cell_centres() {
+        for grid in [1, 4, 9] {
+            let seeds: Vec<f64> = (0..grid).map(|k| grid_seed(k, grid)).collect();
+            for (k, s) in seeds.iter().enumerate() {
+                let centre = (k as f64 + 0.5) / grid as f64;
+                assert!((logistic(*s) - centre).abs() < 1e-12, "{grid}: {k} → {s}");
+                assert!((s + seeds[grid - 1 - k]).abs() < 1e-12);
+            }
+            assert!(seeds.windows(2).all(|w| w[0] < w[1]));
+        }
+    }
+
+    /// The box is (6.8)–(6.10)'s intervals for the final condition and V ≻ 0's for the block one,
+    /// and the tuned (c1, c2) lies inside it.
+    #[test]
+    fn the_search_box_is_the_admissible_set_and_the_tuned_point_is_in_it() {
+        let an = thesis_analysis();
+        let v = W2Variant::Printed;
+        let (c1, c2) = (an.c1_interval().unwrap(), an.c2_interval(v).unwrap());
+        let want_final = [(0.0, c1.upper), (c2.lower, c2.upper)];
+        assert_eq!(search_box(&an, v, Criterion::Final), Some(want_final));
+        let (m, kp, jmin, kr) = (an.plant.mass, an.gains.kp, an.plant.j_min, an.gains.kr);
+        let want_block = [(0.0, (m * kp).sqrt()), (0.0, (jmin * kr).sqrt())];
+        assert_eq!(search_box(&an, v, Criterion::Block), Some(want_block));
+        for (criterion, bx) in [
+            (Criterion::Final, want_final),
+            (Criterion::Block, want_block),
+        ] {
+            let t = tune(&an, v, criterion, false, 5).unwrap();
+            assert!(
+                bx[0].0 <= t.c1 && t.c1 <= bx[0].1,
+                "{criterion:?}: c1 = {}",
+                t.c1
+            );
+            assert!(
+                bx[1].0 <= t.c2 && t.c2 <= bx[1].1,
+                "{criterion:?}: c2 = {}",
+                t.c2
+            );
+        }
     }
 
     #[test]
