@@ -21,6 +21,11 @@ pub fn round6(x: f64) -> f64 {
     (x * 1e6).round() / 1e6
 }
 
+/// Both ends of [lower, upper] print as the target's ends at six decimals (Sec. 7.2's precision).
+fn rounds_to(lower: f64, upper: f64, target: (f64, f64)) -> bool {
+    round6(lower) == round6(target.0) && round6(upper) == round6(target.1)
+}
+
 /// The ψ values with c1^max(ψ) = target.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PsiSolution {
@@ -226,7 +231,7 @@ fn describe(base: &Analysis, v: W2Variant, x: Vector2<f64>, t: (f64, f64)) -> Op
         lower_active,
         upper_active,
         residual: (lower - t.0).abs().max((upper - t.1).abs()),
-        rounds_to_target: round6(lower) == round6(t.0) && round6(upper) == round6(t.1),
+        rounds_to_target: rounds_to(lower, upper, t),
         admissible: x[0] >= 0.0,
         rounding_half_width: half,
     })
@@ -366,6 +371,15 @@ mod tests {
         let r = solve_psi(thesis_plant(), Gains::THESIS, PRINTED_C1_MAX);
         let (a, b) = r.rounding_interval.unwrap();
         assert!(a < 0.1 && 0.1 < b);
+    }
+
+    /// A solution reproduces Sec. 7.2's printed interval only if both ends round to it (one end
+    /// matching is not enough).
+    #[test]
+    fn an_interval_reproduces_its_target_only_at_both_ends() {
+        let t = (0.181705, 0.219184);
+        assert!(rounds_to(0.1817051, 0.2191839, t));
+        assert!(!rounds_to(0.1817051, 0.2192, t) && !rounds_to(0.1818, 0.2191839, t));
     }
 
     #[test]
