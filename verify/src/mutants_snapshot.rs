@@ -24,6 +24,10 @@ use std::path::Path;
 use crate::registry::{AuditContext, registry};
 use crate::report::run_claims;
 
+#[path = "../tests/support/stable_numbers.rs"]
+mod support;
+use support::stable_numbers;
+
 const SNAPSHOT: &str = "tests/snapshots/audit__default_audit_summaries.snap";
 
 #[test]
@@ -193,22 +197,4 @@ fn calls(src: &str) -> Vec<Vec<String>> {
         }
     }
     out
-}
-
-/// The same rewriting as `tests/audit.rs::stable_numbers` (a divergence fails the full run on clean
-/// code, since the lines would no longer equal the snapshot).
-fn stable_numbers(s: &str) -> String {
-    let number = regex::Regex::new(r"-?\d+(\.\d+)?(e[-+]?\d+)?").unwrap();
-    number
-        .replace_all(s, |caps: &regex::Captures| {
-            let text = &caps[0];
-            let decimals = caps.get(1).map_or(0, |f| f.as_str().len() - 1);
-            let computed = caps.get(2).is_some() || decimals >= 3;
-            match text.parse::<f64>() {
-                Ok(x) if computed && x.abs() < 1e-12 => "≈0".to_string(),
-                Ok(x) if computed => format!("{x:.2e}"),
-                _ => text.to_string(),
-            }
-        })
-        .into_owned()
 }

@@ -4,6 +4,10 @@
 use verify::registry::{AuditContext, Verdict};
 use verify::report::run_audit;
 
+#[path = "support/stable_numbers.rs"]
+mod support;
+use support::stable_numbers;
+
 /// The audit the snapshot pins: thesis platform, gains (7.6), default seed and budget — run once
 /// for the tests of this file that only read it (`two_runs_give_byte_identical_json` runs its own two).
 fn default_audit() -> &'static verify::report::AuditReport {
@@ -60,25 +64,6 @@ fn bottom_line_matches_the_reviewed_snapshot() {
         .map(|l| stable_numbers(l))
         .collect();
     insta::assert_snapshot!("default_audit_bottom_line", text.join("\n"));
-}
-
-/// Rewrites the computed numbers of `s` (those printed with an exponent or three or more decimals; labels
-/// such as "(4.3)" or "7.3.1" stay) in a platform-stable form: |x| < 1e-12 as "≈0", others to 3
-/// significant digits.
-fn stable_numbers(s: &str) -> String {
-    let number = regex::Regex::new(r"-?\d+(\.\d+)?(e[-+]?\d+)?").unwrap();
-    number
-        .replace_all(s, |caps: &regex::Captures| {
-            let text = &caps[0];
-            let decimals = caps.get(1).map_or(0, |f| f.as_str().len() - 1);
-            let computed = caps.get(2).is_some() || decimals >= 3;
-            match text.parse::<f64>() {
-                Ok(x) if computed && x.abs() < 1e-12 => "≈0".to_string(),
-                Ok(x) if computed => format!("{x:.2e}"),
-                _ => text.to_string(),
-            }
-        })
-        .into_owned()
 }
 
 #[test]
