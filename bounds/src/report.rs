@@ -391,5 +391,40 @@ mod tests {
                 .render_text()
                 .contains("(6.8) leaves no multiplier c1")
         );
+        // The working statement's c2 interval decides, not the other statement's.
+        let mut no_c2 = base.clone();
+        for v in &mut no_c2.variants {
+            if v.variant == W2Variant::WORKING {
+                v.c2_interval = Err(C2Empty::RootsNotPositive { b: -1.0 });
+            }
+        }
+        assert!(no_c2.variants.iter().any(|v| v.c2_interval.is_ok()));
+        assert_eq!(no_c2.admissibility(), Admissibility::NoC2);
+    }
+
+    /// The words of the text: the platform named in the verdict line, the certificate's inequality
+    /// for the thesis gains, and each reason (6.9)–(6.10) can leave no c2.
+    #[test]
+    fn the_text_names_the_platform_the_certificate_and_why_no_c2() {
+        let r = report(&thesis_analysis(), &ReportOptions::default());
+        let text = r.render_text_for("the Sec. 7.2 quadrotor");
+        assert!(
+            text.lines()
+                .next()
+                .unwrap()
+                .contains("the Sec. 7.2 quadrotor"),
+            "{text}"
+        );
+        assert!(text.contains("4 λ_min(W1) λ_min(W2) ≤ "), "{text}");
+        for (e, words) in [
+            (
+                C2Empty::DiscriminantNonPositive { discriminant: -2.0 },
+                "Δ = B² − 4AC = -2",
+            ),
+            (C2Empty::RootsNotPositive { b: -1.0 }, "B = -1 ≤ 0"),
+        ] {
+            let w = text::c2_empty_words(&e);
+            assert!(w.contains(words) && w.contains("(E.6)"), "{w}");
+        }
     }
 }
