@@ -6,7 +6,7 @@
 Each line of CASES.tsv: FILE<TAB>LINE<TAB>OLD<TAB>NEW<TAB>CARGO-TEST-ARGS, e.g.
     model/src/so3.rs	84	theta * theta / 6.0	theta + theta / 6.0	-p model --lib -- log_inverts
 For each line: replace the first OLD on that LINE by NEW (the same change cargo-mutants made), run
-`cargo test CARGO-TEST-ARGS`, print KILLED (a test failed), SURVIVES (all passed) or DOES-NOT-COMPILE,
+`cargo test CARGO-TEST-ARGS`, print KILLED (a test failed), SURVIVES (all passed) or DOES-NOT-COMPILE (any rustc error),
 and restore the file whatever happened. Lines starting with # are skipped. A kill counts only as KILLED.
 """
 import os, subprocess, sys
@@ -28,7 +28,7 @@ def main():
             r = subprocess.run(f"cargo test {args}", shell=True, capture_output=True, text=True)
             out = r.stdout + r.stderr
             verdict = "KILLED" if r.returncode != 0 else "SURVIVES"
-            if "error[E" in out:
+            if "error[E" in out or "could not compile" in out:  # a syntax error has no code
                 verdict = "DOES-NOT-COMPILE"
             failed = [l for l in out.split("\n") if l.startswith("test ") and "FAILED" in l]
             print(f"{f}:{line}: {old!r} -> {new!r}: {verdict} {failed[:3]}", flush=True)

@@ -124,6 +124,22 @@ mod tests {
         // A singular matrix cannot be proved PD (the pivot is 0, undecided against > 0).
         let sing = IMat::from_fn(2, |_, _| ball(1.0, 1e-15));
         assert!(!prove_pd(&sing).proved);
+        // An empty entry (an enclosure of nothing: a domain error upstream) proves nothing, at the
+        // first pivot or at a later one.
+        for k in 0..2 {
+            let empty = IMat::from_fn(2, |i, j| {
+                if (i, j) == (k, k) {
+                    Interval::EMPTY
+                } else {
+                    point(if i == j { 2.0 } else { 0.5 })
+                }
+            });
+            let proof = prove_pd(&empty);
+            assert!(
+                !proof.proved && proof.failed_at == Some(k),
+                "{k}: {proof:?}"
+            );
+        }
     }
 
     /// A dense SPD matrix of size n with λ_min = `lam`: Qᵀ diag(lam, 1, 2, …) Q for a fixed
