@@ -280,14 +280,19 @@ fn run(form: &ScalarForm, c: &Consts, region: &[Vec<(f64, f64)>], budget: Budget
             continue;
         }
         let full = &region[root];
-        let k = (0..b.len())
+        let Some(k) = (0..b.len())
             .filter(|i| !form.affine.contains(i))
             .max_by(|&i, &j| {
                 let wi = (b[i].1 - b[i].0) / (full[i].1 - full[i].0).max(f64::MIN_POSITIVE);
                 let wj = (b[j].1 - b[j].0) / (full[j].1 - full[j].0).max(f64::MIN_POSITIVE);
                 wi.total_cmp(&wj)
             })
-            .expect("non-empty box");
+        else {
+            // Every variable is affine (evaluated at the box's vertices): no split can sharpen
+            // the hull, so the box stays undecided (this was a panic, found 2026-12-17).
+            undecided.push((b, s));
+            continue;
+        };
         let m = 0.5 * (b[k].0 + b[k].1);
         let (mut lo, mut hi) = (b.clone(), b);
         lo[k].1 = m;
@@ -369,6 +374,27 @@ mod tests {
             ProofOutcome::Refuted { slack_upper, .. } => assert!(slack_upper < 0.0),
             other => panic!("{other:?}"),
         }
+    }
+
+    /// An affine variable is evaluated at every vertex of the box: 0 < x·y + ½ on [−1, 1]² is false
+    /// at (1, −1) and (−1, 1) only, two of the four vertices, so it must not be proved (nor refuted
+    /// as a box: a refutation is a point); its positive control 0 < x·y + 2 is proved.
+    #[test]
+    fn affine_variables_are_evaluated_at_every_vertex() {
+        let mut claim = form(
+            Relation::Below,
+            |_| vec![vec![(-1.0, 1.0), (-1.0, 1.0)]],
+            |_, x| (0.0, x[0] * x[1] + 0.5),
+            |_, x| (point(0.0), x[0] * x[1] + point(0.5)),
+        );
+        claim.affine = &[0, 1];
+        let out = prove(&claim, &consts(), SMALL).outcome;
+        assert!(!matches!(out, ProofOutcome::Proved { .. }), "{out:?}");
+        let mut control = claim;
+        control.sides_f64 = |_, x| (0.0, x[0] * x[1] + 2.0);
+        control.sides_iv = |_, x| (point(0.0), x[0] * x[1] + point(2.0));
+        let out = prove(&control, &consts(), SMALL).outcome;
+        assert!(matches!(out, ProofOutcome::Proved { .. }), "{out:?}");
     }
 
     #[test]

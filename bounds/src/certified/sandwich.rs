@@ -457,6 +457,7 @@ mod tests {
     use super::super::scalar::span;
     use super::*;
     use crate::test_support::{full_state_v, thesis_analysis};
+    use nalgebra::Vector3;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -465,6 +466,25 @@ mod tests {
             max_boxes: 60_000,
             max_depth: 40,
         }
+    }
+
+    /// The printed (6.44)'s middle term is V1 (6.16) itself: ½(k_p‖e_p‖² + m‖v‖²) + c1 e_pᵀv, and
+    /// its outer terms are `half1`·z1ᵀM11z1 (½z1ᵀM11z1 as printed) and ½z1ᵀM12z1 at z1 = (‖e_p‖, ‖v‖).
+    #[test]
+    fn v1_printed_is_v1_between_its_quadratic_forms() {
+        let c = Consts::from_analysis(&thesis_analysis());
+        let x = [0.3, -0.2, 0.5, 0.1, 0.4, -0.6, 0.2];
+        let (ep, v, c1) = (
+            Vector3::new(x[0], x[1], x[2]),
+            Vector3::new(x[3], x[4], x[5]),
+            x[6],
+        );
+        let (lo, v1, hi) = v1_printed::<f64>(&c, &x, 0.5);
+        let want = 0.5 * (c.kp * ep.norm_squared() + c.m * v.norm_squared()) + c1 * ep.dot(&v);
+        assert!((v1 - want).abs() < 1e-14, "{v1} vs {want}");
+        let (a, b) = (ep.norm(), v.norm());
+        let q = |s: f64| 0.5 * (c.kp * a * a + s * 2.0 * c1 * a * b + c.m * b * b);
+        assert!((lo - q(-1.0)).abs() < 1e-14 && (hi - q(1.0)).abs() < 1e-14);
     }
 
     fn random_point(rng: &mut ChaCha8Rng, b: &[(f64, f64)]) -> Vec<f64> {
