@@ -397,6 +397,31 @@ mod tests {
         assert!(matches!(out, ProofOutcome::Proved { .. }), "{out:?}");
     }
 
+    /// The depth cap bounds every branch: an undecidable claim (slack x − x, exactly 0 at every
+    /// point) with depth cap 4 stops after the full binary tree of depth 4, 31 boxes, 16 undecided.
+    #[test]
+    fn the_depth_cap_bounds_both_halves_of_every_split() {
+        let flat = form(
+            Relation::Below,
+            |_| vec![vec![(0.0, 1.0)]],
+            |_, x| (0.0, x[0] - x[0]),
+            |_, x| (point(0.0), x[0] - x[0]),
+        );
+        let cap = Budget {
+            max_boxes: 10_000,
+            max_depth: 4,
+        };
+        match prove(&flat, &consts(), cap).outcome {
+            ProofOutcome::Inconclusive {
+                boxes,
+                max_depth,
+                undecided,
+                ..
+            } => assert_eq!((boxes, max_depth, undecided), (31, 4, 16)),
+            other => panic!("{other:?}"),
+        }
+    }
+
     #[test]
     fn boxes_are_split_along_the_variable_widest_relative_to_the_region() {
         // x − x ≤ 2.5e-4 on x ∈ [0, 1e-3], y ∈ [0, 1]: the enclosure [−w_x, w_x] decides once
