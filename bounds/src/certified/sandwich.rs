@@ -479,12 +479,16 @@ mod tests {
             Vector3::new(x[3], x[4], x[5]),
             x[6],
         );
-        let (lo, v1, hi) = v1_printed::<f64>(&c, &x, 0.5);
+        let (lo, mid, hi) = v1_printed::<f64>(&c, &x, 0.5);
         let want = 0.5 * (c.kp * ep.norm_squared() + c.m * v.norm_squared()) + c1 * ep.dot(&v);
-        assert!((v1 - want).abs() < 1e-14, "{v1} vs {want}");
+        assert!((mid - want).abs() < 1e-14, "{mid} vs {want}");
         let (a, b) = (ep.norm(), v.norm());
         let q = |s: f64| 0.5 * (c.kp * a * a + s * 2.0 * c1 * a * b + c.m * b * b);
         assert!((lo - q(-1.0)).abs() < 1e-14 && (hi - q(1.0)).abs() < 1e-14);
+        // The form the prover proves for (6.44) is that sandwich's slack, min(V1 − lower, upper − V1),
+        // in its Cauchy–Schwarz form c1 (‖e_p‖‖v‖ ± e_pᵀv).
+        let (_, slack) = v1::<f64, false>(&c, &x);
+        assert!((slack - (mid - lo).min(hi - mid)).abs() < 1e-14, "{slack}");
     }
 
     fn random_point(rng: &mut ChaCha8Rng, b: &[(f64, f64)]) -> Vec<f64> {
