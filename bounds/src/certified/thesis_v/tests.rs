@@ -322,3 +322,65 @@ fn the_pending_enclosure_has_the_relative_radius_of_the_largest_entry() {
         }
     }
 }
+
+/// A Farkas direction with a NaN or negative weight, or not of length 12, is no certificate: the
+/// sup is +∞ (a NaN would otherwise propagate into the comparison sup < 0, and a negative weight
+/// flips an inequality). One valid direction on the zero LMI has sup 0.
+#[test]
+fn a_farkas_direction_with_a_bad_weight_or_length_certifies_nothing() {
+    let zero = || IMat::from_fn(12, |_, _| point(0.0));
+    let lmi = HoverLmi {
+        h: [M12::zeros(); 4],
+        a: M12::zeros(),
+        h_enc: [zero(), zero(), zero(), zero()],
+        a_enc: zero(),
+    };
+    let b = AdmissibleBox {
+        c1: (0.0, 1.0),
+        c2: (0.0, 1.0),
+        kappa: (1.0, 1.0),
+        c2_source: "test",
+    };
+    let dir = |weight: f64, len: usize| Direction {
+        weight,
+        matrix: "P_V",
+        u: vec![1.0; len],
+    };
+    assert_eq!(farkas_sup(&lmi, &b, &[dir(1.0, 12)]), 0.0);
+    for bad in [dir(f64::NAN, 12), dir(-1.0, 12), dir(1.0, 11)] {
+        assert_eq!(farkas_sup(&lmi, &b, &[bad]), f64::INFINITY);
+    }
+}
+
+/// The negative controls pass only if every one that applies was rejected: either Krawczyk
+/// control accepted, or a witness or widened Farkas control accepted, fails the set.
+#[test]
+fn every_applicable_negative_control_must_be_rejected() {
+    let all = NegativeControls {
+        small_box_rejected: true,
+        moved_box_rejected: true,
+        witness_at_kappa_one_rejected: None,
+        farkas_widened_rejected: Some(true),
+    };
+    assert!(all.all_rejected());
+    for broken in [
+        NegativeControls {
+            small_box_rejected: false,
+            ..all
+        },
+        NegativeControls {
+            moved_box_rejected: false,
+            ..all
+        },
+        NegativeControls {
+            witness_at_kappa_one_rejected: Some(false),
+            ..all
+        },
+        NegativeControls {
+            farkas_widened_rejected: Some(false),
+            ..all
+        },
+    ] {
+        assert!(!broken.all_rejected(), "{broken:?}");
+    }
+}
