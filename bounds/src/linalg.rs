@@ -99,6 +99,20 @@ mod tests {
         assert_relative_eq!(lambda_min4(&big), tr / 2.0 - disc, epsilon = 1e-12);
     }
 
+    /// The closed forms keep their relative accuracy where the mean minus the half-gap cancels: on
+    /// [[1, 1], [1, 1 + 2⁻³³]] (det = 2⁻³³ exactly, λ_min ≈ 5.8e-11) λ_min = det/λ_max to 1e-12,
+    /// where mean − gap would lose six digits; likewise λ_max of the negated matrix.
+    #[test]
+    fn near_singular_eigenvalues_keep_their_relative_accuracy() {
+        let d = 1.0 + 2f64.powi(-33);
+        let m = Matrix2::new(1.0, 1.0, 1.0, d);
+        let want = (d - 1.0) / lambda_max2(&m);
+        let got = lambda_min2(&m);
+        assert!(((got - want) / want).abs() < 1e-12, "{got} vs {want}");
+        let got = lambda_max2(&(-m));
+        assert!(((got + want) / want).abs() < 1e-12, "{got} vs {}", -want);
+    }
+
     #[test]
     fn operator_norm_is_sqrt_of_largest_eigenvalue_of_gram() {
         let m = Matrix2::new(1.0, 2.0, -3.0, 0.25);

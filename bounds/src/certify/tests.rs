@@ -227,6 +227,16 @@ fn the_certificate_does_not_depend_on_the_thread_count() {
     };
     let (one, s1) = run(1);
     let (three, s3) = run(3);
+    // The seal is a hash of the content: 16 hex digits, reproduced by compute_hash, and moved by
+    // any change of the content (here one character of the claim).
+    let cert: Certificate = serde_json::from_str(&one).expect("a certificate");
+    assert!(
+        cert.content_hash.len() == 16 && cert.content_hash.chars().all(|c| c.is_ascii_hexdigit())
+    );
+    assert_eq!(cert.compute_hash(), cert.content_hash);
+    let mut tampered = cert.clone();
+    tampered.claim.push(' ');
+    assert_ne!(tampered.compute_hash(), cert.content_hash);
     let json: serde_json::Value = serde_json::from_str(&one).expect("the certificate is JSON");
     assert_eq!(json["format"], FORMAT);
     assert!(json["boxes"].as_array().is_some_and(|b| !b.is_empty()));
