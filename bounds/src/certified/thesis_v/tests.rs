@@ -278,12 +278,8 @@ fn the_verdict_predicates_name_the_variant() {
     assert!(!neither.is_feasible() && !neither.is_infeasible());
 }
 
-/// A Farkas sum that is only ≤ 0 certifies nothing: for the zero LMI (P_V = 0 and A = 0, so
-/// Σ w_i u_iᵀM_i(y)u_i is exactly 0 at every vertex) `decide` must answer Inconclusive — the same
-/// rule the negative controls apply to a tampered certificate (sup ≥ 0 rejects), and the
-/// certificate's own statement (certified_sup < 0).
-#[test]
-fn a_farkas_sum_of_exactly_zero_is_no_certificate() {
+/// The zero LMI (P_V = 0, A = 0: every Farkas sum is exactly 0) on the box c1, c2 ∈ [0, 1], κ = 1.
+fn zero_lmi() -> (HoverLmi, AdmissibleBox) {
     let zero = || IMat::from_fn(12, |_, _| point(0.0));
     let lmi = HoverLmi {
         h: [M12::zeros(); 4],
@@ -297,6 +293,16 @@ fn a_farkas_sum_of_exactly_zero_is_no_certificate() {
         kappa: (1.0, 1.0),
         c2_source: "test",
     };
+    (lmi, b)
+}
+
+/// A Farkas sum that is only ≤ 0 certifies nothing: for the zero LMI (P_V = 0 and A = 0, so
+/// Σ w_i u_iᵀM_i(y)u_i is exactly 0 at every vertex) `decide` must answer Inconclusive — the same
+/// rule the negative controls apply to a tampered certificate (sup ≥ 0 rejects), and the
+/// certificate's own statement (certified_sup < 0).
+#[test]
+fn a_farkas_sum_of_exactly_zero_is_no_certificate() {
+    let (lmi, b) = zero_lmi();
     let v = decide(&lmi, &b);
     assert!(matches!(v, LmiVerdict::Inconclusive { .. }), "{:?}", v);
 }
@@ -328,19 +334,7 @@ fn the_pending_enclosure_has_the_relative_radius_of_the_largest_entry() {
 /// flips an inequality). One valid direction on the zero LMI has sup 0.
 #[test]
 fn a_farkas_direction_with_a_bad_weight_or_length_certifies_nothing() {
-    let zero = || IMat::from_fn(12, |_, _| point(0.0));
-    let lmi = HoverLmi {
-        h: [M12::zeros(); 4],
-        a: M12::zeros(),
-        h_enc: [zero(), zero(), zero(), zero()],
-        a_enc: zero(),
-    };
-    let b = AdmissibleBox {
-        c1: (0.0, 1.0),
-        c2: (0.0, 1.0),
-        kappa: (1.0, 1.0),
-        c2_source: "test",
-    };
+    let (lmi, b) = zero_lmi();
     let dir = |weight: f64, len: usize| Direction {
         weight,
         matrix: "P_V",
