@@ -710,24 +710,22 @@ mod tests {
     /// c_f = 0.01 as at c_f = 10⁴ (d⋆ = e3); one in ker F1 (Σ b̂ = 0) is none.
     #[test]
     fn from_b_hat_decides_on_the_force_relative_to_f1() {
-        let rotor = |x: f64, y: f64, cf: f64, direction: i8| crate::platform::Rotor {
-            position: [x, y, 0.0],
-            axis: [0.0, 0.0, 1.0],
-            thrust_coefficient: cf,
-            drag_coefficient: 0.002,
-            direction,
-            thrust_min: 0.0,
-            thrust_max: 15.0,
-        };
         for cf in [0.01, 1e4] {
-            let rotors = vec![
-                rotor(0.3, 0.0, cf, 1),
-                rotor(0.0, 0.3, cf, -1),
-                rotor(-0.3, 0.0, cf, 1),
-                rotor(0.0, -0.3, cf, -1),
-            ];
+            let upright = crate::platform::Layout {
+                n: 4,
+                arm_length: 0.3,
+                phi_deg: 0.0,
+                alpha_deg: 0.0,
+                beta_deg: 0.0,
+                thrust_coefficient: cf,
+                drag_coefficient: 0.002,
+                directions: None,
+                thrust_min: 0.0,
+                thrust_max: 15.0,
+            };
             let p =
-                Platform::new("upright", 1.0, Matrix3::identity() * 0.05, 9.81, rotors).unwrap();
+                Platform::from_layout("upright", 1.0, Matrix3::identity() * 0.05, 9.81, &upright)
+                    .unwrap();
             let alloc = Allocation::new(&p);
             let zero_force = DVector::from_vec(vec![0.5, -0.5, 0.5, -0.5]);
             assert!(HoverDirection::from_b_hat(&alloc, zero_force.clone()).is_none());
