@@ -145,6 +145,31 @@ mod tests {
         }
     }
 
+    /// Sec. 6.5's bound is −λ_min(W1)‖z1‖² + ‖W̃‖‖z1‖‖z2‖ − λ_min(W2)‖z2‖², recomputed with nalgebra's
+    /// symmetric eigenvalues and singular values, at norms away from 1 (where ‖z‖² and ‖z‖ differ).
+    #[test]
+    fn final_v_dot_bound_is_the_sec_6_5_quadratic_in_the_norms() {
+        let an = thesis_analysis();
+        let mut rng = ChaCha8Rng::seed_from_u64(65);
+        let (c1, c2) = (0.2, 0.2);
+        for _ in 0..50 {
+            let (z1, z2) = (z(&mut rng) * 3.0, z(&mut rng) * 3.0);
+            for v in W2Variant::ALL {
+                let l1 = an.w1(c1).symmetric_eigenvalues().min();
+                let l2 = an.w2(c2, v).symmetric_eigenvalues().min();
+                let n = an.w_tilde(c1, c2).singular_values().max();
+                let (a, b) = (z1.norm(), z2.norm());
+                let expect = -l1 * a * a + n * a * b - l2 * b * b;
+                let got = an.final_v_dot_bound(z1, z2, c1, c2, v);
+                let scale = l1.abs() * a * a + n * a * b + l2.abs() * b * b;
+                assert!(
+                    (got - expect).abs() <= 1e-9 * scale.max(1e-12),
+                    "{got} vs {expect}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn v1_bounds_hold_on_vectors_and_printed_sec65_lower_bound_fails() {
         // Independent: V1 of (6.16) on actual vectors, e_p antiparallel to v along the minimal

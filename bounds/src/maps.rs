@@ -235,6 +235,8 @@ mod tests {
         // Lowest value blue (255·(1 − 0)), highest red (255·1), green fixed at 40.
         let low = svg.to_lowercase();
         assert!(low.contains("#0028ff") && low.contains("#ff2800"), "{svg}");
+        // The ramp is linear in the value: 1 of 0…5 is a fifth of the way, (51, 40, 204).
+        assert!(low.contains("#3328cc"), "{svg}");
     }
 
     #[test]

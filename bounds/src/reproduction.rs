@@ -448,6 +448,14 @@ mod tests {
                     "{variant:?} ({delta}, {omega_max}): nearest δ {}",
                     n.delta
                 );
+                // The grid reaches δ = 0.99 (its last row): there the solution is a grid point.
+                if delta == 0.99 {
+                    assert!(
+                        (n.delta - 0.99).abs() < 1e-12,
+                        "{variant:?}: nearest δ {}",
+                        n.delta
+                    );
+                }
             }
         }
         assert!(recovered >= 8, "{recovered}");

@@ -122,7 +122,13 @@ pub fn quadratic_upper(hf: &HoverForm, z: &[Interval; 12]) -> f64 {
     };
     let centred = form(&m, &m, true) + point(2.0) * form(&m, &e, false) + form(&e, &e, true);
     let norm_sq = z.iter().fold(point(0.0), |acc, v| acc + v.sqr());
-    let blind = (-point(hf.mu0) * point(norm_sq.inf())).sup();
+    // −μ₀ min‖z‖² bounds zᵀSz only where S ≼ −μ₀ I was proved: μ₀ > 0 (0 means "not proved", and
+    // would otherwise claim zᵀSz ≤ 0 for an S that is not negative semidefinite).
+    let blind = if hf.mu0 > 0.0 {
+        (-point(hf.mu0) * point(norm_sq.inf())).sup()
+    } else {
+        f64::INFINITY
+    };
     centred.sup().min(form(z, z, true).sup()).min(blind)
 }
 
@@ -167,8 +173,16 @@ pub fn ray_margin(
 pub struct HoverForm {
     /// S.
     pub s: IntervalMatrix,
-    /// μ₀.
+    /// μ₀ (> 0 when proved; 0 when not, and then [`quadratic_upper`] does not use it).
     pub mu0: f64,
+}
+
+impl HoverForm {
+    /// S with μ₀ proved by [`super::imat::negative_definite_margin`] (0 if it proves none).
+    pub fn new(s: IntervalMatrix) -> Self {
+        let mu0 = super::imat::negative_definite_margin(&s).unwrap_or(0.0);
+        HoverForm { s, mu0 }
+    }
 }
 
 /// [`HoverForm`] of the whitened loop.
@@ -180,8 +194,7 @@ pub fn hover_form(w: &Whitened<'_>, lambda: f64) -> Option<HoverForm> {
             if i == j { v + point(lambda) } else { v }
         })
     });
-    let mu0 = super::imat::negative_definite_margin(&s).unwrap_or(0.0);
-    Some(HoverForm { s, mu0 })
+    Some(HoverForm::new(s))
 }
 
 /// Options of the ray search.

@@ -443,6 +443,54 @@ mod tests {
         assert!(certify_level(&w, c, &opts, &|_| {}).is_none());
     }
 
+    /// ρ is twice the radius below which the residual h(0) could undo the proved margin: the
+    /// largest 4‖h(0)‖/μ over the decreasing leaves (V̇ + λV ≤ −μ‖y‖² + 2‖y‖‖h(0)‖ < 0 for ‖y‖ > 2‖h(0)‖/μ).
+    #[test]
+    fn the_inner_radius_is_four_residuals_over_the_margin() {
+        let (chart, lt, lambda) = crate::certify::test_support::thesis_setup([1.0; 4]);
+        let w = Whitened { chart: &chart, lt };
+        let opts = RegionOptions {
+            lambda,
+            t_splits: vec![0.0, 1.0],
+            max_boxes: 200,
+            max_depth: 40,
+            bisection_steps: 0,
+            split: SplitRule::Widest,
+            second_order: false,
+        };
+        let c = 1e-8;
+        let r = certify_level(&w, c, &opts, &|_| {}).expect("closes near hover");
+        let h0 = residual_norm(&w).unwrap();
+        let rho = r
+            .leaves
+            .iter()
+            .filter(|l| l.verdict == LeafVerdict::Decreasing)
+            .map(|l| decrease_margin(&w, &box_of(r.root_half_width, &l.path), &opts).unwrap())
+            .map(|mu| 4.0 * h0 / mu)
+            .fold(0.0f64, f64::max);
+        assert!(
+            rho > 0.0 && (r.inner_radius - rho).abs() <= 1e-12 * rho,
+            "{} vs {rho}",
+            r.inner_radius
+        );
+    }
+
+    /// The level search brackets by factors of 4 in whichever direction the first run says, then
+    /// bisects: from above (c0 = 100) and from below (c0 = 10⁻³) it ends at the largest closing level
+    /// it tried, within the bisection's resolution of the true threshold 1.
+    #[test]
+    fn the_level_search_brackets_down_and_up_then_bisects() {
+        let closes = |c: f64| (c <= 1.0).then_some(c);
+        for c0 in [100.0, 1e-3] {
+            let coarse = largest_closing_level(c0, 0, closes).expect("a level closes");
+            assert!(coarse <= 1.0 && coarse > 0.25, "c0 {c0}: {coarse}");
+            let fine = largest_closing_level(c0, 20, closes).expect("a level closes");
+            assert!(fine <= 1.0 && fine > 1.0 - 1e-5, "c0 {c0}: {fine}");
+        }
+        // Nothing closes: no level.
+        assert_eq!(largest_closing_level(1.0, 4, |_: f64| None::<f64>), None);
+    }
+
     #[test]
     fn split_side_maximises_width_times_weight() {
         // Side 0 is twice as wide as side 5, but side 5's weight is four times larger.

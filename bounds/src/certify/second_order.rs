@@ -125,35 +125,40 @@ mod tests {
     use rand::{Rng, SeedableRng};
 
     /// Property: at random points y of a box, the f64 mean-value matrix (by a fine midpoint rule over
-    /// t of the thin Jacobian enclosures) lies in the centred enclosure, up to the quadrature error.
+    /// t of the thin Jacobian enclosures) lies in the centred enclosure, up to the quadrature error —
+    /// on the cube around 0 and on a box off 0 (every side in [0.01, 0.05]: there Σ_k H_ijk y_k is
+    /// not symmetric about 0, so its sign matters).
     #[test]
     fn the_centred_enclosure_contains_the_mean_value_matrix_at_random_points() {
         let (chart, lt, _) = thesis_setup([1.0; 4]);
         let w = Whitened { chart: &chart, lt };
         let hl = HessLoop::new(&w).unwrap();
-        let y = cube(0.05);
-        let m =
-            centred_mean_value_jacobian(&hl, &y, &[0.0, 0.5, 1.0], ball_radius(&y, 1.0)).unwrap();
+        let off: [Interval; 12] = [interval(0.01, 0.05).unwrap(); 12];
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        for _ in 0..5 {
-            let p = SVector::<f64, 12>::from_fn(|_, _| rng.random_range(-0.05..0.05));
-            let mut mean = Mat::zeros();
-            let n = 16;
-            for q in 0..n {
-                let t = (q as f64 + 0.5) / n as f64;
-                let b: [Interval; 12] = std::array::from_fn(|i| point(t * p[i]));
-                let d = w.dh_enclosure(&b).unwrap();
-                mean += Mat::from_fn(|i, j| d[i][j].mid()) / n as f64;
-            }
-            for i in 0..12 {
-                for j in 0..12 {
-                    let e = m[i][j];
-                    let slack = 1e-6 * (1.0 + mean[(i, j)].abs());
-                    assert!(
-                        e.inf() - slack <= mean[(i, j)] && mean[(i, j)] <= e.sup() + slack,
-                        "M[{i}][{j}] = {} ∉ {e:?}",
-                        mean[(i, j)]
-                    );
+        for y in [cube(0.05), off] {
+            let m = centred_mean_value_jacobian(&hl, &y, &[0.0, 0.5, 1.0], ball_radius(&y, 1.0))
+                .unwrap();
+            for _ in 0..5 {
+                let p =
+                    SVector::<f64, 12>::from_fn(|i, _| rng.random_range(y[i].inf()..y[i].sup()));
+                let mut mean = Mat::zeros();
+                let n = 16;
+                for q in 0..n {
+                    let t = (q as f64 + 0.5) / n as f64;
+                    let b: [Interval; 12] = std::array::from_fn(|i| point(t * p[i]));
+                    let d = w.dh_enclosure(&b).unwrap();
+                    mean += Mat::from_fn(|i, j| d[i][j].mid()) / n as f64;
+                }
+                for i in 0..12 {
+                    for j in 0..12 {
+                        let e = m[i][j];
+                        let slack = 1e-6 * (1.0 + mean[(i, j)].abs());
+                        assert!(
+                            e.inf() - slack <= mean[(i, j)] && mean[(i, j)] <= e.sup() + slack,
+                            "M[{i}][{j}] = {} ∉ {e:?}",
+                            mean[(i, j)]
+                        );
+                    }
                 }
             }
         }

@@ -68,6 +68,14 @@ fn small_budget_certifies_a_region_for_the_thesis() {
     .expect("a certified region");
     eprintln!("{:?} in {:?}", r.summary, t.elapsed());
     assert!(r.summary.c > 0.0 && r.summary.attitude_error_deg > 0.0);
+    // The decay rate claimed is the λ fraction of the linear rate 2α + λ_min(Q)/λ_max(P) of the
+    // shifted Lyapunov equation (Q = I here), as the fixture computes it.
+    let (_, _, lambda) = crate::certify::test_support::thesis_setup([1.0; 4]);
+    assert!(
+        (r.summary.lambda - lambda).abs() <= 1e-12 * lambda,
+        "{} vs {lambda}",
+        r.summary.lambda
+    );
     // The leaves tile the root cube: every point of it lies in exactly one leaf box (a wrong child
     // path would leave holes or overlaps — a region that proves nothing about the holes).
     let root = r.region.root_half_width;
@@ -156,6 +164,11 @@ fn the_sampled_level_is_at_least_the_certified_one_and_seeded() {
     assert_eq!(s1, sampling::sampled_level(&w, r.summary.c, &o));
     // Negative control: the sampler does see V̇ ≥ 0 far out.
     assert!(sampling::violated(&w, 1e6, &o));
+    // From a violated start the level descends (by factors of 4, then bisection) to one the samples
+    // do not refute, with a refuted one above it.
+    let far = sampling::sampled_level(&w, 1e6, &o);
+    assert!(far.c < 1e6 && far.c_violated > far.c, "{far:?}");
+    assert!(!sampling::violated(&w, far.c, &o) && sampling::violated(&w, far.c_violated, &o));
 }
 
 /// Independent of the proof: trajectories of the f64 closed loop (RK4 in the chart) from random points
@@ -222,6 +235,9 @@ fn the_certificate_does_not_depend_on_the_thread_count() {
             .install(|| {
                 let r = certify(&Platform::thesis_quadrotor(), &Gains::THESIS, &o, &|_| {})
                     .expect("certified");
+                // The reported ratio is the certified level over the sampled one.
+                let sampled = r.summary.sampled.as_ref().expect("sampled");
+                assert_eq!(r.summary.ratio, Some(r.summary.c / sampled.c));
                 (r.certificate.to_json(), r.summary.sampled)
             })
     };

@@ -152,6 +152,8 @@ mod tests {
             let at = |lf: f64| score(&chart, &a, &q, shift, lf).expect("a score");
             let (none, half) = (at(0.0), at(0.5));
             assert!(half < none, "shift {shift}: {half} ≥ {none}");
+            // A decay faster than the loop's own margin μ₀ at hover predicts no region at all.
+            assert_eq!(score(&chart, &a, &q, shift, 1e3), None, "shift {shift}");
         }
     }
 

@@ -378,3 +378,108 @@ fn every_applicable_negative_control_must_be_rejected() {
         assert!(!broken.all_rejected(), "{broken:?}");
     }
 }
+
+/// A diagonal LMI that depends on c1 only: P_V = diag(d(c1)) with the given affine diagonal
+/// (constant, slope in c1), the rest of the diagonal 1, and A = −I (so −(AᵀP + PA) = 2P_V and
+/// the margin is λ_min(P_V) wherever P_V ≻ 0), on c1 ∈ [0, 1], c2 ∈ [0, 1], κ ∈ [1, 2].
+fn diagonal_lmi(diag: &[(f64, f64)]) -> (HoverLmi, AdmissibleBox) {
+    let mut h0 = M12::identity();
+    let mut h1 = M12::zeros();
+    for (i, &(constant, slope)) in diag.iter().enumerate() {
+        h0[(i, i)] = constant;
+        h1[(i, i)] = slope;
+    }
+    let h = [h0, h1, M12::zeros(), M12::zeros()];
+    let a = -M12::identity();
+    let enc = |m: &M12| IMat::from_fn(12, |i, j| point(m[(i, j)]));
+    let lmi = HoverLmi {
+        h_enc: [enc(&h[0]), enc(&h[1]), enc(&h[2]), enc(&h[3])],
+        a_enc: enc(&a),
+        h,
+        a,
+    };
+    let b = AdmissibleBox {
+        c1: (0.0, 1.0),
+        c2: (0.0, 1.0),
+        kappa: (1.0, 2.0),
+        c2_source: "test",
+    };
+    (lmi, b)
+}
+
+/// The zooming search keeps the maximiser in its window: with λ_min(P_V) = min(c1, 0.37 + 100 (0.37 − c1))
+/// (a peak at c1 = 0.37, gentle on the left and steep on the right) the best first-grid point is
+/// c1 = 0.25, a whole cell (0.125) from the peak, so each zoom must reach more than one cell either
+/// side of its best point. The search finds the peak's value to 10⁻³.
+#[test]
+fn the_search_finds_an_off_grid_peak_a_cell_from_its_best_grid_point() {
+    let (lmi, b) = diagonal_lmi(&[(0.0, 1.0), (37.37, -100.0)]);
+    let ((c1, _, _), t) = search(&lmi, &b);
+    assert!(
+        (t - 0.37).abs() < 1e-3 && (c1 - 0.37).abs() < 1e-3,
+        "c1 {c1}, margin {t}"
+    );
+}
+
+/// A single Farkas direction gets the whole weight (the simplex has one point).
+#[test]
+fn a_single_farkas_direction_gets_weight_one() {
+    let (lmi, b) = diagonal_lmi(&[(-0.5, 0.0)]);
+    let mut u = vec![0.0; 12];
+    u[0] = 1.0;
+    let mut dirs = vec![Direction {
+        weight: 0.0,
+        matrix: "P_V",
+        u,
+    }];
+    farkas_weights(&lmi, &b, &mut dirs);
+    assert_eq!(dirs[0].weight, 1.0);
+    // P_V has −0.5 on its diagonal everywhere: that direction alone refutes the LMI.
+    assert!(farkas_sup(&lmi, &b, &dirs) < 0.0);
+}
+
+/// Infeasibility that needs a mix: P_V = diag(c1 − 0.5, 4.5 − 10 c1, 1, …) is ≻ 0 nowhere (c1 > 0.5
+/// and c1 < 0.45), but each of e1, e2 alone is positive at one end of c1 ∈ [0, 1]; only weights near
+/// (10/11, 1/11) give a negative sum at both ends (at best −0.5/11 ≈ −0.045): the subgradient step
+/// must follow the vertex where the weighted sum is largest. The weights found certify it.
+#[test]
+fn the_farkas_weights_find_the_mix_that_refutes_the_lmi() {
+    let (lmi, b) = diagonal_lmi(&[(-0.5, 1.0), (4.5, -10.0)]);
+    let dir = |k: usize| {
+        let mut u = vec![0.0; 12];
+        u[k] = 1.0;
+        Direction {
+            weight: 0.0,
+            matrix: "P_V",
+            u,
+        }
+    };
+    let mut dirs = vec![dir(0), dir(1)];
+    farkas_weights(&lmi, &b, &mut dirs);
+    let sup = farkas_sup(&lmi, &b, &dirs);
+    let weights: Vec<f64> = dirs.iter().map(|d| d.weight).collect();
+    assert!(sup < -0.04, "weights {weights:?}: sup {sup}");
+    assert!(decide(&lmi, &b).is_infeasible());
+}
+
+/// The feasibility search runs strictly inside the open intervals: each is inset by
+/// [`INTERIOR_INSET`] of its own width at both ends; κ's range is kept.
+#[test]
+fn the_interior_box_is_inset_by_a_fraction_of_each_width() {
+    let b = AdmissibleBox {
+        c1: (0.0, 0.5),
+        c2: (2.0, 4.0),
+        kappa: (1.0, 3.0),
+        c2_source: "test",
+    };
+    let i = interior(&b);
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-15 * y.abs().max(1.0);
+    let (w1, w2) = (0.5 * INTERIOR_INSET, 2.0 * INTERIOR_INSET);
+    assert!(close(i.c1.0, w1) && close(i.c1.1, 0.5 - w1), "{:?}", i.c1);
+    assert!(
+        close(i.c2.0, 2.0 + w2) && close(i.c2.1, 4.0 - w2),
+        "{:?}",
+        i.c2
+    );
+    assert_eq!(i.kappa, b.kappa);
+}

@@ -88,9 +88,9 @@ fn each_face_root_is_its_own_face_of_the_cube() {
     }
 }
 
-/// A [`HoverForm`] that makes the second-order bound useless (S = 10⁹ I, μ₀ = −10⁹: every term of
-/// [`quadratic_upper`] is ≥ 10⁹ on a face box, where ‖z‖ ≥ 1), so that [`ray_margin`] is decided by
-/// the first-order (mean-value) bound alone.
+/// A [`HoverForm`] that makes the second-order bound useless (S = 10⁹ I, μ₀ = −10⁹, not used: every
+/// term of [`quadratic_upper`] is ≥ 10⁹ on a face box, where ‖z‖ ≥ 1), so that [`ray_margin`] is
+/// decided by the first-order (mean-value) bound alone.
 fn first_order_only() -> HoverForm {
     HoverForm {
         s: std::array::from_fn(|i| std::array::from_fn(|j| point(if i == j { 1e9 } else { 0.0 }))),
@@ -276,4 +276,89 @@ fn the_first_order_bound_pays_lambda_times_the_squared_norm() {
         "margin {mu} → {mu_faster}: paid {paid}, expected {}",
         delta * 1.25
     );
+}
+
+/// Soundness of [`quadratic_upper`]: above zᵀSz at random points of random boxes, for random
+/// symmetric S that are negative definite (μ₀ proved) and indefinite (μ₀ not proved, so the
+/// eigenvalue bound must not be used), on boxes around 0 and off it (where the centred form's
+/// cross term decides).
+#[test]
+fn quadratic_upper_is_an_upper_bound_of_the_form_on_every_box() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(123);
+    let (mut proved, mut unproved) = (0, 0);
+    for trial in 0..200 {
+        let shift = if trial % 2 == 0 { -4.0 } else { 0.0 };
+        let mut m = [[0.0f64; 12]; 12];
+        for i in 0..12 {
+            for j in 0..=i {
+                let v = rng.random_range(-1.0..1.0);
+                m[i][j] = v;
+                m[j][i] = v;
+            }
+            m[i][i] += shift;
+        }
+        let hf = HoverForm::new(std::array::from_fn(|i| {
+            std::array::from_fn(|j| point(m[i][j]))
+        }));
+        if hf.mu0 > 0.0 {
+            proved += 1
+        } else {
+            unproved += 1
+        }
+        // Unit boxes and small ones near 0 (there mᵀSm is small against the cross term 2(Sm)ᵀ(z − m)).
+        let scale = if trial % 4 < 2 { 1.0 } else { 0.1 };
+        let z: [Interval; 12] = std::array::from_fn(|_| {
+            let lo = scale * rng.random_range(-1.0..1.0);
+            interval(lo, lo + scale * rng.random_range(0.0..0.5)).unwrap()
+        });
+        let bound = quadratic_upper(&hf, &z);
+        for _ in 0..64 {
+            let x: Vec<f64> = z
+                .iter()
+                .map(|zi| rng.random_range(zi.inf()..=zi.sup()))
+                .collect();
+            let form: f64 = (0..12)
+                .flat_map(|i| (0..12).map(move |j| (i, j)))
+                .map(|(i, j)| x[i] * m[i][j] * x[j])
+                .sum();
+            assert!(
+                form <= bound + 1e-9 * (1.0 + form.abs()),
+                "trial {trial}: {form} > {bound} (μ₀ {})",
+                hf.mu0
+            );
+        }
+    }
+    assert!(
+        proved > 50 && unproved > 50,
+        "{proved} proved, {unproved} not"
+    );
+}
+
+/// The first-order bound encloses Dh over the whole segment [0, y] (each piece's t-interval times
+/// the radius interval), not at the pieces' start: with one piece t ∈ [0, 1] on the thin ω₃ ray,
+/// every margin it proves holds at sampled points, for radii out to where the nonlinearity shows
+/// (on the first attitude coordinate's ray, face 13, the samples refute the decrease for s ≤ 128; a bound taken at t = 0 alone, i.e.
+/// at A, would still claim it).
+#[test]
+fn the_first_order_ray_bound_encloses_the_whole_segment() {
+    let (chart, lt, lambda) = thesis_setup([1.0, 7.499, 1000.0, 133.35]);
+    let w = Whitened { chart: &chart, lt };
+    let jl = JetLoop::new(&w);
+    let hf = first_order_only();
+    for face in [19u8, 1, 7, 13] {
+        let d = (face / 2) as usize;
+        let z: [Interval; 12] = std::array::from_fn(|i| point(if i == d { 1.0 } else { 0.0 }));
+        for s_hi in [0.05, 0.5, 2.0, 8.0, 32.0, 128.0] {
+            let s = interval(0.0, s_hi).unwrap();
+            let proved = ray_margin(&jl, &hf, lambda, &z, s, &[0.0, 1.0]);
+            let excess = sampled_excess(&w, lambda, proved.unwrap_or(0.0), &z, s, 400);
+            if proved.is_some() {
+                assert!(
+                    excess <= 1e-9,
+                    "face {face}, s ≤ {s_hi}: {proved:?} but excess {excess:e}"
+                );
+            }
+        }
+    }
 }
