@@ -418,13 +418,9 @@ mod tests {
         assert!(bound >= f64_norm && bound < 1e-9, "{bound} vs {f64_norm}");
     }
 
-    /// `max_boxes` is "at most this many boxes are examined": a level closes with exactly the
-    /// budget its partition examined, and not with one box less.
-    #[test]
-    fn a_level_closes_with_exactly_the_boxes_it_examines() {
-        let (chart, lt, lambda) = crate::certify::test_support::thesis_setup([1.0; 4]);
-        let w = Whitened { chart: &chart, lt };
-        let mut opts = RegionOptions {
+    /// One mean-value piece, first order only, widest-side splits, at most 200 boxes.
+    fn first_order_widest(lambda: f64) -> RegionOptions {
+        RegionOptions {
             lambda,
             t_splits: vec![0.0, 1.0],
             max_boxes: 200,
@@ -432,7 +428,16 @@ mod tests {
             bisection_steps: 0,
             split: SplitRule::Widest,
             second_order: false,
-        };
+        }
+    }
+
+    /// `max_boxes` is "at most this many boxes are examined": a level closes with exactly the
+    /// budget its partition examined, and not with one box less.
+    #[test]
+    fn a_level_closes_with_exactly_the_boxes_it_examines() {
+        let (chart, lt, lambda) = crate::certify::test_support::thesis_setup([1.0; 4]);
+        let w = Whitened { chart: &chart, lt };
+        let mut opts = first_order_widest(lambda);
         // Near hover the root cube closes on its own (one box): the budget boundary is 1.
         let c = 1e-8;
         let r = certify_level(&w, c, &opts, &|_| {}).expect("closes near hover");
@@ -449,15 +454,7 @@ mod tests {
     fn the_inner_radius_is_four_residuals_over_the_margin() {
         let (chart, lt, lambda) = crate::certify::test_support::thesis_setup([1.0; 4]);
         let w = Whitened { chart: &chart, lt };
-        let opts = RegionOptions {
-            lambda,
-            t_splits: vec![0.0, 1.0],
-            max_boxes: 200,
-            max_depth: 40,
-            bisection_steps: 0,
-            split: SplitRule::Widest,
-            second_order: false,
-        };
+        let opts = first_order_widest(lambda);
         let c = 1e-8;
         let r = certify_level(&w, c, &opts, &|_| {}).expect("closes near hover");
         let h0 = residual_norm(&w).unwrap();
