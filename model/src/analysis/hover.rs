@@ -717,6 +717,16 @@ mod tests {
         }
         let mean = points.iter().fold(DVector::zeros(3), |a, s| a + s) / count as f64;
         assert!(mean.norm() < 0.05, "{mean}");
+        // Consecutive points turn by the golden angle π(3 − √5) in azimuth.
+        let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+        for i in 1..count {
+            let turn = points[i][1].atan2(points[i][0]) - points[i - 1][1].atan2(points[i - 1][0]);
+            let off = (turn - golden).rem_euclid(std::f64::consts::TAU);
+            assert!(
+                off.min(std::f64::consts::TAU - off) < 1e-9,
+                "{i}: turn {turn}"
+            );
+        }
     }
 
     /// (4.2) needs both signs of every e_j: F2 = [e1 e2 e3 𝟙] has rank 3 and reaches e1, e2, e3 with
@@ -734,5 +744,20 @@ mod tests {
         let mut all = orthant.clone();
         all.column_mut(3).neg_mut();
         assert!(any_moment(&all, true).holds);
+    }
+
+    /// (4.2) is a cone condition, unchanged when F2 is scaled: the LPs run on F2/σ_max(F2), so the
+    /// verdict is the same for F2 at 10⁻⁹ and at 10⁹ (a tiny vehicle, moments in other units).
+    #[test]
+    fn any_moment_does_not_depend_on_the_scale_of_f2() {
+        let f2 = crate::allocation::Allocation::new(&crate::Platform::thesis_quadrotor()).f2;
+        assert!(any_moment(&f2, true).holds);
+        for scale in [1e-9, 1e9] {
+            let v = any_moment(&(&f2 * scale), true);
+            assert!(
+                v.holds && v.solver_failure.is_none(),
+                "scale {scale}: {v:?}"
+            );
+        }
     }
 }

@@ -254,3 +254,29 @@ fn the_noise_is_added_to_the_commanded_input() {
     }
     assert!(nonzero > 100, "{nonzero}");
 }
+
+/// A relative platform path in a scenario file names a file beside the scenario (`base_dir`), not
+/// beside the working directory: the same text read without a file cannot find it.
+#[test]
+fn a_relative_platform_path_is_resolved_beside_the_scenario_file() {
+    let dir = std::env::temp_dir().join(format!("hoverproof-scenario-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let name = "relative-platform-quad.toml";
+    let platform = crate::Platform::thesis_quadrotor();
+    std::fs::write(dir.join(name), platform.to_toml()).unwrap();
+    let mut s = Scenario::builtin("7.3.1").unwrap();
+    s.platform = name.into();
+    let file = dir.join("scenario.toml");
+    std::fs::write(&file, s.to_toml()).unwrap();
+    let loaded = Scenario::from_file(&file).unwrap().load_platform();
+    let unanchored = Scenario::from_toml(&s.to_toml()).unwrap().load_platform();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(
+        loaded.expect("found beside the scenario").rotors,
+        platform.rotors
+    );
+    assert!(
+        unanchored.is_err(),
+        "{name} does not exist beside the working directory"
+    );
+}

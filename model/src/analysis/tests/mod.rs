@@ -221,6 +221,36 @@ fn table_3_1_na_cells_are_never_produced() {
     assert!(seen.len() >= 5, "most cells exercised: {seen:?}");
 }
 
+/// Table 3.1's FD & SD2 cell: six rotors whose axes all lie in the x–z plane (tilted about y by
+/// ±20°, ±35°, ±50°) span 𝔉 = that plane, and ker F2 (dimension 3) reaches all of it: 𝔉_B = 𝔉 with
+/// dim 𝔉_B = 2. (The random platforms of the cell test never land in this cell.)
+#[test]
+fn coplanar_rotor_axes_give_table_3_1_fd_sd2() {
+    let tilts = [20.0f64, -35.0, 50.0, -20.0, 35.0, -50.0];
+    let rotors = (0..6)
+        .map(|i| {
+            let (th, a) = (
+                i as f64 * std::f64::consts::TAU / 6.0,
+                tilts[i].to_radians(),
+            );
+            Rotor {
+                position: [0.5 * th.cos(), 0.5 * th.sin(), 0.0],
+                axis: [a.sin(), 0.0, a.cos()],
+                thrust_coefficient: 0.01,
+                drag_coefficient: 0.002,
+                direction: if i % 2 == 0 { 1 } else { -1 },
+                thrust_min: 0.0,
+                thrust_max: 15.0,
+            }
+        })
+        .collect();
+    let p = Platform::new("coplanar", 1.0, Matrix3::identity() * 0.05, 9.81, rotors).unwrap();
+    let s = ActuationStructure::of(&Allocation::new(&p));
+    assert_eq!((s.force_space.dim(), s.free_force_space.dim()), (2, 2));
+    let c = s.classification.expect("rank F2 = 3");
+    assert_eq!(c.cell, TableCell::FdSd2);
+}
+
 #[test]
 fn collinear_multirotors_3_9_to_3_11() {
     for name in ["standard_quadrotor", "standard_hexarotor"] {
