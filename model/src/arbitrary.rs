@@ -268,6 +268,22 @@ mod tests {
         seeded(200).quickcheck(prop as fn(Platform, State<f64>, Gains, Rotation) -> bool);
     }
 
+    /// Log-uniform: inside [lo, hi], and each of the four decades of [10⁻³, 10] gets about a quarter.
+    #[test]
+    fn log_uniform_gives_every_decade_its_share() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let mut decades = [0usize; 4];
+        for _ in 0..4000 {
+            let x = log_uniform(&mut rng, 1e-3, 10.0);
+            assert!((1e-3..=10.0).contains(&x), "{x}");
+            decades[((x.log10() + 3.0).floor() as usize).min(3)] += 1;
+        }
+        assert!(
+            decades.iter().all(|&d| (800..1200).contains(&d)),
+            "{decades:?}"
+        );
+    }
+
     #[test]
     fn shrunk_platforms_stay_valid() {
         let p = Platform::arbitrary(&mut Gen::from_size_and_seed(100, 3));

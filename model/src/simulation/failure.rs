@@ -602,17 +602,43 @@ mod tests {
         );
     }
 
-    /// A failure inside the final recovery window (9 s of a 10 s run, window 8–10 s) cannot be
-    /// called a recovery, however quiet the rest of the run: the window must lie after the failure.
+    /// A failure inside the final recovery window (at 9 s or 8.01 s of a 10 s run, window 8–10 s)
+    /// cannot be called a recovery, however quiet the rest of the run: the window must lie after the
+    /// failure (to half a control period). A failure at 7.99 s, just before the window, can.
     #[test]
     fn a_failure_inside_the_final_window_is_no_recovery() {
-        let plan = rotor_3_at(9.0);
-        let mut tracker = FailureTracker::new(&plan, 6, 5000);
-        for k in 0..=5000 {
-            tracker.push(&row(k as f64 * 0.002, 0.0, 0, 0));
-        }
-        assert!(tracker.samples > 0);
-        assert!(!tracker.finish(false).recovery.recovered);
+        let quiet_run_recovers = |time: f64| {
+            let plan = rotor_3_at(time);
+            let mut tracker = FailureTracker::new(&plan, 6, 5000);
+            for k in 0..=5000 {
+                tracker.push(&row(k as f64 * 0.002, 0.0, 0, 0));
+            }
+            assert!(tracker.samples > 0);
+            tracker.finish(false).recovery.recovered
+        };
+        assert!(!quiet_run_recovers(9.0) && !quiet_run_recovers(8.01));
+        assert!(quiet_run_recovers(7.99));
+    }
+
+    /// The out-of-class reason names rank F2 first when the remaining rotors lose it.
+    #[test]
+    fn the_out_of_class_reason_names_a_lost_rank_first() {
+        let reduced = |rank_f2: usize| ReducedPlatform {
+            rotors: 3,
+            rank_f2,
+            kernel_dim: 3 - rank_f2,
+            statically_hoverable: false,
+            margin: None,
+            margin_fraction: 0.1,
+            b_hat: None,
+            d_star: None,
+            hover_input: None,
+        };
+        assert_eq!(
+            out_of_class_reason(&reduced(2)),
+            "rank F2 = 2 < 3 without the failed rotor"
+        );
+        assert!(out_of_class_reason(&reduced(3)).contains("Prop 4.2.2.1"));
     }
 
     /// The recovery window is closed at its start: one instant outside the tolerances at the window's
