@@ -827,4 +827,18 @@ mod tests {
             h.f1_b_norm
         );
     }
+
+    /// (5.5)'s fallback when r̂1 and the fallback heading are both ∥ f̂_r: w2 = w3 × a/‖w3 × a‖ with a
+    /// the canonical axis least aligned with w3 (here z, |w3_z| the smallest), so R_w stays a
+    /// well-conditioned rotation.
+    #[test]
+    fn heading_frame_falls_back_to_the_axis_least_aligned_with_the_force() {
+        let w3 = Vector3::new(0.3f64, 0.9, 0.1).normalize();
+        let mut flags = ControlFlags::default();
+        let r: Matrix3<f64> = heading_frame(&w3, &w3, &Vector3::z(), || w3, 1.0, &mut flags);
+        assert!(flags.heading_parallel_to_force);
+        assert!((r.column(2) - w3).norm() < 1e-15);
+        assert!(r.column(1).dot(&Vector3::z()).abs() < 1e-15, "{r}");
+        assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-12);
+    }
 }

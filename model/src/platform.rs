@@ -975,6 +975,16 @@ thrust_max = 15.0
     }
 
     /// The reduced platform says which rotors failed (reports show this name).
+    /// The key of an error inside a multi-byte character: the byte offset steps back to the
+    /// character's start (byte 9 is the second byte of "é").
+    #[test]
+    fn key_at_steps_back_to_a_character_boundary() {
+        let text = "name = \"é\"\nmass = 1";
+        assert!(!text.is_char_boundary(9));
+        assert_eq!(key_at(text, 9).as_deref(), Some("name"));
+        assert_eq!(key_at(text, text.len() - 1).as_deref(), Some("mass"));
+    }
+
     #[test]
     fn without_rotors_names_the_failed_rotors() {
         let p = Platform::thesis_quadrotor().without_rotors(&[2]).unwrap();

@@ -467,6 +467,9 @@ mod order_and_abs_tests {
             );
         }
         assert_eq!(decided_cmp(point(1.0), point(1.0)), Some(Ordering::Equal));
+        // Equal lower ends of two wide intervals decide nothing either.
+        let (a, b) = (interval(1.0, 2.0).unwrap(), interval(1.0, 3.0).unwrap());
+        assert_eq!(decided_cmp(a, b), None);
     }
 
     /// |x| on a box straddling 0: the derivative enclosure is the hull of ±x' (the kink's two

@@ -130,6 +130,20 @@ fn le_with_touching_endpoints_is_undecided_both_ways() {
 }
 
 /// 1/x and x⁻² enclose their f64 values and derivatives (−1/x², −2/x³) on [2, 4].
+/// (x²)' = 2x x': at thin boxes the derivative enclosure of `isqr` is 2t, to rounding.
+#[test]
+fn the_square_has_derivative_twice_the_value() {
+    for t in [-1.5f64, 0.5, 3.0] {
+        let sq = IvDual::<1>::variable(point(t), 0).isqr();
+        assert!(
+            sq.re.contains(t * t) && sq.d[0].contains(2.0 * t),
+            "{t}: {:?}",
+            sq.d[0]
+        );
+        assert!(sq.d[0].wid() <= 1e-12, "{t}");
+    }
+}
+
 #[test]
 fn reciprocal_and_negative_powers_enclose_value_and_derivative() {
     let b = interval(2.0, 4.0).unwrap();
