@@ -87,3 +87,26 @@ impl Gains {
         Gains::new(v[0], v[1], v[2], v[3])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A gain that is not finite and > 0 is refused under that rule, naming the gain: ≤ 0, NaN and
+    /// ±∞ each (the supported-scale rule comes only after it).
+    #[test]
+    fn a_gain_not_finite_and_positive_is_refused_by_that_rule() {
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let g = Gains {
+                kv: bad,
+                ..Gains::THESIS
+            };
+            let e = g.validate().unwrap_err().to_string();
+            assert!(
+                e.contains("gains.kv") && e.contains("must be finite and > 0"),
+                "{bad}: {e}"
+            );
+        }
+        assert!(Gains::THESIS.validate().is_ok());
+    }
+}

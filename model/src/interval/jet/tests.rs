@@ -185,3 +185,19 @@ fn a_jet_with_an_unknown_part_is_not_bounded() {
         assert!(!j.is_bounded(), "part {part}");
     }
 }
+
+/// A jet is bounded only if its value and both Taylor coefficients are nonempty and finite.
+#[test]
+fn is_bounded_needs_all_three_parts_finite() {
+    let b = interval(1.0, 2.0).unwrap();
+    let wide = interval(1.0, f64::INFINITY).unwrap();
+    assert!(Jet2 { v: b, d1: b, d2: b }.is_bounded());
+    for (v, d1, d2) in [
+        (wide, b, b),
+        (b, wide, b),
+        (b, b, wide),
+        (b, Interval::EMPTY, b),
+    ] {
+        assert!(!Jet2 { v, d1, d2 }.is_bounded(), "{v:?} {d1:?} {d2:?}");
+    }
+}
