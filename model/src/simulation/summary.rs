@@ -452,4 +452,24 @@ mod tests {
         }
         assert_eq!(b.finish().lyapunov.increasing_steps, 1);
     }
+
+    /// The settling time is the instant after the last sample outside 2 % of the largest error; 0 if
+    /// none is outside, and None if the last sample itself is still outside the band.
+    #[test]
+    fn the_settling_time_is_none_while_the_last_sample_is_outside_the_band() {
+        let sim = Simulator::new(&Scenario::builtin("7.3.1").unwrap()).unwrap();
+        let settle = |errors: &[f64]| {
+            let mut b = SummaryBuilder::new(&sim, errors.len());
+            for (k, &e) in errors.iter().enumerate() {
+                let row = LogRow {
+                    e_p: [e, 0.0, 0.0],
+                    ..LogRow::at_rest(k as f64 * 0.002)
+                };
+                b.push(&row, &RotorVector::zeros());
+            }
+            b.finish().settling_time
+        };
+        assert_eq!(settle(&[1.0, 0.5, 0.001, 0.0]), Some(2.0 * 0.002));
+        assert_eq!(settle(&[1.0, 0.001, 0.5]), None);
+    }
 }

@@ -280,3 +280,40 @@ fn a_relative_platform_path_is_resolved_beside_the_scenario_file() {
         "{name} does not exist beside the working directory"
     );
 }
+
+/// substeps must be between 1 and 10⁴: both ends accepted, one past either refused, naming the field.
+#[test]
+fn substeps_are_refused_outside_one_to_ten_thousand() {
+    let base = Scenario::builtin("7.3.1").unwrap();
+    for (substeps, ok) in [
+        (1, true),
+        (10_000, true),
+        (0, false),
+        (10_001, false),
+        (20_000, false),
+    ] {
+        let s = Scenario {
+            substeps,
+            ..base.clone()
+        };
+        match s.validate() {
+            Ok(()) => assert!(ok, "{substeps} accepted"),
+            Err(e) => assert!(!ok && e.field() == "substeps", "{substeps}: {e}"),
+        }
+    }
+}
+
+/// A run that starts spinning faster than the divergence limit on ω diverges at once on ω alone
+/// (position and speed are those of rest, and the bounded moments cannot spin it down in one period).
+#[test]
+fn a_run_spinning_beyond_the_angular_speed_limit_stops_at_once() {
+    let mut sc = Scenario::builtin("7.3.1").unwrap();
+    sc.duration = 1.0;
+    let sim = Simulator::new(&sc).unwrap();
+    let mut start =
+        crate::State::at_rest(nalgebra::Vector3::zeros(), nalgebra::Matrix3::identity());
+    start.omega = nalgebra::Vector3::new(0.0, 0.0, 2e9); // twice the limit, 1e9 rad/s
+    let summary = sim.run_from(&start, |_| {});
+    let t = summary.diverged_at.expect("diverged");
+    assert!((t - sc.control_period).abs() < 1e-12, "{t}");
+}
