@@ -284,6 +284,28 @@ mod tests {
         );
     }
 
+    /// As documented: J's eigenvalues lie in [0.01, 1] kg m², and the rotors spin both ways (each
+    /// direction about half the time).
+    #[test]
+    fn generated_inertias_and_spin_directions_are_as_documented() {
+        let mut g = Gen::from_size_and_seed(100, 21);
+        let (mut ccw, mut cw) = (0usize, 0usize);
+        for _ in 0..100 {
+            let p = Platform::arbitrary(&mut g);
+            let e = p.inertia_eigenvalues();
+            assert!(
+                e.iter()
+                    .all(|&l| (0.01 * (1.0 - 1e-12)..=1.0 + 1e-12).contains(&l)),
+                "{e:?}"
+            );
+            for r in &p.rotors {
+                if r.direction == 1 { ccw += 1 } else { cw += 1 }
+            }
+        }
+        let share = ccw as f64 / (ccw + cw) as f64;
+        assert!((0.4..0.6).contains(&share), "{ccw} CCW, {cw} CW");
+    }
+
     #[test]
     fn shrunk_platforms_stay_valid() {
         let p = Platform::arbitrary(&mut Gen::from_size_and_seed(100, 3));
