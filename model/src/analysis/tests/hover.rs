@@ -653,3 +653,25 @@ fn a_stuck_rotor_hover_with_no_free_force_direction() {
     }
     assert!((s.d_star - full.d_star).norm() < 1e-9);
 }
+
+/// No hover point without rank F2 = 3: four upright rotors on one line (x axis) give moment
+/// columns (0, −c_f x_i, ±c_τ), rank 2; the kernel of F2 then has dimension 2 and F1 maps it onto
+/// thrust, but the search must not return a "hover point" of a platform outside the class.
+#[test]
+fn no_hover_direction_without_full_rank_f2() {
+    let rotors = (0..4)
+        .map(|i| Rotor {
+            position: [0.1 * (i as f64 + 1.0), 0.0, 0.0],
+            axis: [0.0, 0.0, 1.0],
+            thrust_coefficient: 0.01,
+            drag_coefficient: 0.002,
+            direction: if i % 2 == 0 { 1 } else { -1 },
+            thrust_min: 0.0,
+            thrust_max: 15.0,
+        })
+        .collect();
+    let p = Platform::new("inline", 1.0, Matrix3::identity() * 0.05, 9.81, rotors).unwrap();
+    let alloc = Allocation::new(&p);
+    assert_eq!(rank(&alloc.f2), 2);
+    assert!(hover_direction(&p, &alloc).is_none());
+}
