@@ -841,4 +841,34 @@ mod tests {
         assert!(r.column(1).dot(&Vector3::z()).abs() < 1e-15, "{r}");
         assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-12);
     }
+
+    /// (6.3), (D.6): ω_d is the body angular velocity of R_d = R_w(f_r, r̂1) (R_b = I) along
+    /// f_r(t) = f_r + t ḟ_r: it equals vee(R_dᵀ Ṙ_d) by central differences — with r̂1 not ⊥ f̂_r, so
+    /// the (r̂1ᵀw3)/‖w3 × r̂1‖² w3 r̂1ᵀ term counts.
+    #[test]
+    fn desired_angular_velocity_is_the_rate_of_the_desired_attitude() {
+        let f_r = Vector3::new(0.3f64, -0.2, 1.0);
+        let f_r_dot = Vector3::new(0.5, 0.4, -0.3);
+        let heading = Vector3::new(1.0, 0.2, 0.4).normalize();
+        assert!(f_r.normalize().dot(&heading).abs() > 0.3);
+        let r_w = |t: f64| -> Matrix3<f64> {
+            let mut flags = ControlFlags::default();
+            heading_frame(
+                &(f_r + f_r_dot * t),
+                &heading,
+                &Vector3::z(),
+                || heading,
+                1.0,
+                &mut flags,
+            )
+        };
+        let h = 1e-6;
+        let rate = r_w(0.0).transpose() * (r_w(h) - r_w(-h)) / (2.0 * h);
+        let expected = Vector3::new(rate[(2, 1)], rate[(0, 2)], rate[(1, 0)]);
+        let omega_d = desired_angular_velocity(&r_w(0.0), &f_r, &f_r_dot, &heading);
+        assert!(
+            (omega_d - expected).norm() < 1e-8,
+            "{omega_d} vs {expected}"
+        );
+    }
 }

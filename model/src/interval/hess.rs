@@ -461,6 +461,13 @@ mod tests {
             }
             assert!(!y.is_bounded(), "part {part}");
         }
+        // Unbounded above only is unbounded too.
+        let mut half = x;
+        half.v = interval(1.0, f64::INFINITY).unwrap();
+        assert!(!half.is_bounded());
+        // A box that only touches 0 is a kink (not the exact constant 0).
+        let touching = IvHess::variable(interval(0.0, 0.2).unwrap(), 0);
+        assert!(crate::interval::certified(|| touching.iabs()).is_err());
         let across = IvHess::variable(interval(-0.1, 0.2).unwrap(), 0).iabs();
         assert!(!across.is_bounded());
         assert_eq!((across.v.inf(), across.v.sup()), (0.0, 0.2));

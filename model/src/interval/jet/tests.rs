@@ -201,3 +201,19 @@ fn is_bounded_needs_all_three_parts_finite() {
         assert!(!Jet2 { v, d1, d2 }.is_bounded(), "{v:?} {d1:?} {d2:?}");
     }
 }
+
+/// −g negates the value and both Taylor coefficients.
+#[test]
+fn negation_negates_every_part() {
+    let j = Jet2 {
+        v: interval(0.5, 1.0).unwrap(),
+        d1: interval(1.0, 2.0).unwrap(),
+        d2: interval(3.0, 4.0).unwrap(),
+    };
+    let n = -j;
+    let ends = |i: Interval| (i.inf(), i.sup());
+    assert_eq!(
+        (ends(n.v), ends(n.d1), ends(n.d2)),
+        ((-1.0, -0.5), (-2.0, -1.0), (-4.0, -3.0))
+    );
+}
