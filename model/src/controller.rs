@@ -842,7 +842,7 @@ mod tests {
         assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-12);
     }
 
-    /// (6.3), (D.6): ω_d is the body angular velocity of R_d = R_w(f_r, r̂1) (R_b = I) along
+    /// ω_d of (6.3), (D.6) is the body angular velocity of R_d = R_w(f_r, r̂1) (R_b = I) along
     /// f_r(t) = f_r + t ḟ_r: it equals vee(R_dᵀ Ṙ_d) by central differences — with r̂1 not ⊥ f̂_r, so
     /// the (r̂1ᵀw3)/‖w3 × r̂1‖² w3 r̂1ᵀ term counts.
     #[test]
