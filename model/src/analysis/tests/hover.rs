@@ -279,24 +279,20 @@ fn def_4_2_rotors_spinning_one_way_cannot_yaw_both_ways() {
 #[test]
 fn without_rank_f2_3_no_hover_point_is_reported() {
     let rotors = (0..4)
-        .map(|i| Rotor {
-            position: [0.2 * i as f64 - 0.3, 0.0, 0.0],
-            axis: [0.0, 0.0, 1.0],
-            thrust_coefficient: 0.01,
-            drag_coefficient: 0.002,
-            direction: if i % 2 == 0 { 1 } else { -1 },
-            thrust_min: 0.0,
-            thrust_max: 15.0,
-        })
+        .map(|i| rotor([0.2 * i as f64 - 0.3, 0.0, 0.0], [0.0, 0.0, 1.0], i))
         .collect();
     let p = Platform::new("line", 1.0, Matrix3::identity() * 0.05, 9.81, rotors).unwrap();
-    let h = Analysis::of(&p).hover;
+    let a = Analysis::of(&p);
+    let h = &a.hover;
     assert!(
         !h.rank_f2_full && h.kernel_thrust,
         "premises: rank F2 < 3, (4.6)"
     );
     assert!(h.solution.is_none() && h.thrust_limits.is_none() && !h.in_margin_set);
     assert!(!h.statically_hoverable);
+    // The hover search itself refuses (its own guard, not only the analysis's): the kernel of F2
+    // has dimension 2 and F1 maps it onto thrust, but the platform is outside the class.
+    assert!(hover_direction(&p, &a.allocation).is_none());
 }
 
 /// With thrust_max low enough that the upper limits bind (about 4.4 N of hover thrust per rotor
@@ -652,26 +648,4 @@ fn a_stuck_rotor_hover_with_no_free_force_direction() {
         );
     }
     assert!((s.d_star - full.d_star).norm() < 1e-9);
-}
-
-/// No hover point without rank F2 = 3: four upright rotors on one line (x axis) give moment
-/// columns (0, −c_f x_i, ±c_τ), rank 2; the kernel of F2 then has dimension 2 and F1 maps it onto
-/// thrust, but the search must not return a "hover point" of a platform outside the class.
-#[test]
-fn no_hover_direction_without_full_rank_f2() {
-    let rotors = (0..4)
-        .map(|i| Rotor {
-            position: [0.1 * (i as f64 + 1.0), 0.0, 0.0],
-            axis: [0.0, 0.0, 1.0],
-            thrust_coefficient: 0.01,
-            drag_coefficient: 0.002,
-            direction: if i % 2 == 0 { 1 } else { -1 },
-            thrust_min: 0.0,
-            thrust_max: 15.0,
-        })
-        .collect();
-    let p = Platform::new("inline", 1.0, Matrix3::identity() * 0.05, 9.81, rotors).unwrap();
-    let alloc = Allocation::new(&p);
-    assert_eq!(rank(&alloc.f2), 2);
-    assert!(hover_direction(&p, &alloc).is_none());
 }

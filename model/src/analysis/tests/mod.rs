@@ -64,6 +64,20 @@ fn random_platform(rng: &mut Rng, n: usize) -> Platform {
     .unwrap()
 }
 
+/// A rotor at `position` spinning about `axis` (c_f 0.01, c⁺_τ 0.002, thrust 0–15 N), CCW for even
+/// `i`, CW for odd.
+fn rotor(position: [f64; 3], axis: [f64; 3], i: usize) -> Rotor {
+    Rotor {
+        position,
+        axis,
+        thrust_coefficient: 0.01,
+        drag_coefficient: 0.002,
+        direction: if i.is_multiple_of(2) { 1 } else { -1 },
+        thrust_min: 0.0,
+        thrust_max: 15.0,
+    }
+}
+
 fn layout(n: usize, alpha: f64, beta: f64, phi: f64) -> Layout {
     Layout {
         n,
@@ -233,15 +247,11 @@ fn coplanar_rotor_axes_give_table_3_1_fd_sd2() {
                 i as f64 * std::f64::consts::TAU / 6.0,
                 tilts[i].to_radians(),
             );
-            Rotor {
-                position: [0.5 * th.cos(), 0.5 * th.sin(), 0.0],
-                axis: [a.sin(), 0.0, a.cos()],
-                thrust_coefficient: 0.01,
-                drag_coefficient: 0.002,
-                direction: if i % 2 == 0 { 1 } else { -1 },
-                thrust_min: 0.0,
-                thrust_max: 15.0,
-            }
+            rotor(
+                [0.5 * th.cos(), 0.5 * th.sin(), 0.0],
+                [a.sin(), 0.0, a.cos()],
+                i,
+            )
         })
         .collect();
     let p = Platform::new("coplanar", 1.0, Matrix3::identity() * 0.05, 9.81, rotors).unwrap();
