@@ -278,22 +278,27 @@ fn the_verdict_predicates_name_the_variant() {
     assert!(!neither.is_feasible() && !neither.is_infeasible());
 }
 
-/// The zero LMI (P_V = 0, A = 0: every Farkas sum is exactly 0) on the box c1, c2 ∈ [0, 1], κ = 1.
-fn zero_lmi() -> (HoverLmi, AdmissibleBox) {
-    let zero = || IMat::from_fn(12, |_, _| point(0.0));
+/// The LMI of the exact matrices H_0…H_3 and A (point enclosures) on c1, c2 ∈ [0, 1], κ ∈ `kappa`.
+fn exact_lmi(h: [M12; 4], a: M12, kappa: (f64, f64)) -> (HoverLmi, AdmissibleBox) {
+    let enc = |m: &M12| IMat::from_fn(12, |i, j| point(m[(i, j)]));
     let lmi = HoverLmi {
-        h: [M12::zeros(); 4],
-        a: M12::zeros(),
-        h_enc: [zero(), zero(), zero(), zero()],
-        a_enc: zero(),
+        h_enc: [enc(&h[0]), enc(&h[1]), enc(&h[2]), enc(&h[3])],
+        a_enc: enc(&a),
+        h,
+        a,
     };
     let b = AdmissibleBox {
         c1: (0.0, 1.0),
         c2: (0.0, 1.0),
-        kappa: (1.0, 1.0),
+        kappa,
         c2_source: "test",
     };
     (lmi, b)
+}
+
+/// The zero LMI (P_V = 0, A = 0: every Farkas sum is exactly 0) on the box c1, c2 ∈ [0, 1], κ = 1.
+fn zero_lmi() -> (HoverLmi, AdmissibleBox) {
+    exact_lmi([M12::zeros(); 4], M12::zeros(), (1.0, 1.0))
 }
 
 /// A Farkas sum that is only ≤ 0 certifies nothing: for the zero LMI (P_V = 0 and A = 0, so
@@ -389,22 +394,11 @@ fn diagonal_lmi(diag: &[(f64, f64)]) -> (HoverLmi, AdmissibleBox) {
         h0[(i, i)] = constant;
         h1[(i, i)] = slope;
     }
-    let h = [h0, h1, M12::zeros(), M12::zeros()];
-    let a = -M12::identity();
-    let enc = |m: &M12| IMat::from_fn(12, |i, j| point(m[(i, j)]));
-    let lmi = HoverLmi {
-        h_enc: [enc(&h[0]), enc(&h[1]), enc(&h[2]), enc(&h[3])],
-        a_enc: enc(&a),
-        h,
-        a,
-    };
-    let b = AdmissibleBox {
-        c1: (0.0, 1.0),
-        c2: (0.0, 1.0),
-        kappa: (1.0, 2.0),
-        c2_source: "test",
-    };
-    (lmi, b)
+    exact_lmi(
+        [h0, h1, M12::zeros(), M12::zeros()],
+        -M12::identity(),
+        (1.0, 2.0),
+    )
 }
 
 /// The zooming search keeps the maximiser in its window: with λ_min(P_V) = min(c1, 0.37 + 100 (0.37 − c1))
