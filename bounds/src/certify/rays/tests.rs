@@ -346,6 +346,7 @@ fn the_first_order_ray_bound_encloses_the_whole_segment() {
     let w = Whitened { chart: &chart, lt };
     let jl = JetLoop::new(&w);
     let hf = first_order_only();
+    let (mut proved_boxes, mut refuted_boxes) = (0, 0);
     for face in [19u8, 1, 7, 13] {
         let d = (face / 2) as usize;
         let z: [Interval; 12] = std::array::from_fn(|i| point(if i == d { 1.0 } else { 0.0 }));
@@ -358,7 +359,16 @@ fn the_first_order_ray_bound_encloses_the_whole_segment() {
                     excess <= 1e-9,
                     "face {face}, s ≤ {s_hi}: {proved:?} but excess {excess:e}"
                 );
+                proved_boxes += 1;
+            } else if excess > 0.0 {
+                refuted_boxes += 1;
             }
         }
     }
+    // Both sides are exercised: boxes the bound proves, and a box the samples refute (face 13 out to
+    // s = 128), which a bound taken at t = 0 alone would have proved.
+    assert!(
+        proved_boxes > 10 && refuted_boxes >= 1,
+        "{proved_boxes} proved, {refuted_boxes} refuted"
+    );
 }
